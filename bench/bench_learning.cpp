@@ -1,4 +1,4 @@
-// Learning engine speed (SPEC §5): fit and predict of the three estimators on memory-shaped
+// Learning engine speed (paper-setup §5): fit and predict of the three estimators on memory-shaped
 // data of 100, 1000 and 10 000 entries, the Isolation Forest fit, and a whole 31-day learned
 // campaign. scripts/bench_sklearn.py times scikit-learn on the same data (same generator).
 //

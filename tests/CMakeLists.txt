@@ -21,7 +21,7 @@ foreach(dir ${module_dirs})
                         rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(test_${module} PRIVATE
     STAYGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    STAYGO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    STAYGO_CALIBRATION_DIR="${PROJECT_SOURCE_DIR}/config/calibration"
     STAYGO_BINARY="$<TARGET_FILE:staygo>")
   staygo_warnings(test_${module})
   staygo_sanitize(test_${module})

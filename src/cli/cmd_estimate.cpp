@@ -1,4 +1,4 @@
-// staygo estimate: fit a regressor on an experience file and print p̂ (paper §V, SPEC §5).
+// staygo estimate: fit a regressor on an experience file and print p̂ (paper §V, paper-setup §5).
 #include <fmt/core.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// staygo timings: the flight model's takeoff, landing, leg and penalty times (SPEC §2).
+// staygo timings: the flight model's takeoff, landing, leg and penalty times (paper-setup §2).
 #include <fmt/core.h>
 
 #include <fstream>

@@ -1,4 +1,4 @@
-// staygo traces: draw the detection events of a world (SPEC §4) for one seed and save them.
+// staygo traces: draw the detection events of a world (paper-setup §4) for one seed and save them.
 #include <fmt/core.h>
 
 #include <cstdio>
@@ -60,7 +60,7 @@ staygo::cli::Runner setup(CLI::App& app) {
   app.add_option("--plan", o->plan,
                  "Mission plan: paper, or a CSV / QGroundControl .plan / QGC WPL 110 file")
       ->default_val("paper");
-  app.add_option("--seed", o->seed, "Trace seed k (SplitMix64 seeded with k, SPEC §4)")
+  app.add_option("--seed", o->seed, "Trace seed k (SplitMix64 seeded with k, paper-setup §4)")
       ->required()
       ->check([](const std::string& text) {
         // CLI11 would wrap "-1" to 2^64 - 1 silently.

@@ -1,5 +1,5 @@
 #pragma once
-// SplitMix64 (Steele, Lea, Flood 2014): the portable generator SPEC §4 fixes for traces and
+// SplitMix64 (Steele, Lea, Flood 2014): the portable generator paper-setup §4 fixes for traces and
 // the Random policy, so every build on every platform draws the same numbers.
 #include <cstdint>
 

@@ -1,7 +1,7 @@
 #pragma once
 // `staygo calibrate`: flies the paper's V1 manoeuvres on a vehicle and measures the timings a
 // flight::FlightModel needs, as a calibration table (kind,leg_m,proc_s,time_s; the format of
-// calibration/arducopter-sitl-guided-4mps.csv, read by flight::parse_calibration_table):
+// config/calibration/arducopter-sitl-guided-4mps.csv, read by flight::parse_calibration_table):
 //  - takeoff: from the accepted NAV_TAKEOFF until within takeoff_tolerance_m of the altitude
 //    and slower than takeoff_speed_mps vertically (row leg_m = the altitude);
 //  - leg L: hover to hover over L metres (out north, then back: the mean of the two), until

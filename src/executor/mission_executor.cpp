@@ -308,6 +308,7 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
       record(EventKind::result, poi, res->at_s, res->event ? "event" : "none");
       result.visits.push_back(
           {poi, visit.hour, clock_s, decision, res->event, cost.gain_s, cost.penalty_s});
+      policy.observe(result.visits.back());
 
       arrival_logged = false;
       ready_at = kNever;

@@ -49,7 +49,7 @@ std::optional<double> number(const json& j, std::initializer_list<std::string> p
   return p->get<double>();
 }
 
-// The paper's number, from summary["paper"] when present, else the SPEC §7 value.
+// The paper's number, from summary["paper"] when present, else the paper-setup §7 value.
 double paper_number(const json& s, std::initializer_list<std::string> path, double spec) {
   const json* paper = find(s, {"paper"});
   if (!paper) return spec;

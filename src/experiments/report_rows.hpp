@@ -1,5 +1,5 @@
 #pragma once
-// The report's pure parts: the SPEC §7 comparison with the paper (ours, theirs, verdict, why
+// The report's pure parts: the paper-setup §7 comparison with the paper (ours, theirs, verdict, why
 // it may differ), the tidy CSV text, the figure data, and report.md / report.html as text.
 // write_report() only adds files and gnuplot around these.
 #include <nlohmann/json.hpp>
@@ -21,7 +21,7 @@ inline constexpr double kAgreeMinutes = 0.5;
 bool agrees(double ours, double paper, double absolute_tolerance);
 
 struct PaperComparison {
-  std::string result;  // the SPEC §7 row
+  std::string result;  // the paper-setup §7 row
   std::string ours;
   std::string paper;
   std::string holds;  // yes | partly | no | not run
@@ -31,7 +31,7 @@ struct PaperComparison {
 // The rule the verdicts follow, as one paragraph for the report.
 std::string verdict_rule();
 
-// Every SPEC §7 row, in the SPEC's order, from summary.json (keys absent: "not run").
+// Every paper-setup §7 row, in the paper setup's order, from summary.json (keys absent: "not run").
 std::vector<PaperComparison> compare_with_paper(const nlohmann::json& summary);
 
 // The tidy CSV of one experiment (index into reproduction.experiments).

@@ -98,7 +98,8 @@ std::vector<Block> document(const Reproduction& r, const nlohmann::json& s,
 
   heading(1, "Reproduction of \"Should I Stay or Should I Go\" (DCOSS-IoT 2024)");
   para(fmt::format(
-      "Written by `staygo reproduce`: experiments {} of the paper's evaluation (SPEC §6), flown "
+      "Written by `staygo reproduce`: experiments {} of the paper's evaluation (paper-setup §6), "
+      "flown "
       "on the same {} traces by every policy, with the oracle flown on the same events for the "
       "relative increase RI = (T − T_oracle) / T_oracle. Our geometry, flight model and choices "
       "differ from the authors' unpublished ones, so the numbers are not the paper's; the "
@@ -150,7 +151,7 @@ std::vector<Block> document(const Reproduction& r, const nlohmann::json& s,
                               r.missions_flown, r.wall_s));
   doc.push_back({Block::Kind::list, 0, {}, items, {}, {}});
 
-  heading(2, "Results against the paper (SPEC §7)");
+  heading(2, "Results against the paper (paper-setup §7)");
   para(verdict_rule());
   Block table{Block::Kind::table, 0, {}, {}, {}, {}};
   table.rows.push_back({"result", "ours", "paper", "holds here", "why it may differ"});

@@ -1,6 +1,6 @@
 #pragma once
-// The paper's evaluation (SPEC §6): experiments E1-E5 as data, the unique campaigns they need
-// (an experiment that shares runs with another computes them once), run in parallel over
+// The paper's evaluation (paper-setup §6): experiments E1-E5 as data, the unique campaigns they
+// need (an experiment that shares runs with another computes them once), run in parallel over
 // campaigns and traces, with results that do not depend on the number of threads.
 #include <functional>
 #include <memory>

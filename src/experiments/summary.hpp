@@ -1,5 +1,5 @@
 #pragma once
-// Numbers from a reproduction: per-day means over traces, and the summary.json of SPEC §7.
+// Numbers from a reproduction: per-day means over traces, and the summary.json of paper-setup §7.
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -20,7 +20,7 @@ double mean_over_days(const std::vector<double>& by_day, int first, int last);
 const Run* find_run(const Reproduction& r, const std::string& id, const std::string& policy,
                     const std::string& scenario, double proc_s = -1);
 
-// summary.json: the SPEC §7 results, ours and the paper's, plus configuration and timing.
+// summary.json: the paper-setup §7 results, ours and the paper's, plus configuration and timing.
 nlohmann::json summarize(const Reproduction& r);
 
 }  // namespace staygo::experiments

@@ -1,5 +1,5 @@
 #pragma once
-// Flight timings of a multicopter (SPEC §2): takeoff, landing, hover-to-hover legs and the
+// Flight timings of a multicopter (paper-setup §2): takeoff, landing, hover-to-hover legs and the
 // abort-and-return penalty. SI units inside; ArduPilot's centimetre parameters are converted
 // once, when a parameter file is read (flight/params.hpp).
 //
@@ -45,7 +45,7 @@ class FlightModel {
   virtual std::string describe() const = 0;
 };
 
-// The kinematic model of SPEC §2 for the given parameters and profile.
+// The kinematic model of paper-setup §2 for the given parameters and profile.
 std::unique_ptr<FlightModel> make_kinematic_model(const FlightParams& params, Profile profile);
 
 // A calibration table, CSV with header kind,leg_m,proc_s,time_s (kind: takeoff, land, leg,

@@ -1,5 +1,5 @@
 #pragma once
-// Time-stepped motion of an ArduCopter flying to GUIDED-mode position targets (SPEC §2).
+// Time-stepped motion of an ArduCopter flying to GUIDED-mode position targets (paper-setup §2).
 //
 // How to use:
 //  1. Construct with the vehicle parameters and the hover position (x east, y north, z up, m).
@@ -46,7 +46,7 @@ class GuidedMotion {
   const KinematicState& target() const { return target_; }    // shaped kinematic target
   const KinematicState& vehicle() const { return vehicle_; }  // the simulated vehicle
   double time_s() const { return time_s_; }
-  // SPEC §2 arrival rule at the destination: within radius and slower than speed.
+  // paper-setup §2 arrival rule at the destination: within radius and slower than speed.
   bool arrived(double radius_m, double speed_mps) const;
   bool arrived() const { return arrived(params_.arrival_radius_m, params_.arrival_speed_mps); }
 

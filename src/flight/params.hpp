@@ -1,5 +1,5 @@
 #pragma once
-// Vehicle parameters under ArduPilot's names (SPEC §2), stored in SI units. A parameter file
+// Vehicle parameters under ArduPilot's names (paper-setup §2), stored in SI units. A parameter file
 // (Mission Planner "NAME,VALUE" or MAVProxy "NAME VALUE", '#' comments) overrides defaults.
 #include <iosfwd>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The memory-reset detectors of paper §V-B (SPEC §5). The window holds the daily penalties
+// The memory-reset detectors of paper §V-B (paper-setup §5). The window holds the daily penalties
 // since the start or the last reset, the first of them included. Each day:
 //  1. if the window holds at least H days, check today's penalty:
 //     reset1: anomaly iff today > max of the window's first H days;

@@ -1,6 +1,6 @@
 #pragma once
-// The experience memory (paper §V-B, SPEC §5): entries <poi, hour, event>, one per visited POI
-// per mission, kept in creation order. For each (poi, hour) only the H most recent entries are
+// The experience memory (paper §V-B, paper-setup §5): entries <poi, hour, event>, one per visited
+// POI per mission, kept in creation order. For each (poi, hour) only the H most recent entries are
 // kept (H = nullopt: all). Training data for a mission are the entries of its context: the
 // plan's POIs and the hours from hour(t_start) to hour(t_start + opT).
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The estimators of the learning engine (paper §V, SPEC §5). Each one reproduces a
+// The estimators of the learning engine (paper §V, paper-setup §5). Each one reproduces a
 // scikit-learn 1.2 estimator with default arguments: construct (a valid, unfitted object),
 // fit(features, targets[, weights]), predict(features).
 //

@@ -49,7 +49,7 @@ std::string Plan::fingerprint() const {
 }
 
 Plan paper_plan() {
-  // SPEC §3: 10 columns x = 0..450, 5 rows y = 0..200, 50 m apart; serpentine by columns,
+  // paper-setup §3: 10 columns x = 0..450, 5 rows y = 0..200, 50 m apart; serpentine by columns,
   // column 0 going up.
   constexpr int kColumns = 10;
   constexpr int kRows = 5;

@@ -1,6 +1,6 @@
 #pragma once
-// A mission plan (SPEC §3): home and the points of interest in visiting order, in local metres
-// (x east, y north) around home. POIs are numbered 1..n in visiting order.
+// A mission plan (paper-setup §3): home and the points of interest in visiting order, in local
+// metres (x east, y north) around home. POIs are numbered 1..n in visiting order.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -13,7 +13,7 @@ struct Point {
 };
 double distance_m(Point a, Point b);
 
-// The per-visit task durations of SPEC §3.
+// The per-visit task durations of paper-setup §3.
 struct TaskTimes {
   double sense_s = 1.0;   // senseT: the paper's image capture
   double proc_s = 10.0;   // procT: the paper's default

@@ -83,7 +83,7 @@ double LearnedPolicy::estimate(int poi, int hour) const {
         table_[static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hour)];
     if (!std::isnan(p)) return p;
   }
-  // Outside the mission's context: ask the fitted model (SPEC §5).
+  // Outside the mission's context: ask the fitted model (paper-setup §5).
   const std::array<double, 2> x{static_cast<double>(poi), static_cast<double>(hour)};
   return clip01(regressor_->predict_row(x));
 }

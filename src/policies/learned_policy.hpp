@@ -1,5 +1,5 @@
 #pragma once
-// The paper's learned policy (§V, SPEC §5). Before a mission it fits a regressor on the
+// The paper's learned policy (§V, paper-setup §5). Before a mission it fits a regressor on the
 // experience memory's entries for the mission's context (the plan's POIs, hours from
 // hour(t_start) to hour(t_start + opT)) and tabulates p̂ for every POI and hour of that range;
 // at a POI it goes iff go_pays(p̂ at the actual hour); after the mission it records every
@@ -34,7 +34,7 @@ struct LearnedConfig {
   std::string regressor = "tree";
   std::optional<int> memory = 12;  // H; nullopt = H = inf
   ResetMethod reset = ResetMethod::reset1;
-  double op_time_s = 1800;  // opT (SPEC §5 choice: 30 min)
+  double op_time_s = 1800;  // opT (paper-setup §5 choice: 30 min)
   std::uint64_t seed = 0;
 };
 

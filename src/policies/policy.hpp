@@ -1,10 +1,13 @@
 #pragma once
-// The decision interface (paper §IV, SPEC §5). A policy sees only what the drone knows when it
-// decides: the plan, the day, the clock, and the flight model's costs. Never the trace.
+// The decision interface (paper §IV, paper-setup §5). A policy sees only what the drone knows when
+// it decides: the plan, the day, the clock, and the flight model's costs. Never the trace.
 //
 // How a mission drives a policy:
 //  1. begin_mission(context) once before takeoff (the learned policy fits its regressor here);
 //  2. decide(visit) at every POI, after sensing, in visiting order;
+//     observe(outcome) as soon as that POI's result is known: always before the next decide(),
+//     since the drone runs one computation at a time (paper-setup §8), so a policy can learn
+//     during the mission;
 //  3. end_mission(outcome) once after landing, with every visit's decision and event (the
 //     learned policy records its experience and runs its anomaly detector here).
 #include <cstdint>
@@ -68,6 +71,7 @@ class Policy {
   virtual std::string name() const = 0;
   virtual void begin_mission(const MissionContext& /*context*/) {}
   virtual Decision decide(const VisitContext& visit) = 0;
+  virtual void observe(const VisitOutcome& /*visit*/) {}
   virtual MissionReport end_mission(const MissionOutcome& /*outcome*/) { return {}; }
 };
 
@@ -77,7 +81,7 @@ inline bool go_pays(double p, double gain_s, double penalty_s) {
   return (1.0 - p) * gain_s - p * penalty_s > 1e-9;
 }
 
-// The mission's hindsight regret (SPEC §5, choice): penaltyT where it went and an event
+// The mission's hindsight regret (paper-setup §5, choice): penaltyT where it went and an event
 // happened, plus the gain where it waited and no event happened.
 double daily_penalty_s(std::span<const VisitOutcome> visits);
 

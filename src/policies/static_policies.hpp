@@ -27,7 +27,7 @@ class GoPolicy final : public Policy {
 };
 
 // A fair coin per decision; for campaign stream k and day d the coin is SplitMix64 seeded
-// with k * 1000003 + d + (0x5EED << 32), one draw per POI in visiting order (SPEC §5).
+// with k * 1000003 + d + (0x5EED << 32), one draw per POI in visiting order (paper-setup §5).
 class RandomPolicy final : public Policy {
  public:
   std::string name() const override { return "random"; }

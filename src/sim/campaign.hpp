@@ -1,6 +1,6 @@
 #pragma once
 // A campaign: the same mission flown every day of a trace by one policy, with the Oracle
-// flown on the same events for the relative increase (RI, SPEC §6).
+// flown on the same events for the relative increase (RI, paper-setup §6).
 #include <cstdint>
 #include <functional>
 #include <vector>

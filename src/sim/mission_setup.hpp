@@ -18,7 +18,7 @@ struct LegCost {
   double flight_s = 0;   // flightT(wp_i, wp_i+1)
   double gain_s = 0;     // saved by going when no event: procT, or flightT when procT >= flightT
   double penalty_s = 0;  // penaltyT(wp_i, wp_i+1, procT)
-  // procT >= flightT: the result arrives after the drone reached wp_i+1 (SPEC §8).
+  // procT >= flightT: the result arrives after the drone reached wp_i+1 (paper-setup §8).
   bool result_after_arrival = false;
 };
 

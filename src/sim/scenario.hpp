@@ -1,5 +1,5 @@
 #pragma once
-// The mission scenarios of SPEC §4: when the daily mission starts.
+// The mission scenarios of paper-setup §4: when the daily mission starts.
 //  - a fixed start (the "out" scenario: 08:00), or
 //  - a boundary B (out-in: 12:00, in-out: 16:00): t_start is the latest whole second t <= B with
 //    t + T*(t)/2 <= B, where T*(t) is the oracle's expected mission time starting at t.

@@ -94,6 +94,7 @@ void fly_mission(const MissionSetup& setup, policies::Policy& policy, const Even
     record(EventKind::decision, poi, sense_end, policies::to_string(decision));
     result.visits.push_back(
         {poi, visit.hour, sense_start, decision, event, leg.gain_s, leg.penalty_s});
+    policy.observe(result.visits.back());
 
     const double result_at = sense_end + tasks.proc_s;
     const std::string_view result_text = event ? "event" : "none";

@@ -5,7 +5,7 @@
 // At each POI: sense (senseT), decide. Wait: hover until the result (procT), act if an event
 // (actionT), fly on. Go: leave at once; the result arrives procT later. No event: fly on. An
 // event: abort, fly back (penaltyT), act, fly the whole leg again. If procT >= the leg's
-// flight time (SPEC §8), the drone reaches the next POI first and hovers there until the
+// flight time (paper-setup §8), the drone reaches the next POI first and hovers there until the
 // result (it processes one image at a time); an event then costs a whole leg back.
 #include <cstdint>
 #include <string_view>

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's validation scenarios (§V, SPEC §6), flown by the simulator:
+// The paper's validation scenarios (§V, paper-setup §6), flown by the simulator:
 //  V1: back and forth between two waypoints 50 m apart, 10 times: go-then-return at WP1
 //      (processing always raises an event there), wait at WP2; for several procT.
 //  V2: 8 POIs, wait at half and go at half, half of the decisions wrong (2 wrong goes,

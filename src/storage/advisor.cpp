@@ -75,6 +75,8 @@ class StorePolicy final : public policies::Policy {
     return impl_->learned->decide(visit);
   }
 
+  void observe(const policies::VisitOutcome& visit) override { impl_->learned->observe(visit); }
+
   policies::MissionReport end_mission(const policies::MissionOutcome& outcome) override {
     if (impl_->open && impl_->adapter_status) {
       MissionRecord record;
@@ -303,6 +305,7 @@ Status Advisor::record_visit(int poi, double clock_s, policies::Decision decisio
     v.penalty_s = s.legs[static_cast<std::size_t>(poi - 1)].penalty_s;
   }
   s.visits.push_back(v);
+  s.learned->observe(v);
   return Ok{};
 }
 

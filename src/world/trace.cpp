@@ -22,7 +22,7 @@ Trace::Trace(int day_count, int poi_count) : day_count_(day_count), poi_count_(p
 }
 
 Trace generate_trace(const World& world, std::uint64_t seed) {
-  // SPEC §4: one draw per (day, poi, hour), in exactly this loop order.
+  // paper-setup §4: one draw per (day, poi, hour), in exactly this loop order.
   SplitMix64 rng(seed);
   Trace trace(world.day_count(), world.poi_count());
   for (int day = 0; day < world.day_count(); ++day)

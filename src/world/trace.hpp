@@ -1,5 +1,5 @@
 #pragma once
-// A trace (SPEC §4): for every day, POI and hour, whether a detection event occurs.
+// A trace (paper-setup §4): for every day, POI and hour, whether a detection event occurs.
 // Generated from a World with SplitMix64(seed), one draw per (day, poi, hour) in that loop
 // order, event iff draw < p; saved and loaded as CSV "day,poi,hour,event".
 #include <cstdint>

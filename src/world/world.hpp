@@ -1,5 +1,5 @@
 #pragma once
-// A world (SPEC §4): the true probability of a detection event at every POI, hour of day and
+// A world (paper-setup §4): the true probability of a detection event at every POI, hour of day and
 // day. Stored as a dense table so the simulator and the Oracle look it up in O(1).
 #include <cstddef>
 #include <iosfwd>

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""An independent implementation of the SPEC's paper setup (plan, stable world, traces,
+"""An independent implementation of the paper setup's paper setup (plan, stable world, traces,
 scenarios, Wait/Go/Random/Oracle, and the learned policy with scikit-learn's own
 DecisionTreeRegressor, H = 12, reset1), checked day by day against `staygo run`.
 
 Only the flight timings come from staygo (`staygo timings --json`): everything else is
-written here from the SPEC's text. Usage: independent_check.py STAYGO [TRACES]"""
+written here from the paper setup's text. Usage: independent_check.py STAYGO [TRACES]"""
 import collections
 import csv
 import io

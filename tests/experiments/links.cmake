@@ -1,4 +1,4 @@
-# The independent implementation of the SPEC (Python + scikit-learn's own tree), checked day by
+# The independent implementation of the paper setup (Python + scikit-learn's own tree), checked day by
 # day against `staygo run`.
 add_test(NAME independent_spec_check
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/experiments/independent_check.py

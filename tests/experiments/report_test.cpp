@@ -1,5 +1,6 @@
 // The reproduction report: CSV rows against the DayRows they came from, determinism, the
-// SPEC §7 verdicts on crafted summaries, and the figures / self-contained HTML (with gnuplot).
+// paper-setup §7 verdicts on crafted summaries, and the figures / self-contained HTML (with
+// gnuplot).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -21,7 +21,7 @@ using namespace staygo::flight;
 namespace {
 
 TEST(Calibration, GuidedReproducesSitlWithinFivePercent) {
-  std::ifstream in(STAYGO_SHARED_DIR "/calibration/arducopter-sitl-guided-4mps.csv");
+  std::ifstream in(STAYGO_CALIBRATION_DIR "/arducopter-sitl-guided-4mps.csv");
   ASSERT_TRUE(in) << "calibration file missing";
   const auto model = make_kinematic_model(FlightParams{}, Profile::guided);
   std::string line;
@@ -151,7 +151,7 @@ TEST(CalibrationTable, BadRowsNameFileAndLine) {
 }
 
 TEST(CalibrationTable, SharedSitlFileLoads) {
-  std::ifstream in(STAYGO_SHARED_DIR "/calibration/arducopter-sitl-guided-4mps.csv");
+  std::ifstream in(STAYGO_CALIBRATION_DIR "/arducopter-sitl-guided-4mps.csv");
   auto r = parse_calibration_table(in, "sitl.csv");
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_DOUBLE_EQ((*r)->leg_time_s(50), 15.00);

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""scikit-learn parity of the learning engine (SPEC §5).
+"""scikit-learn parity of the learning engine (paper-setup §5).
 
 usage: sklearn_parity.py STAYGO IFOREST_SCORES [--quick]
 

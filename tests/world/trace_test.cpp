@@ -16,7 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// SPEC §4 re-implemented straight, without the library's World, SplitMix64 or Trace: the
+// paper-setup §4 re-implemented straight, without the library's World, SplitMix64 or Trace: the
 // generator (Steele-Lea-Flood constants), the 53-bit unit draw and the paper's rules.
 struct RefRng {
   std::uint64_t s;

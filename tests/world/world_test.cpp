@@ -13,7 +13,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// SPEC §4 written out again, independently of the TOML files.
+// paper-setup §4 written out again, independently of the TOML files.
 double spec_stable_p(int poi, int hour) {
   const bool red = poi >= 21 && poi <= 45;
   const bool midday = hour >= 12 && hour <= 15;
