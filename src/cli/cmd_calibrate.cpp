@@ -5,8 +5,10 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/command.hpp"
+#include "core/output_file.hpp"
 #include "core/text.hpp"
 #include "executor/calibrate.hpp"
 #include "flight/params.hpp"
@@ -56,10 +58,11 @@ int run_calibrate(const CalibrateOptions& o) {
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
   auto endpoint = mavlink::parse_endpoint(o.connect);
   if (!endpoint) return input_error("--connect " + endpoint.error().message);
-  std::ofstream file;
+  // Before the flights: a folder that cannot take the table fails now, not after them.
   if (o.out != "-") {
-    file.open(o.out);
-    if (!file) return input_error(fmt::format("--out {}: cannot write", o.out));
+    if (auto writable = probe_output_file(o.out); !writable) {
+      return output_error(writable.error().message);
+    }
   }
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo calibrate: {}\n", line);
@@ -79,8 +82,9 @@ int run_calibrate(const CalibrateOptions& o) {
   options.telemetry_hz = o.telemetry_hz;
   auto rows = executor::calibrate(vehicle, options, plan, log);
   if (!rows) return 1;
-  executor::write_calibration_csv(o.out == "-" ? std::cout : file, *rows);
-  return 0;
+  std::ostringstream csv;
+  executor::write_calibration_csv(csv, *rows);
+  return write_output(o.out, csv.str());
 }
 
 const Registration registration{

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli/command.hpp"
 #include "learning/experience_csv.hpp"
@@ -25,15 +26,10 @@ int run_export(const ExportOptions& o) {
   if (!advisor) return input_error(advisor.error().message);
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   const auto entries = advisor->experience();
-  if (o.out == "-") {
-    learning::write_experience_csv(std::cout, entries, /*with_mission=*/false);
-    return 0;
-  }
-  std::ofstream out(o.out);
-  if (!out) return input_error(fmt::format("--out {}: cannot write the file", o.out));
-  learning::write_experience_csv(out, entries, /*with_mission=*/false);
-  out.close();
-  if (!out) return input_error(fmt::format("--out {}: writing failed", o.out));
+  std::ostringstream csv;
+  learning::write_experience_csv(csv, entries, /*with_mission=*/false);
+  if (int status = write_output(o.out, csv.str())) return status;
+  if (o.out == "-") return 0;
   fmt::print(stderr, "staygo: {} entries from {} missions written to {}\n", entries.size(),
              advisor->mission_count(), o.out);
   return 0;

@@ -7,11 +7,13 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
+#include "core/output_file.hpp"
 #include "core/text.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/processing.hpp"
@@ -99,6 +101,13 @@ int run_fly(const FlyOptions& o) {
   if (!(o.telemetry_hz > 0)) return input_error("--telemetry-rate must be positive");
   auto endpoint = mavlink::parse_endpoint(o.connect);
   if (!endpoint) return input_error("--connect " + endpoint.error().message);
+  // Before the flight: an output that cannot be written fails now, not after landing.
+  for (const std::string* out : {&o.timeline_file, &o.log_file}) {
+    if (out->empty() || *out == "-") continue;
+    if (auto writable = probe_output_file(*out); !writable) {
+      return output_error(writable.error().message);
+    }
+  }
 
   // The policy: the store's advisor with --db, else a fresh one (learned: no experience).
   std::unique_ptr<policies::Policy> own_policy;
@@ -202,15 +211,15 @@ int run_fly(const FlyOptions& o) {
   }
 
   if (!o.timeline_file.empty()) {
-    std::ofstream out(o.timeline_file);
-    if (!out) return input_error(fmt::format("{}: cannot write the timeline", o.timeline_file));
-    write_timeline_csv(out, *result);
+    std::ostringstream csv;
+    write_timeline_csv(csv, *result);
+    if (int status = write_output(o.timeline_file, csv.str())) return status;
   }
   if (!o.log_file.empty()) {
-    std::ofstream out(o.log_file);
-    if (!out) return input_error(fmt::format("{}: cannot write the mission log", o.log_file));
-    sim::write_mission_log(out, {setup->plan.name, setup->plan.fingerprint(), day,
-                                 result->start_clock_s, result->end_clock_s, result->visits});
+    std::ostringstream log_csv;
+    sim::write_mission_log(log_csv, {setup->plan.name, setup->plan.fingerprint(), day,
+                                     result->start_clock_s, result->end_clock_s, result->visits});
+    if (int status = write_output(o.log_file, log_csv.str())) return status;
   }
   if (o.json) {
     auto j = mission_json(*result);

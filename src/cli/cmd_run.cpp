@@ -5,10 +5,12 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include "cli/command.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
+#include "core/output_file.hpp"
 #include "core/text.hpp"
 #include "sim/campaign.hpp"
 #include "storage/advisor.hpp"
@@ -45,12 +47,13 @@ int run_run(const RunOptions& o) {
   // Check the policy before any work.
   if (auto probe = make_policy(o.policy, w); !probe) return input_error(probe.error().message);
 
-  std::ofstream file;
+  // Before the campaign: a folder that cannot take the CSV fails now, not after it.
   if (o.csv_file != "-") {
-    file.open(o.csv_file);
-    if (!file) return input_error(fmt::format("{}: cannot write the CSV", o.csv_file));
+    if (auto writable = probe_output_file(o.csv_file); !writable) {
+      return output_error(writable.error().message);
+    }
   }
-  std::ostream& out = o.csv_file == "-" ? std::cout : file;
+  std::ostringstream out;
   fmt::print(out,
              "policy,world,scenario,proc_time_s,trace,day,start_clock_s,mission_time_s,"
              "oracle_time_s,ri,daily_penalty_s,reset,go_count,event_count\n");
@@ -100,7 +103,7 @@ int run_run(const RunOptions& o) {
                  row.daily_penalty_s, row.reset ? 1 : 0, row.go_count, row.event_count);
     }
   }
-  return 0;
+  return write_output(o.csv_file, out.str());
 }
 
 const Registration registration{

@@ -3,6 +3,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
@@ -67,15 +68,15 @@ int run_simulate(const SimulateOptions& o) {
       {o.day, result.start_clock_s, result.mission_time_s, result.daily_penalty_s, result.visits});
 
   if (!o.timeline_file.empty()) {
-    std::ofstream out(o.timeline_file);
-    if (!out) return input_error(fmt::format("{}: cannot write the timeline", o.timeline_file));
-    write_timeline_csv(out, result);
+    std::ostringstream csv;
+    write_timeline_csv(csv, result);
+    if (int status = write_output(o.timeline_file, csv.str())) return status;
   }
   if (!o.log_file.empty()) {
-    std::ofstream out(o.log_file);
-    if (!out) return input_error(fmt::format("{}: cannot write the mission log", o.log_file));
-    sim::write_mission_log(out, {setup->plan.name, setup->plan.fingerprint(), o.day,
-                                 result.start_clock_s, result.end_clock_s, result.visits});
+    std::ostringstream log_csv;
+    sim::write_mission_log(log_csv, {setup->plan.name, setup->plan.fingerprint(), o.day,
+                                     result.start_clock_s, result.end_clock_s, result.visits});
+    if (int status = write_output(o.log_file, log_csv.str())) return status;
   }
   if (o.json) {
     auto j = mission_json(result);

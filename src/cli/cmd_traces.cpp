@@ -2,8 +2,7 @@
 #include <fmt/core.h>
 
 #include <cstdio>
-#include <fstream>
-#include <iostream>
+#include <sstream>
 #include <string>
 
 #include "cli/command.hpp"
@@ -28,18 +27,9 @@ int run(const Options& o) {
   if (!world) return staygo::cli::input_error(world.error().message);
   const auto trace = staygo::world::generate_trace(*world, o.seed);
 
-  if (o.out == "-") {
-    staygo::world::write_trace_csv(std::cout, trace);
-    std::cout.flush();
-    if (!std::cout) return staygo::cli::input_error("--out -: cannot write to stdout");
-  } else {
-    std::ofstream file(o.out, std::ios::binary);
-    if (!file)
-      return staygo::cli::input_error(fmt::format("--out {}: cannot create the file", o.out));
-    staygo::world::write_trace_csv(file, trace);
-    file.close();
-    if (!file) return staygo::cli::input_error(fmt::format("--out {}: write failed", o.out));
-  }
+  std::ostringstream csv;
+  staygo::world::write_trace_csv(csv, trace);
+  if (int status = staygo::cli::write_output(o.out, csv.str())) return status;
   if (!o.quiet) {
     long long events = 0;
     for (int d = 0; d < trace.day_count(); ++d)

@@ -3,6 +3,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
@@ -47,9 +48,9 @@ int run_validate(const ValidateOptions& o) {
     return input_error(e.what());
   }
   if (!o.timeline_file.empty()) {
-    std::ofstream out(o.timeline_file);
-    if (!out) return input_error(fmt::format("{}: cannot write the timeline", o.timeline_file));
-    write_timeline_csv(out, runs.front().result);
+    std::ostringstream csv;
+    write_timeline_csv(csv, runs.front().result);
+    if (int status = write_output(o.timeline_file, csv.str())) return status;
   }
   if (o.json) {
     auto all = nlohmann::json::array();

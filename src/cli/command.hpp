@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace staygo::cli {
@@ -35,5 +36,14 @@ struct Registration {
 
 // Prints "staygo: <message>" to stderr and returns 2: the one exit path for bad input.
 int input_error(const std::string& message);
+
+// Prints "staygo: <message>" to stderr and returns 1: a failure that is not the input's fault
+// (a full disk, a read-only folder).
+int output_error(const std::string& message);
+
+// Writes one output of a command, all at once: "-" is standard output (checked when the command
+// ends, in main), any other name goes through staygo::write_output_file (core/output_file.hpp).
+// Returns 0, or 1 after printing the error, which names the file.
+int write_output(const std::string& name, std::string_view content);
 
 }  // namespace staygo::cli

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "cli/command.hpp"
+#include "core/output_file.hpp"
 
 namespace staygo::cli {
 
@@ -18,6 +19,44 @@ int input_error(const std::string& message) {
   fmt::print(stderr, "staygo: {}\n", message);
   return 2;
 }
+
+int output_error(const std::string& message) {
+  fmt::print(stderr, "staygo: {}\n", message);
+  return 1;
+}
+
+int write_output(const std::string& name, std::string_view content) {
+  if (name == "-") {
+    // Checked at the end of the command by close_standard_output().
+    std::fwrite(content.data(), 1, content.size(), stdout);
+    return 0;
+  }
+  if (auto written = staygo::write_output_file(name, content); !written) {
+    return output_error(written.error().message);
+  }
+  return 0;
+}
+
+namespace {
+
+// Runs the command, then closes standard output: output lost on a full disk or a closed pipe
+// is a failure (status 1), not a success.
+int run_and_close(const std::function<int()>& command) {
+  int status = 1;
+  try {
+    status = command();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "staygo: {}\n", e.what());
+    status = 1;
+  }
+  if (auto closed = staygo::close_standard_output(); !closed) {
+    fmt::print(stderr, "staygo: {}\n", closed.error().message);
+    if (status == 0) status = 1;
+  }
+  return status;
+}
+
+}  // namespace
 
 }  // namespace staygo::cli
 
@@ -39,11 +78,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return run_and_close([&] { return app.exit(e); });
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return run_and_close([&] { return app.exit(e); });
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return run_and_close([&] { return app.exit(e); });
   } catch (const CLI::ParseError& e) {
     // Bad options are bad input: one line, exit status 2.
     fmt::print(stderr, "staygo: {}\n", e.what());
@@ -51,14 +90,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (auto& [sub, run] : runners) {
-    if (sub->parsed()) {
-      try {
-        return run();
-      } catch (const std::exception& e) {
-        fmt::print(stderr, "staygo: {}\n", e.what());
-        return 1;
-      }
-    }
+    if (sub->parsed()) return run_and_close(run);
   }
   return 2;
 }

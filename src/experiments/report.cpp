@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/output_file.hpp"
 #include "experiments/report_rows.hpp"
 
 namespace staygo::experiments {
@@ -18,13 +20,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Every output goes through core's write_output_file: a failure names the file, and nothing
+// half-written is left under its name.
 Status write_file(const fs::path& path, const std::string& text,
                   std::vector<std::string>* written) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Error{fmt::format("{}: cannot open for writing", path.string())};
-  out << text;
-  out.close();
-  if (!out) return Error{fmt::format("{}: write failed", path.string())};
+  if (auto status = write_output_file(path, text); !status) return status.error();
   written->push_back(path.string());
   return Ok{};
 }
@@ -46,16 +46,40 @@ std::string shell_quote(const std::string& s) {
 
 bool gnuplot_on_path() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
-// Runs the figure's script in its folder; the error names the figure and quotes gnuplot.
-Status run_gnuplot(const fs::path& dir, const std::string& name) {
-  const fs::path log = dir / (name + ".gnuplot.log");
+// Whether gnuplot finished the image: a full disk leaves a truncated file, and gnuplot may still
+// exit 0.
+bool image_complete(const std::string& bytes, const std::string& ext) {
+  if (ext == ".png") {
+    static const std::string iend("IEND\xAE\x42\x60\x82", 8);
+    return bytes.size() >= iend.size() &&
+           bytes.compare(bytes.size() - iend.size(), iend.size(), iend) == 0;
+  }
+  return bytes.rfind("</svg>") != std::string::npos;
+}
+
+// Runs the figure's script (already written to dir) in a private folder inside dir, so gnuplot's
+// PNG and SVG never appear under their final names half-written; each image is then checked
+// and written to dir through write_file. The error names the figure and quotes gnuplot.
+Status run_gnuplot(const fs::path& dir, const std::string& name,
+                   std::map<std::string, std::string>* images, std::vector<std::string>* written) {
+  const fs::path staging = dir / fmt::format(".gnuplot-{}-{}", name, ::getpid());
+  std::error_code ec;
+  fs::create_directories(staging, ec);
+  if (ec)
+    return Error{fmt::format("{}: cannot create the folder: {}", staging.string(), ec.message())};
+  struct Cleanup {
+    fs::path path;
+    ~Cleanup() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+  } cleanup{staging};
+  // The script names its data file relative to its own folder: loadpath finds it there.
   const std::string cmd =
-      fmt::format("cd {} && gnuplot {} >{} 2>&1", shell_quote(dir.string()),
-                  shell_quote(name + ".gp"), shell_quote(log.filename().string()));
+      fmt::format("cd {} && gnuplot -e {} {} >gnuplot.log 2>&1", shell_quote(staging.string()),
+                  shell_quote("set loadpath '..'"), shell_quote("../" + name + ".gp"));
   const int status = std::system(cmd.c_str());
-  const auto output = read_file(log).value_or("");
-  std::error_code ignored;
-  fs::remove(log, ignored);
+  const auto output = read_file(staging / "gnuplot.log").value_or("");
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::string first =
         output.substr(0, output.find_first_of('\n', output.find_first_not_of('\n')));
@@ -63,11 +87,14 @@ Status run_gnuplot(const fs::path& dir, const std::string& name) {
                              WIFEXITED(status) ? WEXITSTATUS(status) : status,
                              first.empty() ? "" : ": " + first)};
   }
-  for (const char* ext : {".png", ".svg"}) {
-    std::error_code ec;
-    if (fs::file_size(dir / (name + ext), ec) == 0 || ec) {
-      return Error{fmt::format("figure {}: gnuplot wrote no {}", name, ext)};
+  for (const std::string ext : {".png", ".svg"}) {
+    const auto image = read_file(staging / (name + ext));
+    if (!image || !image_complete(*image, ext)) {
+      return Error{fmt::format("{}: gnuplot could not write it (is the disk full?)",
+                               (dir / (name + ext)).string())};
     }
+    if (auto status = write_file(dir / (name + ext), *image, written); !status) return status;
+    (*images)[ext] = *image;
   }
   return Ok{};
 }
@@ -113,12 +140,11 @@ Expected<std::vector<std::string>> write_report(const Reproduction& reproduction
         return status.error();
       }
     }
-    if (auto status = run_gnuplot(figures, f.name); !status) return status.error();
-    const auto png = read_file(figures / (f.name + ".png"));
-    if (!png) return Error{fmt::format("figure {}: cannot read {}.png", f.name, f.name)};
-    png_base64[f.name] = base64(*png);
-    written.push_back((figures / (f.name + ".png")).string());
-    written.push_back((figures / (f.name + ".svg")).string());
+    std::map<std::string, std::string> images;
+    if (auto status = run_gnuplot(figures, f.name, &images, &written); !status) {
+      return status.error();
+    }
+    png_base64[f.name] = base64(images[".png"]);
   }
   const std::string out_dir = options.out_dir.empty() ? "results" : options.out_dir;
   if (auto status = write_file(out / "report.md",

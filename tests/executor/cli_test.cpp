@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "../core/read_only_folder.hpp"
 #include "fake_vehicle.hpp"
 #include "storage/store.hpp"
 
@@ -194,6 +195,42 @@ TEST_F(FlyCli, DeniedTakeoffLeavesTheStoreUnchanged) {
   auto store = staygo::storage::Store::open(db);
   ASSERT_TRUE(store.has_value());
   EXPECT_EQ(store->missions()->size(), 2u);
+}
+
+// Outputs that cannot be written: a read-only folder is refused before the flight (the probe),
+// a full disk after it; both exit 1 naming the file (tests/core/write_failures_test.cpp has the
+// other commands).
+TEST_F(FlyCli, OutputsThatCannotBeWrittenFailNamingTheFile) {
+  staygo::testing::ReadOnlyFolder folder(dir_ / "ro");
+  ASSERT_TRUE(folder.ok()) << "cannot make a read-only folder on this machine";
+  const std::string err = (dir_ / "err.txt").string();
+  auto stderr_text = [&] {
+    std::ifstream in(err);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const std::string flight = " --plan " + plan_ + " --world " + world_ + " --events trace:1:2";
+  for (const std::string option : {"--timeline", "--log"}) {
+    const std::string out = (folder.path() / "out.csv").string();
+    // No vehicle listens on port 1: the refusal comes before any connection.
+    auto r = run("fly --connect tcp:127.0.0.1:1" + flight + " " + option + " " + out + " 2>" + err);
+    EXPECT_EQ(r.status, 1) << option << ": " << stderr_text();
+    EXPECT_NE(stderr_text().find(out), std::string::npos) << stderr_text();
+    VehicleProcess vehicle(50);
+    r = run("fly --connect " + vehicle.url() + flight + " " + option + " /dev/full 2>" + err);
+    EXPECT_EQ(r.status, 1) << option << ": " << stderr_text();
+    EXPECT_NE(stderr_text().find("/dev/full"), std::string::npos) << stderr_text();
+  }
+  const std::string table = (folder.path() / "calibration.csv").string();
+  auto r = run("calibrate --connect tcp:127.0.0.1:1 --out " + table + " 2>" + err);
+  EXPECT_EQ(r.status, 1) << stderr_text();
+  EXPECT_NE(stderr_text().find(table), std::string::npos) << stderr_text();
+  VehicleProcess vehicle(50);
+  r = run("calibrate --connect " + vehicle.url() + " --legs 25 --proc-times 2 --out /dev/full 2>" +
+          err);
+  EXPECT_EQ(r.status, 1) << stderr_text();
+  EXPECT_NE(stderr_text().find("/dev/full"), std::string::npos) << stderr_text();
 }
 
 }  // namespace

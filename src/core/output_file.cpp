@@ -1,0 +1,168 @@
+#include "core/output_file.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <system_error>
+
+namespace staygo {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+Error failure(const fs::path& path, std::string_view what, int error_number) {
+  return Error{fmt::format("{}: {}: {}", path.string(), what, std::strerror(error_number))};
+}
+
+// Writes all of `content`, resuming after short writes and signals. Returns 0 or errno.
+int write_all(int fd, std::string_view content) {
+  while (!content.empty()) {
+    const ssize_t n = ::write(fd, content.data(), content.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    if (n == 0) return EIO;
+    content.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return 0;
+}
+
+// A device or a FIFO: written where it is, since renaming over it would replace it.
+Status write_in_place(const fs::path& shown, const fs::path& target, std::string_view content) {
+  const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return failure(shown, "cannot open for writing", errno);
+  if (const int err = write_all(fd, content); err != 0) {
+    ::close(fd);
+    return failure(shown, "cannot write", err);
+  }
+  // A terminal, a pipe or /dev/null cannot be synced (EINVAL, EROFS); anything else is an error.
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS && errno != ENOTSUP) {
+    const int err = errno;
+    ::close(fd);
+    return failure(shown, "cannot flush", err);
+  }
+  if (::close(fd) != 0) return failure(shown, "cannot close", errno);
+  return Ok{};
+}
+
+// Syncs the folder so that the rename itself survives a power cut.
+Status sync_folder(const fs::path& shown, const fs::path& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return failure(shown, "cannot open its folder to sync it", errno);
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    const int err = errno;
+    ::close(fd);
+    return failure(shown, "cannot sync its folder", err);
+  }
+  ::close(fd);
+  return Ok{};
+}
+
+Status write_replacing(const fs::path& shown, const fs::path& target, const struct stat* existing,
+                       std::string_view content) {
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  static std::atomic<unsigned> counter{0};
+  fs::path temporary;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    temporary = folder / fmt::format(".{}.{}-{}.tmp", target.filename().string(), ::getpid(),
+                                     counter.fetch_add(1));
+    // Mode 0666 less the umask, as for any new file; an existing file's mode is kept below.
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) return failure(shown, "cannot create", errno);
+  }
+  if (fd < 0) return failure(shown, "cannot create a temporary file beside it", EEXIST);
+  auto abandon = [&](std::string_view what, int err) {
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    return failure(shown, what, err);
+  };
+  if (existing != nullptr && ::fchmod(fd, existing->st_mode & 07777) != 0) {
+    return abandon("cannot keep its permissions", errno);
+  }
+  if (const int err = write_all(fd, content); err != 0) return abandon("cannot write", err);
+  if (::fsync(fd) != 0) return abandon("cannot flush", errno);
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(temporary.c_str());
+    return failure(shown, "cannot close", err);
+  }
+  if (::rename(temporary.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(temporary.c_str());
+    return failure(shown, "cannot replace", err);
+  }
+  return sync_folder(shown, folder);
+}
+
+}  // namespace
+
+Status write_output_file(const fs::path& path, std::string_view content) {
+  if (path.empty()) return Error{"an output file name is empty"};
+  fs::path target = path;
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) == 0 && S_ISLNK(info.st_mode)) {
+    std::error_code ec;
+    const fs::path resolved = fs::canonical(path, ec);
+    // A dangling link is written through, which creates the file it names.
+    if (ec) return write_in_place(path, path, content);
+    target = resolved;
+  }
+  if (::stat(target.c_str(), &info) != 0) {
+    if (errno != ENOENT) return failure(path, "cannot write", errno);
+    return write_replacing(path, target, nullptr, content);
+  }
+  if (S_ISDIR(info.st_mode)) return failure(path, "cannot write", EISDIR);
+  if (!S_ISREG(info.st_mode)) return write_in_place(path, target, content);
+  return write_replacing(path, target, &info, content);
+}
+
+Status probe_output_file(const fs::path& path) {
+  if (path.empty()) return Error{"an output file name is empty"};
+  std::error_code ec;
+  const fs::path target = fs::is_symlink(path, ec) ? fs::weakly_canonical(path, ec) : path;
+  struct stat info {};
+  if (::stat(target.c_str(), &info) == 0) {
+    if (S_ISDIR(info.st_mode)) return failure(path, "cannot write", EISDIR);
+    if (!S_ISREG(info.st_mode)) return Ok{};
+  } else if (errno != ENOENT) {
+    return failure(path, "cannot write", errno);
+  }
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path probe =
+      folder / fmt::format(".{}.{}.probe.tmp", target.filename().string(), ::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) return failure(path, "cannot create", errno);
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return Ok{};
+}
+
+Status close_standard_output() {
+  // std::cout shares stdout's buffer (sync_with_stdio): its flush may be the write that fails,
+  // so errno is read after each step.
+  errno = 0;
+  std::cout.flush();
+  int err = errno;
+  const bool stream_failed = !std::cout;
+  const bool flush_failed = std::fflush(stdout) != 0;
+  if (err == 0) err = errno;
+  const bool had_error = std::ferror(stdout) != 0;
+  const bool close_failed = std::fclose(stdout) != 0;
+  if (err == 0) err = errno;
+  if (!stream_failed && !flush_failed && !had_error && !close_failed) return Ok{};
+  if (err == 0) return Error{"standard output: cannot write"};
+  return Error{fmt::format("standard output: cannot write: {}", std::strerror(err))};
+}
+
+}  // namespace staygo

@@ -1,0 +1,31 @@
+#pragma once
+// The one way staygo writes an output file, so that a full disk or a read-only folder is an
+// error naming the file, never a silent success, and a failed write never leaves a
+// half-written file under the final name.
+//
+// A regular file (or a name that does not exist yet) is written to a temporary name in the same
+// folder, flushed, fsynced and renamed over the final name: readers see the old file or the
+// whole new one. Anything else (a device such as /dev/full or /dev/stdout, a FIFO) cannot be
+// replaced by a rename and is written in place, every write and the close checked.
+// A symbolic link is followed: the file it points to is replaced, the link is kept.
+#include <filesystem>
+#include <string_view>
+
+#include "core/expected.hpp"
+
+namespace staygo {
+
+// Writes `content` to `path` as above. The error reads "<path>: <what failed>: <reason>".
+Status write_output_file(const std::filesystem::path& path, std::string_view content);
+
+// Checks, before a long computation, that `path` can be written: its folder exists and takes a
+// new file (one is created and removed). A device or FIFO is only checked to exist. The
+// error reads as write_output_file's would.
+Status probe_output_file(const std::filesystem::path& path);
+
+// Flushes and closes standard output (C stdio and std::cout), for the end of a command: a
+// failed write, flush or close anywhere since the start is an error naming "standard output".
+// Nothing may be written to standard output afterwards.
+Status close_standard_output();
+
+}  // namespace staygo

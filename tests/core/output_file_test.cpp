@@ -1,0 +1,175 @@
+// write_output_file: the whole content or nothing under the final name, every failure an error
+// naming the file; devices and FIFOs written in place, never replaced.
+#include "core/output_file.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "read_only_folder.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class OutputFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("staygo_output_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // Every name in the folder: no temporary file may be left behind.
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir_)) out.push_back(e.path().filename());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  fs::path dir_;
+};
+
+TEST_F(OutputFile, WritesANewFileWithTheUsualModeAndLeavesNothingElse) {
+  const std::string text(100000, 'x');
+  ASSERT_TRUE(staygo::write_output_file(dir_ / "a.csv", text));
+  EXPECT_EQ(slurp(dir_ / "a.csv"), text);
+  EXPECT_EQ(names(), std::vector<std::string>{"a.csv"});
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  struct stat info {};
+  ASSERT_EQ(::stat((dir_ / "a.csv").c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0666 & ~mask);
+}
+
+TEST_F(OutputFile, ReplacesAnExistingFileKeepingItsPermissions) {
+  std::ofstream(dir_ / "a.csv") << "old content that is longer than the new one\n";
+  fs::permissions(dir_ / "a.csv", fs::perms::owner_read | fs::perms::owner_write);
+  ASSERT_TRUE(staygo::write_output_file(dir_ / "a.csv", "new\n"));
+  EXPECT_EQ(slurp(dir_ / "a.csv"), "new\n");
+  EXPECT_EQ(fs::status(dir_ / "a.csv").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(names(), std::vector<std::string>{"a.csv"});
+}
+
+TEST_F(OutputFile, AFullDeviceIsAnErrorNamingIt) {
+  const auto status = staygo::write_output_file("/dev/full", "some text\n");
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find("/dev/full"), std::string::npos);
+  EXPECT_NE(status.error().message.find(std::strerror(ENOSPC)), std::string::npos)
+      << status.error().message;
+  // Still the device: never renamed over.
+  struct stat info {};
+  ASSERT_EQ(::stat("/dev/full", &info), 0);
+  EXPECT_TRUE(S_ISCHR(info.st_mode));
+}
+
+TEST_F(OutputFile, DevNullIsWrittenInPlace) {
+  EXPECT_TRUE(staygo::write_output_file("/dev/null", "discarded\n"));
+  struct stat info {};
+  ASSERT_EQ(::stat("/dev/null", &info), 0);
+  EXPECT_TRUE(S_ISCHR(info.st_mode));
+}
+
+TEST_F(OutputFile, AFifoIsWrittenInPlaceAndStaysAFifo) {
+  const fs::path fifo = dir_ / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = slurp(fifo); });
+  const std::string text(200000, 'y');  // more than a pipe holds: the reader must drain it
+  const auto status = staygo::write_output_file(fifo, text);
+  reader.join();
+  ASSERT_TRUE(status) << status.error().message;
+  EXPECT_EQ(received, text);
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_EQ(names(), std::vector<std::string>{"pipe"});
+}
+
+TEST_F(OutputFile, ASymbolicLinkIsKeptAndItsTargetReplaced) {
+  std::ofstream(dir_ / "target.csv") << "old\n";
+  fs::create_symlink("target.csv", dir_ / "link.csv");
+  ASSERT_TRUE(staygo::write_output_file(dir_ / "link.csv", "new\n"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
+  EXPECT_EQ(slurp(dir_ / "target.csv"), "new\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"link.csv", "target.csv"}));
+}
+
+TEST_F(OutputFile, AFolderIsNotAFile) {
+  const auto status = staygo::write_output_file(dir_, "x");
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find(dir_.string()), std::string::npos);
+  EXPECT_TRUE(fs::is_directory(dir_));
+}
+
+TEST_F(OutputFile, AMissingFolderIsAnErrorNamingTheFile) {
+  const auto status = staygo::write_output_file(dir_ / "no" / "such.csv", "x");
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find((dir_ / "no" / "such.csv").string()), std::string::npos);
+}
+
+TEST_F(OutputFile, AReadOnlyFolderIsAnErrorAndItsFileStaysAsItWas) {
+  staygo::testing::ReadOnlyFolder folder(dir_ / "ro", {{"kept.csv", "old\n"}});
+  ASSERT_TRUE(folder.ok()) << "cannot make a read-only folder on this machine";
+  for (const char* name : {"new.csv", "kept.csv"}) {
+    const auto status = staygo::write_output_file(folder.path() / name, "new\n");
+    ASSERT_FALSE(status) << name;
+    EXPECT_NE(status.error().message.find((folder.path() / name).string()), std::string::npos)
+        << status.error().message;
+  }
+  EXPECT_FALSE(fs::exists(folder.path() / "new.csv"));
+  EXPECT_EQ(slurp(folder.path() / "kept.csv"), "old\n");
+}
+
+// A disk that fills up in the middle of the file (here a file-size limit: writes past it fail
+// with EFBIG): the error names the file, the old content is still there whole, and no
+// temporary file is left.
+TEST_F(OutputFile, AWriteThatFailsHalfwayLeavesTheOldFileWhole) {
+  std::ofstream(dir_ / "a.csv") << "old\n";
+  struct rlimit saved {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  auto* previous = ::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = saved;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const auto status = staygo::write_output_file(dir_ / "a.csv", std::string(100000, 'z'));
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  ::signal(SIGXFSZ, previous);
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find((dir_ / "a.csv").string()), std::string::npos);
+  EXPECT_NE(status.error().message.find(std::strerror(EFBIG)), std::string::npos)
+      << status.error().message;
+  EXPECT_EQ(slurp(dir_ / "a.csv"), "old\n");
+  EXPECT_EQ(names(), std::vector<std::string>{"a.csv"});
+}
+
+TEST_F(OutputFile, TheProbeSeesAReadOnlyFolderAndLeavesNothing) {
+  EXPECT_TRUE(staygo::probe_output_file(dir_ / "a.csv"));
+  EXPECT_TRUE(staygo::probe_output_file("/dev/full"));  // a device: only its existence
+  EXPECT_TRUE(names().empty());
+  staygo::testing::ReadOnlyFolder folder(dir_ / "ro");
+  ASSERT_TRUE(folder.ok()) << "cannot make a read-only folder on this machine";
+  const auto status = staygo::probe_output_file(folder.path() / "a.csv");
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find((folder.path() / "a.csv").string()), std::string::npos);
+}
+
+}  // namespace
