@@ -1,16 +1,38 @@
 #!/usr/bin/env bash
-# Runs clang-tidy (checks in .clang-tidy) over the library and CLI sources, using the
-# compile database of ./build (or $1). Fails on any diagnostic.
+# Runs clang-tidy (checks in .clang-tidy) over the library and CLI sources, using the compile
+# database of ./build (or $1). Fails on any diagnostic, on any clang-tidy run that fails, and when
+# clang-tidy or run-clang-tidy is missing or reports nothing on a file with a known finding.
+# CLANG_TIDY names the clang-tidy binary (default: clang-tidy on PATH).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${1:-build}
-[ -f "$build_dir/compile_commands.json" ] || { echo "check-tidy: no $build_dir/compile_commands.json"; exit 1; }
+tidy=${CLANG_TIDY:-clang-tidy}
+fail() { echo "check-tidy: $*" >&2; exit 1; }
+tidy_path=$(command -v "$tidy") || fail "$tidy not found (scripts/install-deps.sh installs clang-tidy)"
+command -v run-clang-tidy >/dev/null || fail "run-clang-tidy not found (package clang-tidy)"
+[ -f "$build_dir/compile_commands.json" ] || fail "no $build_dir/compile_commands.json (build first)"
+
+# The tool must find a planted finding, or a clang-tidy that checks nothing would pass.
+canary=$(mktemp --suffix=.cpp)
+trap 'rm -f "$canary"' EXIT
+printf 'int* canary() { return 0; }\n' >"$canary"
+canary_status=0
+canary_out=$("$tidy_path" --quiet --checks='-*,modernize-use-nullptr' "$canary" -- -std=c++20 2>&1) ||
+  canary_status=$?
+grep -q 'modernize-use-nullptr' <<<"$canary_out" ||
+  fail "$tidy_path finds nothing in a file with a known finding (status $canary_status): $canary_out"
+
 files=$(git ls-files 'src/*.cpp')
-out=$(run-clang-tidy -quiet -p "$build_dir" -j "$(nproc)" $files 2>/dev/null || true)
-diagnostics=$(printf '%s\n' "$out" | grep -E '^/.*: (warning|error):' || true)
+status=0
+out=$(run-clang-tidy -quiet -clang-tidy-binary "$tidy_path" -p "$build_dir" -j "$(nproc)" $files 2>&1) ||
+  status=$?
+diagnostics=$(printf '%s\n' "$out" | awk '/^\/.*: (warning|error):/')
 if [ -n "$diagnostics" ]; then
   printf '%s\n' "$diagnostics"
-  echo "clang-tidy: $(printf '%s\n' "$diagnostics" | wc -l) diagnostics"
-  exit 1
+  fail "$(printf '%s\n' "$diagnostics" | wc -l) diagnostics"
+fi
+if [ "$status" -ne 0 ]; then
+  printf '%s\n' "$out" | tail -n 20 >&2
+  fail "run-clang-tidy failed (status $status)"
 fi
 echo "clang-tidy: $(echo "$files" | wc -w) files clean"

@@ -8,7 +8,7 @@ packages=(
   libgeographiclib-dev libsqlite3-dev libsqlitecpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   gnuplot-nox python3 python3-sklearn python3-numpy
-  clang clang-format clang-tidy libclang-rt-14-dev
+  clang clang-format clang-tidy libclang-rt-14-dev ccache
   nodejs
 )
 missing=()

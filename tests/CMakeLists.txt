@@ -28,3 +28,15 @@ foreach(dir ${module_dirs})
   add_dependencies(test_${module} staygo)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The README's commands, run as a user would (tests/scripts/readme_commands.py), so the README
+# and the program cannot drift apart. Not in the sanitizer builds: they test the same code.
+add_test(NAME readme_commands
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/readme_commands.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 900 LABELS no_sanitizer)
+
+# The CI checks can fail (a broken clang-tidy, findings, node-mavlink missing).
+add_test(NAME ci_checks_can_fail
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ci_checks_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ci_checks_can_fail PROPERTIES TIMEOUT 300 LABELS no_sanitizer)

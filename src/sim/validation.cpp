@@ -44,11 +44,13 @@ std::vector<ValidationRun> run_v1(const flight::FlightModel& model,
 }
 
 ValidationRun run_v2(const flight::FlightModel& model, const mission::TaskTimes& tasks) {
+  // Built whole rather than member by member: GCC 12 warns maybe-uninitialized on a short
+  // string assigned into a default-constructed aggregate (a false positive at -O3).
+  mission::Plan plan{.name = "v2", .home = {-50, 0}, .pois = {}};
+  for (int i = 0; i < 8; ++i) plan.pois.push_back({50.0 * i, 0});
   ValidationRun run;
-  run.name = "V2";
-  run.plan.name = "v2";
-  run.plan.home = {-50, 0};
-  for (int i = 0; i < 8; ++i) run.plan.pois.push_back({50.0 * i, 0});
+  run.name = std::string("V2");
+  run.plan = std::move(plan);
   // Right wait, right go, wrong wait, wrong go, twice.
   run.decisions = {Decision::wait, Decision::go, Decision::wait, Decision::go,
                    Decision::wait, Decision::go, Decision::wait, Decision::go};

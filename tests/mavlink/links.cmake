@@ -6,13 +6,8 @@ target_include_directories(mavlink_vectors PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(mavlink_vectors PRIVATE staygo_mavlink nlohmann_json::nlohmann_json)
 staygo_warnings(mavlink_vectors)
 
-find_program(NODE_EXECUTABLE node)
-if(NODE_EXECUTABLE AND EXISTS ${CMAKE_CURRENT_LIST_DIR}/node/node_modules/node-mavlink)
-  add_test(NAME mavlink_node_crosscheck
-           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/node/crosscheck.js
-                   $<TARGET_FILE:mavlink_vectors>)
-  set_tests_properties(mavlink_node_crosscheck PROPERTIES TIMEOUT 120)
-else()
-  message(STATUS "node or tests/mavlink/node/node_modules missing: mavlink_node_crosscheck "
-                 "not registered (run scripts/install-deps.sh)")
-endif()
+# Always registered, and checked when it runs: a machine without node or node-mavlink fails
+# this test with the fix in its output, rather than passing with one check fewer.
+add_test(NAME mavlink_node_crosscheck
+         COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/node/run-crosscheck.sh $<TARGET_FILE:mavlink_vectors>)
+set_tests_properties(mavlink_node_crosscheck PROPERTIES TIMEOUT 120)
