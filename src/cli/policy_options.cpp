@@ -1,6 +1,7 @@
 #include "cli/policy_options.hpp"
 
 #include "learning/regressor.hpp"
+#include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/static_policies.hpp"
 
@@ -8,7 +9,7 @@ namespace staygo::cli {
 
 void PolicyOptions::add_to(CLI::App& app, const std::string& default_policy) {
   policy = default_policy;
-  app.add_option("--policy", policy, "Policy: wait, go, random, oracle or learned")
+  app.add_option("--policy", policy, "Policy: wait, go, random, oracle, learned or adaptive")
       ->capture_default_str();
   app.add_option("--regressor", regressor, "Learned policy: linear, tree or bayes")
       ->capture_default_str();
@@ -45,6 +46,8 @@ Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& opt
     if (!config) return config.error();
     return std::unique_ptr<policies::Policy>(std::make_unique<policies::LearnedPolicy>(*config));
   }
+  if (options.policy == "adaptive")
+    return std::unique_ptr<policies::Policy>(std::make_unique<policies::AdaptivePolicy>());
   auto made = policies::make_static_policy(options.policy, world);
   if (!made) return Error{"--policy: " + made.error().message};
   return made;
