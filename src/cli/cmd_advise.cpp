@@ -19,11 +19,13 @@ struct AdviseOptions {
   SetupOptions setup;
   std::string db;
   std::string start;
+  std::string policy;  // empty: the store's (a store not created yet: learned)
   bool json = false;
 };
 
 nlohmann::json settings_json(const storage::Settings& s) {
-  return {{"regressor", s.regressor},
+  return {{"policy", s.policy},
+          {"regressor", s.regressor},
           {"memory", s.memory ? nlohmann::json(*s.memory) : nlohmann::json("inf")},
           {"reset", s.reset},
           {"op_time_s", s.op_time_s},
@@ -38,8 +40,15 @@ int run_advise(const AdviseOptions& o) {
   // Advice never creates a store: without one there is simply no experience yet.
   std::error_code ec;
   const bool exists = std::filesystem::exists(o.db, ec);
-  auto advisor = storage::Advisor::open(exists ? o.db : ":memory:");
+  if (!o.policy.empty() && o.policy != "learned" && o.policy != "adaptive")
+    return input_error(fmt::format("--policy: '{}' is not learned or adaptive", o.policy));
+  storage::OpenOptions open;
+  if (!o.policy.empty()) open.settings_for_new.policy = o.policy;
+  auto advisor = storage::Advisor::open(exists ? o.db : ":memory:", open);
   if (!advisor) return input_error(advisor.error().message);
+  if (!o.policy.empty() && advisor->settings().policy != o.policy)
+    return input_error(fmt::format("--policy {}: {} was created with the {} policy", o.policy, o.db,
+                                   advisor->settings().policy));
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   auto estimates = advisor->begin_mission(*setup->mission, *start);
   if (!estimates) return input_error(estimates.error().message);
@@ -86,6 +95,8 @@ const Registration registration{
           ->required();
       o->setup.add_to(app, /*with_world=*/false, /*with_scenario=*/false);
       app.add_option("--start", o->start, "Mission start clock HH:MM[:SS]")->required();
+      app.add_option("--policy", o->policy,
+                     "learned or adaptive; default: the store's (a new store: learned)");
       app.add_flag("--json", o->json, "Write JSON instead of a table");
       return [o] { return run_advise(*o); };
     },

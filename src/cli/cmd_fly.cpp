@@ -69,6 +69,12 @@ class AdvisorPolicy final : public policies::Policy {
     }
     return advice->decision;
   }
+  // Each result goes to the advisor as soon as it is known, so the policy learns in flight.
+  void observe(const policies::VisitOutcome& visit) override {
+    if (!status_) return;
+    if (auto s = advisor_.record_visit(visit.poi, visit.clock_s, visit.decision, visit.event); !s)
+      status_ = s.error();
+  }
   const Status& status() const { return status_; }
 
  private:
@@ -107,13 +113,7 @@ int run_fly(const FlyOptions& o) {
   int day = events_spec ? events_spec->day : 0;
   const std::uint64_t stream = events_spec ? static_cast<std::uint64_t>(events_spec->trace) : 0;
   if (!o.db.empty()) {
-    if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
-    auto config = learned_config(o.policy);
-    if (!config) return input_error(config.error().message);
-    storage::OpenOptions open;
-    open.settings_for_new = {config->regressor, config->memory, o.policy.reset, config->op_time_s,
-                             config->seed};
-    auto opened = storage::Advisor::open(o.db, open);
+    auto opened = open_store_advisor(o.db, o.policy);
     if (!opened) return input_error(opened.error().message);
     advisor.emplace(std::move(*opened));
     for (const auto& warning : advisor->warnings())
@@ -181,13 +181,7 @@ int run_fly(const FlyOptions& o) {
     return 1;
   }
   if (advisor) {
-    for (const auto& v : result->visits) {
-      if (auto s = advisor->record_visit(v.poi, v.clock_s, v.decision, v.event); !s) {
-        log(fmt::format("store {}: {}; nothing was recorded", o.db, s.error().message));
-        advisor->abandon_mission();
-        return 1;
-      }
-    }
+    // Every visit was recorded in flight (AdvisorPolicy::observe).
     auto summary = advisor->end_mission(result->end_clock_s);
     if (!summary) {
       log(fmt::format("store {}: {}; nothing was recorded", o.db, summary.error().message));

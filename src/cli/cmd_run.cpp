@@ -58,15 +58,9 @@ int run_run(const RunOptions& o) {
   int first_day = 0;
   if (!o.db_file.empty()) {
     // The campaign continues the store's: its missions are the days already flown.
-    if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
     if (traces->size() != 1)
       return input_error("--db: one store holds one campaign: give one trace");
-    auto config = learned_config(o.policy);
-    if (!config) return input_error(config.error().message);
-    storage::OpenOptions open;
-    open.settings_for_new = {config->regressor, config->memory, o.policy.reset, config->op_time_s,
-                             config->seed};
-    auto opened = storage::Advisor::open(o.db_file, open);
+    auto opened = open_store_advisor(o.db_file, o.policy);
     if (!opened) return input_error(opened.error().message);
     advisor.emplace(std::move(*opened));
     auto stored = advisor->missions();

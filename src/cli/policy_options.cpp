@@ -1,5 +1,7 @@
 #include "cli/policy_options.hpp"
 
+#include <fmt/core.h>
+
 #include "learning/regressor.hpp"
 #include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
@@ -37,6 +39,23 @@ Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options) {
   config.reset = *reset;
   config.op_time_s = options.op_time_s;
   return config;
+}
+
+Expected<storage::Advisor> open_store_advisor(const std::string& path,
+                                              const PolicyOptions& options) {
+  if (options.policy != "learned" && options.policy != "adaptive")
+    return Error{"--db needs --policy learned or adaptive"};
+  auto config = learned_config(options);
+  if (!config) return config.error();
+  storage::OpenOptions open;
+  open.settings_for_new = {options.policy, config->regressor, config->memory,
+                           options.reset,  config->op_time_s, config->seed};
+  auto opened = storage::Advisor::open(path, open);
+  if (!opened) return opened.error();
+  if (opened->settings().policy != options.policy)
+    return Error{fmt::format("--policy {}: {} was created with the {} policy", options.policy, path,
+                             opened->settings().policy)};
+  return opened;
 }
 
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,

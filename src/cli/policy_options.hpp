@@ -8,6 +8,7 @@
 #include "core/expected.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/policy.hpp"
+#include "storage/advisor.hpp"
 
 namespace staygo::world {
 class World;
@@ -26,6 +27,10 @@ struct PolicyOptions {
 };
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options);
+// Opens (or creates) a store for --policy learned or adaptive; an existing store keeps the policy
+// it was created with, and a different --policy is refused.
+Expected<storage::Advisor> open_store_advisor(const std::string& path,
+                                              const PolicyOptions& options);
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world);
 

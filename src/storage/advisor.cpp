@@ -9,6 +9,7 @@
 #include "core/text.hpp"
 #include "learning/experience_memory.hpp"
 #include "mission/plan.hpp"
+#include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
 #include "sim/mission_log.hpp"
 #include "sim/mission_setup.hpp"
@@ -28,7 +29,22 @@ struct Advisor::Impl {
 
   Store store;
   policies::LearnedConfig config;
+  bool use_adaptive = false;  // the store's settings.policy
+  // Exactly one of the two is made by replay(): the simulator's own policy objects.
   std::unique_ptr<policies::LearnedPolicy> learned;
+  std::unique_ptr<policies::AdaptivePolicy> adaptive;
+  // const like the pointers: decide() does not change what the advisor has learned.
+  policies::Policy& active() const {
+    return adaptive ? static_cast<policies::Policy&>(*adaptive) : *learned;
+  }
+  bool has_model() const { return adaptive ? true : learned->has_model(); }
+  double estimate(int poi, int hour) const {
+    return adaptive ? adaptive->estimate(poi, hour) : learned->estimate(poi, hour);
+  }
+  std::vector<int> context_hours() const {
+    return adaptive ? learning::context_hours(context.start_clock_s, config.op_time_s)
+                    : learned->context_hours();
+  }
   std::int64_t missions = 0;
   int last_day = -1;
   std::optional<std::string> fingerprint;  // of the store's plan, once a mission is stored
@@ -60,7 +76,7 @@ class StorePolicy final : public policies::Policy {
  public:
   explicit StorePolicy(Advisor::Impl& impl) : impl_(&impl) {}
 
-  std::string name() const override { return impl_->learned->name(); }
+  std::string name() const override { return impl_->active().name(); }
 
   void begin_mission(const policies::MissionContext& context) override {
     impl_->open = false;
@@ -68,14 +84,14 @@ class StorePolicy final : public policies::Policy {
     auto begun = impl_->begin(*context.plan, context.plan->fingerprint(), context.day,
                               context.stream, context.start_clock_s, context.proc_s);
     if (!begun) fail(begun.error());
-    if (!impl_->open) impl_->learned->begin_mission(context);  // keep learning in memory
+    if (!impl_->open) impl_->active().begin_mission(context);  // keep learning in memory
   }
 
   policies::Decision decide(const policies::VisitContext& visit) override {
-    return impl_->learned->decide(visit);
+    return impl_->active().decide(visit);
   }
 
-  void observe(const policies::VisitOutcome& visit) override { impl_->learned->observe(visit); }
+  void observe(const policies::VisitOutcome& visit) override { impl_->active().observe(visit); }
 
   policies::MissionReport end_mission(const policies::MissionOutcome& outcome) override {
     if (impl_->open && impl_->adapter_status) {
@@ -88,7 +104,7 @@ class StorePolicy final : public policies::Policy {
     }
     // Not stored (an earlier failure): the campaign goes on learning in memory alone.
     impl_->open = false;
-    return impl_->learned->end_mission(outcome);
+    return impl_->active().end_mission(outcome);
   }
 
  private:
@@ -110,7 +126,12 @@ mission::Plan plan_with(std::size_t poi_count) {
 
 Status Advisor::Impl::replay() {
   try {
-    learned = std::make_unique<policies::LearnedPolicy>(config);
+    learned.reset();
+    adaptive.reset();
+    if (use_adaptive)
+      adaptive = std::make_unique<policies::AdaptivePolicy>();
+    else
+      learned = std::make_unique<policies::LearnedPolicy>(config);
   } catch (const std::exception& e) {
     return Error{fmt::format("{}: stored settings: {}", where(), e.what())};
   }
@@ -125,14 +146,17 @@ Status Advisor::Impl::replay() {
     auto& stub = stubs.try_emplace(m.visits.size(), plan_with(m.visits.size())).first->second;
     policies::MissionContext context{&stub, m.day, m.stream, m.start_clock_s, 0};
     try {
-      learned->begin_mission(context);
+      // As the mission was flown: every result observed in visiting order, then the close.
+      policies::Policy& policy = active();
+      policy.begin_mission(context);
+      for (const auto& visit : m.visits) policy.observe(visit);
       const policies::MissionOutcome outcome{
           m.day, m.start_clock_s, m.end_clock_s - m.start_clock_s, m.daily_penalty_s, m.visits};
-      const auto report = learned->end_mission(outcome);
+      const auto report = policy.end_mission(outcome);
       if (report.memory_reset != m.reset) {
         warnings.push_back(fmt::format(
-            "{}: mission {} (day {}) is stored with reset = {} but the detector now says {}; "
-            "the experience follows the detector",
+            "{}: mission {} (day {}) is stored with reset = {} but the policy now says {}; "
+            "the experience follows the policy",
             where(), m.id, m.day, m.reset ? "yes" : "no", report.memory_reset ? "yes" : "no"));
       }
     } catch (const std::exception& e) {
@@ -160,7 +184,7 @@ Status Advisor::Impl::begin(const mission::Plan& p, std::string fp, int day, std
   plan_fingerprint = std::move(fp);
   context = policies::MissionContext{&plan, day, stream, start_clock_s, proc_s};
   try {
-    learned->begin_mission(context);
+    active().begin_mission(context);
   } catch (const std::exception& e) {
     return Error{fmt::format("{}: fitting the estimator: {}", where(), e.what())};
   }
@@ -183,7 +207,7 @@ Expected<MissionSummary> Advisor::Impl::close(MissionRecord record) {
                                          record.end_clock_s - record.start_clock_s,
                                          record.daily_penalty_s, record.visits};
   try {
-    record.reset = learned->end_mission(outcome).memory_reset;
+    record.reset = active().end_mission(outcome).memory_reset;
   } catch (const std::exception& e) {
     return Error{fmt::format("{}: closing the mission: {}", where(), e.what())};
   }
@@ -195,6 +219,8 @@ Expected<MissionSummary> Advisor::Impl::close(MissionRecord record) {
       restored = begin(plan, plan_fingerprint, record.day, record.stream, record.start_clock_s,
                        context.proc_s);
     if (!restored) return Error{id.error().message + "; then " + restored.error().message};
+    // The reopened mission has seen these results already (the adaptive policy learns from them).
+    for (const auto& visit : record.visits) active().observe(visit);
     return id.error();
   }
   open = false;
@@ -218,6 +244,7 @@ Expected<Advisor> Advisor::open(const std::string& path, const OpenOptions& opti
   auto reset = policies::parse_reset_method(s.reset);
   if (!reset) return Error{fmt::format("{}: stored settings: {}", path, reset.error().message)};
   impl->config = policies::LearnedConfig{s.regressor, s.memory, *reset, s.op_time_s, s.seed};
+  impl->use_adaptive = s.policy == "adaptive";
   if (auto ok = impl->replay(); !ok) return ok.error();
   impl->adapter = std::make_unique<StorePolicy>(*impl);
   return Advisor(std::move(impl));
@@ -228,7 +255,17 @@ const std::string& Advisor::path() const { return impl_->store.path(); }
 std::int64_t Advisor::mission_count() const { return impl_->missions; }
 const std::vector<std::string>& Advisor::warnings() const { return impl_->warnings; }
 std::vector<learning::Entry> Advisor::experience() const {
-  return impl_->learned->memory().entries();
+  if (impl_->learned) return impl_->learned->memory().entries();
+  // The adaptive policy keeps no entry list: its experience is every stored result.
+  std::vector<learning::Entry> entries;
+  if (auto stored = impl_->store.missions()) {
+    std::int64_t mission = 0;
+    for (const auto& m : *stored) {
+      for (const auto& v : m.visits) entries.push_back({v.poi, v.hour, v.event, mission});
+      ++mission;
+    }
+  }
+  return entries;
 }
 Expected<std::vector<MissionRecord>> Advisor::missions() const { return impl_->store.missions(); }
 
@@ -247,14 +284,13 @@ Expected<MissionEstimates> Advisor::begin_mission(const sim::MissionSetup& setup
   MissionEstimates out;
   out.day = d;
   out.missions = s.missions;
-  out.has_experience = s.learned->has_model();
-  out.hours = s.learned->context_hours();
+  out.has_experience = s.has_model() && s.missions > 0;
+  out.hours = s.context_hours();
   for (int poi = 1; poi <= static_cast<int>(s.plan.poi_count()); ++poi) {
     const auto& leg = s.legs[static_cast<std::size_t>(poi - 1)];
     for (int hour : out.hours) {
       const policies::VisitContext visit{poi, hour * 3600.0, hour, leg.gain_s, leg.penalty_s};
-      out.estimates.push_back(
-          Estimate{poi, hour, s.learned->estimate(poi, hour), s.learned->decide(visit)});
+      out.estimates.push_back(Estimate{poi, hour, s.estimate(poi, hour), s.active().decide(visit)});
     }
   }
   return out;
@@ -274,8 +310,8 @@ Expected<Advice> Advisor::decide(int poi, double clock_s) const {
   a.gain_s = leg.gain_s;
   a.penalty_s = leg.penalty_s;
   a.decision =
-      s.learned->decide(policies::VisitContext{poi, clock_s, a.hour, a.gain_s, a.penalty_s});
-  a.p = s.learned->has_model() ? s.learned->estimate(poi, a.hour) : kNaN;
+      s.active().decide(policies::VisitContext{poi, clock_s, a.hour, a.gain_s, a.penalty_s});
+  a.p = s.has_model() ? s.estimate(poi, a.hour) : kNaN;
   a.expected_gain_s = (1.0 - a.p) * a.gain_s - a.p * a.penalty_s;
   return a;
 }
@@ -305,7 +341,7 @@ Status Advisor::record_visit(int poi, double clock_s, policies::Decision decisio
     v.penalty_s = s.legs[static_cast<std::size_t>(poi - 1)].penalty_s;
   }
   s.visits.push_back(v);
-  s.learned->observe(v);
+  s.active().observe(v);
   return Ok{};
 }
 
@@ -336,6 +372,9 @@ Expected<MissionSummary> Advisor::record_log(const sim::MissionLog& log, const m
                              log.visits.size(), plan.name, plan.poi_count())};
   if (auto ok = s.begin(plan, fp, log.day, 0, log.start_clock_s, 0); !ok) return ok.error();
   s.legs.clear();
+  // The policy sees the log's results as it would have in flight (the adaptive policy learns
+  // from them).
+  for (const auto& visit : log.visits) s.active().observe(visit);
   MissionRecord record;
   record.end_clock_s = log.end_clock_s;
   record.visits = log.visits;

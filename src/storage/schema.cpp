@@ -60,6 +60,16 @@ void migrate_to_v2(SQLite::Database& db) {
   db.exec("PRAGMA user_version = 2");
 }
 
+void migrate_to_v3(SQLite::Database& db) {
+  // Which policy the store's missions are replayed through: the paper's learned policy (every
+  // store before version 3) or the adaptive one (src/policies/README.md).
+  db.exec(R"sql(
+    ALTER TABLE settings ADD COLUMN policy TEXT NOT NULL DEFAULT 'learned'
+      CHECK (policy IN ('learned', 'adaptive'));
+  )sql");
+  db.exec("PRAGMA user_version = 3");
+}
+
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (target < 1 || target > kSchemaVersion)
     throw std::logic_error(fmt::format("no schema version {}", target));
@@ -67,6 +77,7 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   // a new store at once do not both create it.
   SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
   int version = user_version(db);
+  const bool created = version == 0;
   if (version == 0) {
     migrate_to_v1(db);
     SQLite::Statement insert(db,
@@ -84,6 +95,12 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
     version = 1;
   }
   if (version < 2 && target >= 2) migrate_to_v2(db);
+  if (version < 3 && target >= 3) migrate_to_v3(db);
+  if (created && target >= 3) {
+    SQLite::Statement policy(db, "UPDATE settings SET policy = ? WHERE id = 1");
+    policy.bind(1, settings.policy);
+    policy.exec();
+  }
   transaction.commit();
 }
 

@@ -13,6 +13,8 @@
 namespace staygo::storage {
 
 Status validate(const Settings& settings) {
+  if (settings.policy != "learned" && settings.policy != "adaptive")
+    return Error{fmt::format("policy '{}' is not learned or adaptive", settings.policy)};
   if (settings.regressor != "linear" && settings.regressor != "tree" &&
       settings.regressor != "bayes")
     return Error{fmt::format("regressor '{}' is not linear, tree or bayes", settings.regressor)};
@@ -26,6 +28,7 @@ Status validate(const Settings& settings) {
 }
 
 std::string describe(const Settings& settings) {
+  if (settings.policy == "adaptive") return "adaptive";
   return fmt::format("{}, H = {}, {}, opT = {} s", settings.regressor,
                      settings.memory ? std::to_string(*settings.memory) : std::string("inf"),
                      settings.reset, settings.op_time_s);
@@ -125,7 +128,7 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
     if (version < kSchemaVersion) schema::migrate(db, kSchemaVersion, options.settings_for_new);
 
     SQLite::Statement q(db,
-                        "SELECT regressor, memory_h, reset, op_time_s, seed FROM settings "
+                        "SELECT regressor, memory_h, reset, op_time_s, seed, policy FROM settings "
                         "WHERE id = 1");
     if (!q.executeStep()) return Error{fmt::format("{}: the store has no settings row", path)};
     Settings& s = store.settings_;
@@ -137,6 +140,7 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
     s.reset = q.getColumn(2).getString();
     s.op_time_s = q.getColumn(3).getDouble();
     s.seed = static_cast<std::uint64_t>(q.getColumn(4).getInt64());
+    s.policy = q.getColumn(5).getString();
     if (auto valid = validate(s); !valid)
       return Error{fmt::format("{}: stored settings: {}", path, valid.error().message)};
   } catch (const std::exception& e) {

@@ -30,6 +30,7 @@ namespace staygo::storage {
 // replayed through it, so changing it later would rewrite the past). Defaults: the paper's
 // chosen configuration.
 struct Settings {
+  std::string policy = "learned";  // learned | adaptive (schema version 3 on)
   std::string regressor = "tree";  // linear | tree | bayes
   std::optional<int> memory = 12;  // H: entries kept per (poi, hour); nullopt = infinite
   std::string reset = "reset1";    // none | reset1 | reset2
@@ -60,8 +61,9 @@ struct MissionRecord {
 // Schema versions this build knows: 1 (missions, visits, settings) and 2 (adds
 // missions.visit_count, so a half-written mission is detectable, missions.stream, and a unique
 // index on
-// (fingerprint, day, start_clock_s), so a mission cannot be stored twice).
-inline constexpr int kSchemaVersion = 2;
+// (fingerprint, day, start_clock_s), so a mission cannot be stored twice) and 3 (adds
+// settings.policy: learned for every older store).
+inline constexpr int kSchemaVersion = 3;
 
 enum class OpenMode { create_if_missing, must_exist };
 

@@ -5,25 +5,9 @@
 #include <new>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "mission/plan.hpp"
 #include "policies/learned_policy.hpp"
-
-// Counts heap allocations while enabled, to check that decide() does not allocate.
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-// GCC flags free() of memory from a replaced operator new as mismatched; here both are malloc's.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  if (counting) ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace staygo::policies {
 namespace {
@@ -134,15 +118,15 @@ TEST(LearnedPolicy, DecideDoesNotAllocate) {
   LearnedPolicy policy({});
   fly(policy, plan, 0, std::vector<bool>(50, false));
   policy.begin_mission({&plan, 1, 0, kStart, 10});
-  allocations = 0;
-  counting = true;
+  testing_alloc::allocations = 0;
+  testing_alloc::counting = true;
   int goes = 0;
   for (int poi = 1; poi <= 50; ++poi) {
     goes += policy.decide({poi, kStart, 8, 10, 20}) == Decision::go;
     goes += policy.decide({poi, kStart, 13, 10, 20}) == Decision::go;  // outside the context
   }
-  counting = false;
-  EXPECT_EQ(allocations, 0);
+  testing_alloc::counting = false;
+  EXPECT_EQ(testing_alloc::allocations, 0);
   EXPECT_EQ(goes, 100);
 }
 

@@ -12,6 +12,7 @@
 #include "flight/flight_model.hpp"
 #include "learning/experience_memory.hpp"
 #include "mission/plan.hpp"
+#include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
 #include "sim/campaign.hpp"
 #include "sim/mission_setup.hpp"
@@ -150,6 +151,99 @@ TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
     EXPECT_EQ((*missions)[i].stream, 5u);
     EXPECT_DOUBLE_EQ((*missions)[i].daily_penalty_s, want[i].daily_penalty_s);
   }
+}
+
+// The adaptive policy through the store: the simulator's AdaptivePolicy flies each day; the
+// advisor, reopened now and then (it then replays every stored mission, results observed in
+// order), must decide the same at every POI, learning from each record_visit in flight, and
+// declare the same changes.
+TEST(AdvisorAdaptive, AcrossReopeningsTheAdvisorDecidesAsTheSimulator) {
+  TempDir dir;
+  const auto path = dir.file("adaptive.db");
+  PaperSetup paper;
+  auto world = world::builtin_world("changing");
+  ASSERT_TRUE(world) << world.error().message;
+  const auto trace = world::generate_trace(*world, 4);
+  OpenOptions options;
+  options.settings_for_new.policy = "adaptive";
+  auto advisor = Advisor::open(path, options);
+  ASSERT_TRUE(advisor) << advisor.error().message;
+  policies::AdaptivePolicy reference;
+
+  int declared = 0;
+  int goes = 0;
+  int changed_in_flight = 0;  // decisions that differ from the mission's first estimates
+  sim::MissionResult result;
+  for (int day = 0; day < world->day_count(); ++day) {
+    if (day == 9 || day == 21 || day == 22 || day == 33) {
+      auto reopened = Advisor::open(path);  // no options: the store says adaptive
+      ASSERT_TRUE(reopened) << reopened.error().message;
+      EXPECT_EQ(reopened->settings().policy, "adaptive");
+      EXPECT_TRUE(reopened->warnings().empty());
+      advisor = std::move(reopened);
+    }
+    const double start_s = 8 * 3600.0 + 97 * day;
+    sim::fly_mission(paper.setup, reference, sim::TraceDay(trace, day),
+                     sim::MissionRequest{start_s, day, 0, false}, result);
+    auto estimates = advisor->begin_mission(paper.setup, start_s);
+    ASSERT_TRUE(estimates) << estimates.error().message;
+    EXPECT_EQ(estimates->has_experience, day > 0);
+    std::map<std::pair<int, int>, policies::Decision> planned;
+    for (const auto& e : estimates->estimates) planned[{e.poi, e.hour}] = e.decision;
+    for (const auto& v : result.visits) {
+      auto advice = advisor->decide(v.poi, v.clock_s);
+      ASSERT_TRUE(advice) << advice.error().message;
+      ASSERT_EQ(advice->decision, v.decision) << "day " << day << " poi " << v.poi;
+      const auto it = planned.find({v.poi, v.hour});
+      if (it != planned.end() && it->second != v.decision) ++changed_in_flight;
+      ASSERT_TRUE(advisor->record_visit(v.poi, v.clock_s, v.decision, v.event));
+      goes += v.decision == policies::Decision::go ? 1 : 0;
+    }
+    const auto report = reference.end_mission(policies::MissionOutcome{
+        day, start_s, result.mission_time_s, result.daily_penalty_s, result.visits});
+    auto summary = advisor->end_mission(result.end_clock_s);
+    ASSERT_TRUE(summary) << summary.error().message;
+    EXPECT_EQ(summary->reset, report.memory_reset) << "day " << day;
+    declared += report.memory_reset ? 1 : 0;
+  }
+  EXPECT_GT(goes, 300) << "the policy hardly went: the comparison tested little";
+  EXPECT_GE(declared, 1) << "the swap on day 21 was not declared";
+  EXPECT_GT(changed_in_flight, 0) << "no decision moved in flight: observe() is untested";
+  auto missions = Advisor::open(path)->missions();
+  ASSERT_TRUE(missions);
+  EXPECT_TRUE((*missions)[21].reset) << "the change is in the store's history";
+}
+
+TEST(AdvisorAdaptive, ACampaignThroughTheStoreMatchesTheAdaptivePolicy) {
+  TempDir dir;
+  PaperSetup paper;
+  auto world = world::builtin_world("changing");
+  ASSERT_TRUE(world);
+  const auto trace = world::generate_trace(*world, 6);
+  const sim::CampaignRequest request{8 * 3600.0, 6, world->day_count() - 1, {}};
+  policies::AdaptivePolicy reference;
+  const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
+  OpenOptions options;
+  options.settings_for_new.policy = "adaptive";
+  auto advisor = Advisor::open(dir.file("run.db"), options);
+  ASSERT_TRUE(advisor);
+  const auto got = sim::run_campaign(paper.setup, *world, trace, advisor->policy(), request);
+  ASSERT_TRUE(advisor->policy_status()) << advisor->policy_status().error().message;
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].mission_time_s, want[i].mission_time_s) << "day " << i;
+    EXPECT_EQ(got[i].reset, want[i].reset) << "day " << i;
+  }
+  // A reopened store replays to the same state: the next day's decisions agree.
+  auto reopened = Advisor::open(dir.file("run.db"));
+  ASSERT_TRUE(reopened);
+  const double start_s = 8 * 3600.0;
+  auto estimates = reopened->begin_mission(paper.setup, start_s);
+  ASSERT_TRUE(estimates);
+  policies::MissionContext context{&paper.plan, world->day_count(), 6, start_s, 10};
+  reference.begin_mission(context);
+  for (const auto& e : estimates->estimates)
+    EXPECT_EQ(e.p, reference.estimate(e.poi, e.hour)) << "poi " << e.poi << " hour " << e.hour;
 }
 
 TEST(AdvisorEstimates, TreeEstimatesAreTheFrequenciesOfTheLastHEntries) {

@@ -1,6 +1,7 @@
 // The experience store: round trip, refusals that leave the file unchanged, schema migration,
 // corrupt and foreign files, locks.
 #include <SQLiteCpp/SQLiteCpp.h>
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -141,8 +142,9 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
   }
   auto store = Store::open(path);
   ASSERT_TRUE(store) << store.error().message;
-  EXPECT_EQ(store->schema_version(), 2);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().memory, std::optional<int>(8));
+  EXPECT_EQ(store->settings().policy, "learned");
   auto missions = store->missions();
   ASSERT_TRUE(missions);
   ASSERT_EQ(missions->size(), 1u);
@@ -165,18 +167,71 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
                SQLite::Exception);
 }
 
+TEST(Store, MigratesAVersion2StoreToTheLearnedPolicyAndKeepsItsMissions) {
+  TempDir dir;
+  const auto path = dir.file("v2.db");
+  Settings settings;
+  settings.reset = "reset2";
+  {
+    // The version-2 code path: a store as the build before the adaptive policy wrote it.
+    SQLite::Database db(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    schema::migrate(db, 2, settings);
+    ASSERT_EQ(schema::user_version(db), 2);
+    ASSERT_FALSE(db.execAndGet("SELECT count(*) FROM pragma_table_info('settings') WHERE "
+                               "name = 'policy'")
+                     .getInt());
+    db.exec(
+        "INSERT INTO missions (id, plan_name, fingerprint, day, start_clock_s, end_clock_s, "
+        "daily_penalty_s, reset, recorded_at, visit_count, stream) VALUES (3, 'paper', 'fp2', 0, "
+        "28800, 30000, 4.5, 1, '2025-01-01T00:00:00Z', 1, 9)");
+    db.exec("INSERT INTO visits VALUES (3, 1, 28900, 8, 'go', 1, 10, 20)");
+  }
+  auto store = Store::open(path);
+  ASSERT_TRUE(store) << store.error().message;
+  EXPECT_EQ(store->schema_version(), 3);
+  EXPECT_EQ(store->settings().policy, "learned");
+  EXPECT_EQ(store->settings().reset, "reset2");
+  auto missions = store->missions();
+  ASSERT_TRUE(missions);
+  ASSERT_EQ(missions->size(), 1u);
+  EXPECT_EQ((*missions)[0].stream, 9u);
+  EXPECT_TRUE((*missions)[0].reset);
+  ASSERT_EQ((*missions)[0].visits.size(), 1u);
+  EXPECT_TRUE((*missions)[0].visits[0].event);
+  EXPECT_TRUE(store->integrity_check());
+  // The new column refuses a policy this build does not know.
+  SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+  EXPECT_THROW(raw.exec("UPDATE settings SET policy = 'perceptron'"), SQLite::Exception);
+}
+
+TEST(Store, ANewStoreKeepsItsPolicy) {
+  TempDir dir;
+  OpenOptions options;
+  options.settings_for_new.policy = "adaptive";
+  ASSERT_TRUE(Store::open(dir.file("a.db"), options));
+  auto reopened = Store::open(dir.file("a.db"));  // the stored policy wins over the default
+  ASSERT_TRUE(reopened);
+  EXPECT_EQ(reopened->settings().policy, "adaptive");
+  options.settings_for_new.policy = "tree";
+  auto bad = Store::open(dir.file("b.db"), options);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("policy 'tree'"), std::string::npos) << bad.error().message;
+}
+
 TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
   TempDir dir;
   const auto path = dir.file("new.db");
   ASSERT_TRUE(Store::open(path));
   {
     SQLite::Database db(path, SQLite::OPEN_READWRITE);
-    db.exec("PRAGMA user_version = 3");
+    db.exec(fmt::format("PRAGMA user_version = {}", kSchemaVersion + 1));
   }
   const auto bytes = file_bytes(path);
   auto store = Store::open(path);
   ASSERT_FALSE(store);
-  EXPECT_NE(store.error().message.find("schema version 3 is newer"), std::string::npos)
+  EXPECT_NE(
+      store.error().message.find(fmt::format("schema version {} is newer", kSchemaVersion + 1)),
+      std::string::npos)
       << store.error().message;
   EXPECT_EQ(file_bytes(path), bytes);
 }

@@ -1,0 +1,206 @@
+// The adaptive policy: its pooled class posterior against brute-force enumeration of the class
+// chain, in-mission learning (today's results move p̂ of the POIs ahead; a mission that
+// contradicts p̂ changes the decisions ahead and declares a change), and no allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "core/splitmix64.hpp"
+#include "mission/plan.hpp"
+#include "policies/adaptive_policy.hpp"
+
+namespace staygo::policies {
+namespace {
+
+mission::Plan line_plan(int pois) {
+  mission::Plan plan;
+  plan.name = "line";
+  for (int k = 0; k < pois; ++k) plan.pois.push_back({50.0 * k, 0});
+  return plan;
+}
+
+constexpr double kStart = 8 * 3600.0;
+constexpr double kGain = 10;
+constexpr double kPenalty = 15;  // go pays iff p < 0.4
+
+// Flies one mission at hour 8: decide, then observe the result, at every POI.
+std::vector<Decision> fly(AdaptivePolicy& policy, const mission::Plan& plan, int day,
+                          const std::vector<bool>& events, MissionReport* report = nullptr) {
+  policy.begin_mission({&plan, day, 0, kStart, 10});
+  std::vector<Decision> decisions;
+  std::vector<VisitOutcome> visits;
+  for (int poi = 1; poi <= static_cast<int>(plan.poi_count()); ++poi) {
+    const VisitContext visit{poi, kStart + poi, 8, kGain, kPenalty};
+    decisions.push_back(policy.decide(visit));
+    visits.push_back({poi, 8, visit.clock_s, decisions.back(),
+                      events[static_cast<std::size_t>(poi - 1)], kGain, kPenalty});
+    policy.observe(visits.back());
+  }
+  const auto r = policy.end_mission({day, kStart, 1000, 0, visits});
+  if (report) *report = r;
+  return decisions;
+}
+
+// Levels pinned at their prior means (0.2 and 0.7), no forgetting, (almost) no change: the
+// class posterior is then exactly the chain's, which enumeration computes independently.
+AdaptiveConfig pinned_config() {
+  AdaptiveConfig c;
+  c.cell_switch = 0;
+  c.change_hazard_mission = 1e-13;
+  c.change_hazard_visit = 1e-13;
+  c.neighbour_switch = 0.2;
+  c.level_prior_count = 1e13;
+  return c;
+}
+
+// P(class of POI i is high | evidence) by summing over all 2^n class assignments of the chain.
+std::vector<double> enumerate_marginals(const std::vector<double>& log_lr, double s) {
+  const std::size_t n = log_lr.size();
+  std::vector<double> high(n, 0);
+  std::vector<int> z(n, 0);
+  double total = 0;
+  for (unsigned code = 0; code < (1u << n); ++code) {
+    for (std::size_t i = 0; i < n; ++i) z[i] = static_cast<int>((code >> i) & 1u);
+    double w = 0.5;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0) w *= z[i] == z[i - 1] ? 1 - s : s;
+      w *= std::exp(z[i] == 1 ? log_lr[i] / 2 : -log_lr[i] / 2);
+    }
+    total += w;
+    for (std::size_t i = 0; i < n; ++i)
+      if (z[i] == 1) high[i] += w;
+  }
+  for (double& h : high) h /= total;
+  return high;
+}
+
+const std::vector<std::vector<bool>> kEvents = {
+    {true, false, false, true, true, true, false, false},
+    {false, false, true, true, false, true, false, true},
+    {false, true, false, true, true, false, false, false},
+};
+
+std::vector<double> evidence(int missions) {
+  const double log_event = std::log(0.7 / 0.2);
+  const double log_none = std::log(0.3 / 0.8);
+  std::vector<double> llr(8, 0);
+  for (int m = 0; m < missions; ++m)
+    for (std::size_t i = 0; i < 8; ++i) llr[i] += kEvents[m][i] ? log_event : log_none;
+  return llr;
+}
+
+TEST(AdaptivePolicy, PooledClassPosteriorEqualsEnumerationOfTheChain) {
+  const auto plan = line_plan(8);
+  AdaptivePolicy policy(pinned_config());
+  for (int day = 0; day < 3; ++day) fly(policy, plan, day, kEvents[static_cast<std::size_t>(day)]);
+  policy.begin_mission({&plan, 3, 0, kStart, 10});
+  EXPECT_NEAR(policy.low_level(), 0.2, 1e-9);
+  EXPECT_NEAR(policy.high_level(), 0.7, 1e-9);
+  const auto want = enumerate_marginals(evidence(3), 0.2);
+  for (int poi = 1; poi <= 8; ++poi) {
+    EXPECT_NEAR(policy.high_class_probability(poi, 8), want[static_cast<std::size_t>(poi - 1)],
+                1e-9)
+        << "poi " << poi;
+  }
+  // An hour without evidence is the prior.
+  EXPECT_DOUBLE_EQ(policy.high_class_probability(3, 14), 0.5);
+}
+
+TEST(AdaptivePolicy, TodaysResultsMoveTheEstimateOfTheNextPoiAsTheChainSays) {
+  const auto plan = line_plan(8);
+  AdaptivePolicy policy(pinned_config());
+  for (int day = 0; day < 3; ++day) fly(policy, plan, day, kEvents[static_cast<std::size_t>(day)]);
+  policy.begin_mission({&plan, 3, 0, kStart, 10});
+  const std::vector<bool> today = {true, true, true, false, true, false, true, true};
+  auto llr = evidence(3);
+  for (int poi = 1; poi < 8; ++poi) {
+    const auto i = static_cast<std::size_t>(poi - 1);
+    policy.observe({poi, 8, kStart + poi, Decision::wait, today[i], kGain, kPenalty});
+    llr[i] += today[i] ? std::log(0.7 / 0.2) : std::log(0.3 / 0.8);
+    // Today's results of POIs 1..poi count as evidence; POI poi + 1's own is the history.
+    const double high = enumerate_marginals(llr, 0.2)[i + 1];
+    EXPECT_NEAR(policy.estimate(poi + 1, 8), high * 0.7 + (1 - high) * 0.2, 1e-9)
+        << "after poi " << poi;
+  }
+}
+
+// A plan whose first half is low (p = 0.1) and second half high (p = 0.6) at hour 8.
+std::vector<bool> draw_day(SplitMix64& rng, bool swapped) {
+  std::vector<bool> events;
+  for (int poi = 1; poi <= 50; ++poi) {
+    const bool high = (poi > 25) != swapped;
+    events.push_back(rng.next_unit() < (high ? 0.6 : 0.1));
+  }
+  return events;
+}
+
+TEST(AdaptivePolicy, AMissionThatContradictsItChangesTheDecisionsAheadAndDeclaresAChange) {
+  const auto plan = line_plan(50);
+  AdaptivePolicy policy;
+  SplitMix64 rng(11);
+  MissionReport report;
+  for (int day = 0; day < 20; ++day) {
+    fly(policy, plan, day, draw_day(rng, false), &report);
+    EXPECT_FALSE(report.memory_reset) << "day " << day;
+  }
+  AdaptivePolicy agreeing = policy;
+  std::vector<bool> contradicting;
+  for (int poi = 1; poi <= 50; ++poi) contradicting.push_back(poi <= 25);  // every result wrong
+  MissionReport agreeing_report;
+  const auto same = fly(agreeing, plan, 20, draw_day(rng, false), &agreeing_report);
+  const auto changed = fly(policy, plan, 20, contradicting, &report);
+  // The learned world: go in the low half, wait in the high half.
+  for (int poi = 1; poi <= 50; ++poi)
+    EXPECT_EQ(same[static_cast<std::size_t>(poi - 1)], poi <= 25 ? Decision::go : Decision::wait)
+        << "poi " << poi;
+  EXPECT_FALSE(agreeing_report.memory_reset);
+  // The first POI is decided before any result; a few results later the decisions flip, for
+  // the rest of the low half and for the whole high half ahead.
+  EXPECT_EQ(changed[0], Decision::go);
+  for (int poi = 10; poi <= 25; ++poi)
+    EXPECT_EQ(changed[static_cast<std::size_t>(poi - 1)], Decision::wait) << "poi " << poi;
+  for (int poi = 26; poi <= 50; ++poi)
+    EXPECT_EQ(changed[static_cast<std::size_t>(poi - 1)], Decision::go) << "poi " << poi;
+  EXPECT_TRUE(report.memory_reset);
+  // The next day starts from the swapped classes.
+  policy.begin_mission({&plan, 21, 0, kStart, 10});
+  EXPECT_GT(policy.estimate(5, 8), 0.4);
+  EXPECT_LT(policy.estimate(40, 8), 0.4);
+}
+
+TEST(AdaptivePolicy, DecideAndObserveDoNotAllocate) {
+  const auto plan = line_plan(50);
+  AdaptivePolicy policy;
+  SplitMix64 rng(5);
+  for (int day = 0; day < 5; ++day) fly(policy, plan, day, draw_day(rng, false));
+  policy.begin_mission({&plan, 5, 0, kStart, 10});
+  const auto events = draw_day(rng, false);
+  int goes = 0;
+  testing_alloc::allocations = 0;
+  testing_alloc::counting = true;
+  for (int poi = 1; poi <= 50; ++poi) {
+    const double clock_s = kStart + 60.0 * poi;  // crosses into hour 8 and 9 columns
+    const VisitContext visit{poi, clock_s, static_cast<int>(clock_s / 3600), kGain, kPenalty};
+    const Decision d = policy.decide(visit);
+    goes += d == Decision::go ? 1 : 0;
+    policy.observe(
+        {poi, visit.hour, clock_s, d, events[static_cast<std::size_t>(poi - 1)], kGain, kPenalty});
+  }
+  testing_alloc::counting = false;
+  EXPECT_EQ(testing_alloc::allocations, 0);
+  EXPECT_GT(goes, 10);
+}
+
+TEST(AdaptivePolicy, RefusesSettingsOutsideTheirRanges) {
+  AdaptiveConfig c;
+  c.neighbour_switch = 0;
+  EXPECT_THROW(AdaptivePolicy{c}, std::invalid_argument);
+  c = {};
+  c.low_prior_mean = 0.8;
+  EXPECT_THROW(AdaptivePolicy{c}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace staygo::policies
