@@ -49,7 +49,8 @@ Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
   if (name == "go") return std::unique_ptr<Policy>(std::make_unique<GoPolicy>());
   if (name == "random") return std::unique_ptr<Policy>(std::make_unique<RandomPolicy>());
   if (name == "oracle") return std::unique_ptr<Policy>(std::make_unique<OraclePolicy>(world));
-  return Error{fmt::format("unknown policy '{}' (wait, go, random, oracle, learned, adaptive)", name)};
+  return Error{
+      fmt::format("unknown policy '{}' (wait, go, random, oracle, learned, adaptive)", name)};
 }
 
 }  // namespace staygo::policies
