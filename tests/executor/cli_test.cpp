@@ -153,6 +153,34 @@ TEST_F(FlyCli, LearnedWithAStoreMatchesSimulateAndIsRecorded) {
   EXPECT_EQ(missions->back().day, 4);
 }
 
+// The adaptive policy learns in flight: fly hands each result to the store's advisor as it
+// arrives, so its decisions equal the simulator's, which observes every result too.
+TEST_F(FlyCli, AdaptiveWithAStoreMatchesSimulateAndIsRecorded) {
+  const std::string db = (dir_ / "adaptive.db").string();
+  auto warm = run("run --policy adaptive --db " + db + " --plan " + plan_ + " --world " + world_ +
+                  " --start 12:30 --traces 2-2 --days 0-5 --csv -");
+  ASSERT_EQ(warm.status, 0);
+  VehicleProcess vehicle(20);
+  const std::string common =
+      " --plan " + plan_ + " --world " + world_ + " --policy adaptive --start 12:30 --json";
+  auto sim = run("simulate --trace 2 --day 6" + common);
+  ASSERT_EQ(sim.status, 0);
+  auto fly = run("fly --connect " + vehicle.url() + " --db " + db + " --events trace:2:6" + common);
+  ASSERT_EQ(fly.status, 0) << fly.out;
+  expect_same(nlohmann::json::parse(sim.out), nlohmann::json::parse(fly.out));
+  auto store = staygo::storage::Store::open(db);
+  ASSERT_TRUE(store.has_value());
+  EXPECT_EQ(store->settings().policy, "adaptive");
+  auto missions = store->missions();
+  ASSERT_TRUE(missions.has_value());
+  ASSERT_EQ(missions->size(), 7u);
+  // The store keeps its policy: another one is refused with exit status 2.
+  EXPECT_EQ(run("fly --connect " + vehicle.url() + " --db " + db + " --events trace:2:7 --plan " +
+                plan_ + " --world " + world_ + " --policy learned --start 12:30 2>/dev/null")
+                .status,
+            2);
+}
+
 TEST_F(FlyCli, ProcessCommandExitStatusIsTheEvent) {
   VehicleProcess vehicle(20);
   // Event at POI 2 only; wait policy.
