@@ -190,8 +190,12 @@ TEST_F(CliTest, BadInputIsOneLineExitTwoAndTheStoreUnchanged) {
     if (n == 10) {  // clock_s of POI 9 before POI 8's
       auto f = split_csv(line);
       std::string out;
-      for (std::size_t i = 0; i < f.size(); ++i)
-        out += (i ? "," : "") + (i == 6 ? std::string("100") : std::string(f[i]));
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        // Appended piece by piece: GCC 12 warns -Wrestrict (a false positive) on
+        // const char* + std::string here.
+        if (i) out += ',';
+        out += i == 6 ? std::string("100") : std::string(f[i]);
+      }
       line = out;
     }
     return true;
