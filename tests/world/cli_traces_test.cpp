@@ -76,9 +76,11 @@ TEST(CliTraces, BadInputIsOneLineAndExitStatus2) {
   const auto plan = run("traces --world stable --plan /nonexistent/p.csv --seed 1 --out - 2>&1");
   EXPECT_EQ(plan.status, 2);
   EXPECT_THAT(plan.out, ::testing::HasSubstr("/nonexistent/p.csv"));
+  // An output that cannot be written is a failed write (status 1) naming the file, one line.
   const auto out = run("traces --world stable --seed 1 --out /nonexistent/dir/t.csv 2>&1");
-  EXPECT_EQ(out.status, 2);
-  EXPECT_THAT(out.out, ::testing::HasSubstr("--out /nonexistent/dir/t.csv"));
+  EXPECT_EQ(out.status, 1);
+  EXPECT_THAT(out.out, ::testing::HasSubstr("/nonexistent/dir/t.csv"));
+  EXPECT_EQ(std::count(out.out.begin(), out.out.end(), '\n'), 1);
   EXPECT_EQ(run("traces --world stable --out - 2>&1").status, 2);            // --seed is required
   EXPECT_EQ(run("traces --world stable --seed -1 --out - 2>&1").status, 2);  // seeds are >= 0
 }
