@@ -33,7 +33,7 @@ namespace staygo::policies {
 
 struct AdaptiveConfig {
   // Probability that a cell's class swaps between two missions (the cell's own forgetting).
-  double cell_switch = 0.001;
+  double cell_switch = 0.01;
   // s: prior probability that two consecutive POIs of the plan, at the same hour, differ in class.
   double neighbour_switch = 0.05;
   // Prior probability that the world changed at the first POI of a mission.
