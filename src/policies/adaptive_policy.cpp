@@ -192,8 +192,12 @@ void AdaptivePolicy::observe(const VisitOutcome& visit) {
       const double h = prior * emission_[c];
       f = h / (h + (1 - prior) * (1 - emission_[c]));
     }
-    const double h = f * (visit.event ? mu_high_ : 1 - mu_high_);
-    today_forward_ = h / (h + (1 - f) * (visit.event ? mu_low_ : 1 - mu_low_));
+    // The result is evidence about the cell's class as the history knows it: under a change
+    // (probability `posterior`) it speaks for the other class.
+    const double if_high = visit.event ? mu_high_ : 1 - mu_high_;
+    const double if_low = visit.event ? mu_low_ : 1 - mu_low_;
+    const double h = f * ((1 - posterior) * if_high + posterior * if_low);
+    today_forward_ = h / (h + (1 - f) * ((1 - posterior) * if_low + posterior * if_high));
     today_poi_ = visit.poi;
     today_hour_ = visit.hour;
   } else {
