@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/option_checks.hpp"
 #include "core/text.hpp"
 #include "executor/calibrate.hpp"
 #include "flight/params.hpp"
@@ -23,6 +24,8 @@ struct CalibrateOptions {
   std::string params_file;
   int sysid = 255;
   double telemetry_hz = 50;
+  double link_timeout_s = 5;
+  double connect_timeout_s = 15;
 };
 
 Expected<std::vector<double>> parse_list(const std::string& text, const std::string& option) {
@@ -70,7 +73,12 @@ int run_calibrate(const CalibrateOptions& o) {
     return 1;
   }
   mavlink::Connection connection(std::move(*link), static_cast<uint8_t>(o.sysid), 190);
-  executor::VehicleLink vehicle(connection, {}, log);
+  executor::LinkOptions link_options;
+  link_options.heartbeat_timeout_s = o.link_timeout_s;
+  link_options.connect_timeout_s = o.connect_timeout_s;
+  executor::VehicleLink vehicle(connection, link_options, log);
+  log(fmt::format("waiting up to {:g} s for the vehicle's HEARTBEAT on {}", o.connect_timeout_s,
+                  connection.link().describe()));
   if (auto s = vehicle.wait_heartbeat(); !s) {
     log(s.error().message);
     return 1;
@@ -102,7 +110,16 @@ const Registration registration{
       app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
           ->capture_default_str();
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(finite_positive(1000, "Hz"));
+      app.add_option("--link-timeout", o->link_timeout_s,
+                     "Seconds without a vehicle HEARTBEAT before the link counts as lost")
+          ->capture_default_str()
+          ->check(finite_positive());
+      app.add_option("--connect-timeout", o->connect_timeout_s,
+                     "Seconds to wait for the vehicle's first HEARTBEAT before giving up")
+          ->capture_default_str()
+          ->check(finite_positive());
       return [o] { return run_calibrate(*o); };
     },
     86};

@@ -10,6 +10,7 @@
 
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
@@ -36,6 +37,8 @@ struct FlyOptions {
   int sysid = 255;
   double telemetry_hz = 50;
   double link_timeout_s = 5;
+  double connect_timeout_s = 15;
+  double process_timeout_s = 600;
 };
 
 struct EventsSpec {
@@ -96,7 +99,6 @@ int run_fly(const FlyOptions& o) {
                                      o.events, e->day, trace->day_count() - 1));
   }
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
-  if (!(o.telemetry_hz > 0)) return input_error("--telemetry-rate must be positive");
   auto endpoint = mavlink::parse_endpoint(o.connect);
   if (!endpoint) return input_error("--connect " + endpoint.error().message);
 
@@ -108,13 +110,14 @@ int run_fly(const FlyOptions& o) {
   const std::uint64_t stream = events_spec ? static_cast<std::uint64_t>(events_spec->trace) : 0;
   if (!o.db.empty()) {
     if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
-    auto config = learned_config(o.policy);
-    if (!config) return input_error(config.error().message);
+    auto settings = new_store_settings(o.policy);
+    if (!settings) return input_error(settings.error().message);
     storage::OpenOptions open;
-    open.settings_for_new = {config->regressor, config->memory, o.policy.reset, config->op_time_s,
-                             config->seed};
+    open.settings_for_new = *settings;
     auto opened = storage::Advisor::open(o.db, open);
-    if (!opened) return input_error(opened.error().message);
+    if (!opened) return store_error(opened.error());
+    if (auto same = check_store_settings(o.policy, opened->settings(), o.db); !same)
+      return input_error(same.error().message);
     advisor.emplace(std::move(*opened));
     for (const auto& warning : advisor->warnings())
       fmt::print(stderr, "staygo: warning: {}\n", warning);
@@ -156,7 +159,10 @@ int run_fly(const FlyOptions& o) {
   mavlink::Connection connection(std::move(*link), static_cast<uint8_t>(o.sysid), 190);
   executor::LinkOptions link_options;
   link_options.heartbeat_timeout_s = o.link_timeout_s;
+  link_options.connect_timeout_s = o.connect_timeout_s;
   executor::VehicleLink vehicle(connection, link_options, log);
+  log(fmt::format("waiting up to {:g} s for the vehicle's HEARTBEAT on {}", o.connect_timeout_s,
+                  connection.link().describe()));
   if (auto s = vehicle.wait_heartbeat(); !s) {
     log(s.error().message);
     return 1;
@@ -168,6 +174,7 @@ int run_fly(const FlyOptions& o) {
   }
   auto options = executor::ExecutorOptions::from(params);
   options.telemetry_hz = o.telemetry_hz;
+  options.process_timeout_s = o.process_timeout_s;
   executor::MissionExecutor ex(vehicle, *setup->mission, options, log);
   auto result = ex.fly(policy, *processing, {setup->start_clock_s, day, stream});
   if (!result) {
@@ -255,10 +262,21 @@ const Registration registration{
       app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
           ->capture_default_str();
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(finite_positive(1000, "Hz"));
       app.add_option("--link-timeout", o->link_timeout_s,
                      "Seconds without a vehicle HEARTBEAT before the link counts as lost")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(finite_positive());
+      app.add_option("--connect-timeout", o->connect_timeout_s,
+                     "Seconds to wait for the vehicle's first HEARTBEAT before giving up")
+          ->capture_default_str()
+          ->check(finite_positive());
+      app.add_option("--process-timeout", o->process_timeout_s,
+                     "Vehicle seconds one --process command may take; then it is killed (with "
+                     "its process group) and the mission aborted")
+          ->capture_default_str()
+          ->check(finite_positive());
       return [o] { return run_fly(*o); };
     },
     85};

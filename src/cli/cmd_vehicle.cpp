@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/command.hpp"
+#include "cli/option_checks.hpp"
 #include "core/text.hpp"
 #include "flight/params.hpp"
 #include "mavlink/transport.hpp"
@@ -27,7 +29,7 @@ struct Options {
   std::string home = "-35.363262,149.165237";  // ArduPilot SITL's default location (CMAC)
   double home_alt_m = 584.0;
   int sysid = 1;
-  double duration_s = 0.0;
+  std::optional<double> duration_s;  // real seconds; none: until interrupted
 };
 
 int run(const Options& o) {
@@ -44,7 +46,6 @@ int run(const Options& o) {
   const auto lon = fields.size() == 2 ? parse_double(trim(fields[1])) : std::nullopt;
   if (!lat || !lon || *lat < -90 || *lat > 90 || *lon < -180 || *lon > 180)
     return input_error(fmt::format("--home {}: expected LAT,LON in degrees", o.home));
-  if (!(o.speedup > 0)) return input_error("--speedup must be positive");
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
   config.home_lat_deg = *lat;
   config.home_lon_deg = *lon;
@@ -69,7 +70,7 @@ int run(const Options& o) {
   mavlink::Vehicle vehicle(config, clock);
   mavlink::Connection connection(std::move(*link), config.sysid, config.compid);
   mavlink::VehicleServer server(vehicle, connection);
-  while (!g_stop && (o.duration_s <= 0 || clock.now_s() / o.speedup < o.duration_s)) {
+  while (!g_stop && (!o.duration_s || clock.now_s() / o.speedup < *o.duration_s)) {
     Status s = server.poll(2);
     if (!s) {
       fmt::print(stderr, "staygo: {}\n", s.error().message);
@@ -85,7 +86,9 @@ Runner setup(CLI::App& app) {
                  "Link to serve: tcp:HOST:PORT (TCP server) or udp:HOST:PORT (UDP, replies to "
                  "the last sender); PORT 0 picks a free port, printed on start")
       ->required();
-  app.add_option("--speedup", o->speedup, "Simulated seconds per real second")->default_val(1.0);
+  app.add_option("--speedup", o->speedup, "Simulated seconds per real second")
+      ->default_val(1.0)
+      ->check(finite_positive(1000, "simulated seconds per second"));
   app.add_option("--params", o->params_file,
                  "ArduPilot parameter file (NAME,VALUE or NAME VALUE) for the flight model");
   app.add_option("--home", o->home, "Home position LAT,LON in degrees")->default_val(o->home);
@@ -93,8 +96,8 @@ Runner setup(CLI::App& app) {
       ->default_val(o->home_alt_m);
   app.add_option("--sysid", o->sysid, "MAVLink system id of the vehicle")->default_val(1);
   app.add_option("--duration", o->duration_s,
-                 "Stop after this many real seconds (0: run until interrupted)")
-      ->default_val(0.0);
+                 "Stop after this many real seconds (default: run until interrupted)")
+      ->check(finite_positive());
   return [o] { return run(*o); };
 }
 

@@ -23,6 +23,18 @@ ExecutorOptions ExecutorOptions::from(const flight::FlightParams& params) {
   return o;
 }
 
+Status validate(const ExecutorOptions& o) {
+  const std::pair<const char*, double> positive[] = {
+      {"telemetry_hz", o.telemetry_hz},
+      {"phase_timeout_factor", o.phase_timeout_factor},
+      {"phase_timeout_margin_s", o.phase_timeout_margin_s},
+      {"process_timeout_s", o.process_timeout_s}};
+  for (const auto& [name, value] : positive)
+    if (!std::isfinite(value) || value <= 0 || value > kMaxTimeoutS)
+      return Error{fmt::format("{} = {} must be in (0, {:g}]", name, value, kMaxTimeoutS)};
+  return Ok{};
+}
+
 std::optional<double> ThresholdDetector::feed(double t_s, double distance, double speed) {
   if (t_s < not_before_s_) return std::nullopt;
   const bool holds = distance < distance_max_ && speed < speed_max_;
@@ -169,6 +181,7 @@ MissionExecutor::MissionExecutor(VehicleLink& link, const sim::MissionSetup& set
 
 Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Processing& processing,
                                                   const FlightRequest& request) {
+  if (auto valid = validate(options_); !valid) return valid.error();
   const auto& plan = setup_.plan();
   const auto& tasks = setup_.tasks();
   const int poi_count = static_cast<int>(plan.poi_count());

@@ -49,6 +49,9 @@ struct ExecutorOptions {
   double process_timeout_s = 600.0;  // vehicle seconds for one --process result
   static ExecutorOptions from(const flight::FlightParams& params);
 };
+// Every rate and timeout finite and positive (a NaN or infinite one would make a wait endless);
+// errors name the field.
+Status validate(const ExecutorOptions& options);
 
 struct FlightRequest {
   double start_clock_s = 0;

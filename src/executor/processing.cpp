@@ -53,8 +53,14 @@ Status CommandProcessing::start(int poi, int hour, double clock_s, double) {
   posix_spawn_file_actions_init(&actions);
   // The command's stdout must not mix with ours (--json): it goes to stderr.
   posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  // Its own process group, so that cancel() reaches whatever the shell started as well.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, "/bin/sh", &actions, nullptr, argv, envp.data());
+  const int rc = posix_spawn(&pid, "/bin/sh", &actions, &attributes, argv, envp.data());
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) return Error{fmt::format("--process: cannot start /bin/sh: {}", std::strerror(rc))};
   pid_ = pid;
@@ -67,6 +73,8 @@ Expected<std::optional<ProcessingResult>> CommandProcessing::poll(double now_s) 
   int status = 0;
   const pid_t r = waitpid(pid_, &status, WNOHANG);
   if (r == 0) return std::optional<ProcessingResult>{};
+  // The result is the shell's exit; anything it left running in its group goes with it.
+  kill(-pid_, SIGKILL);
   pid_ = -1;
   if (r < 0)
     return Error{fmt::format("--process: POI {}: waitpid: {}", poi_, std::strerror(errno))};
@@ -80,9 +88,17 @@ Expected<std::optional<ProcessingResult>> CommandProcessing::poll(double now_s) 
 
 void CommandProcessing::cancel() {
   if (pid_ <= 0) return;
-  kill(pid_, SIGTERM);
+  // The whole group: SIGTERM, a moment to clean up, then SIGKILL (which cannot be ignored, so
+  // the wait below always ends).
+  kill(-pid_, SIGTERM);
   int status = 0;
-  waitpid(pid_, &status, 0);
+  bool reaped = false;
+  for (int i = 0; i < 50 && !reaped; ++i) {
+    reaped = waitpid(pid_, &status, WNOHANG) == pid_;
+    if (!reaped) usleep(10'000);
+  }
+  kill(-pid_, SIGKILL);
+  while (!reaped) reaped = waitpid(pid_, &status, 0) == pid_ || errno != EINTR;
   pid_ = -1;
 }
 

@@ -9,6 +9,8 @@
 //    anything else (or a signal) = processing failed. It takes as long as it takes: procT is
 //    measured on the vehicle clock (with a real vehicle that is the wall clock; with an
 //    emulator at --speedup X, one wall second counts X seconds). Its stdout goes to stderr.
+//    It runs in its own process group: on cancel (a timeout, an abort) the whole group is
+//    killed, and when the shell exits anything it left running is killed too.
 #include <optional>
 #include <string>
 
@@ -35,7 +37,7 @@ class Processing {
   virtual Expected<std::optional<ProcessingResult>> poll(double now_s) = 0;
   // When the running job's result is due, if known in advance (so it is waited for precisely).
   virtual std::optional<double> due_s() const { return std::nullopt; }
-  // Stops a running job (the mission was aborted).
+  // Stops a running job (the mission was aborted); returns once it is gone.
   virtual void cancel() {}
 };
 

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace staygo::executor {
 
@@ -30,8 +32,23 @@ double VehicleClock::at(double local_s) const {
   return v + std::max(0.0, local_s - l) * rate_;
 }
 
+Status validate(const LinkOptions& options) {
+  const std::pair<const char*, double> timeouts[] = {
+      {"heartbeat_timeout_s", options.heartbeat_timeout_s},
+      {"connect_timeout_s", options.connect_timeout_s},
+      {"ack_timeout_s", options.ack_timeout_s},
+      {"retry_delay_s", options.retry_delay_s}};
+  for (const auto& [name, value] : timeouts)
+    if (!std::isfinite(value) || value <= 0 || value > kMaxTimeoutS)
+      return Error{fmt::format("{} = {} must be a time in (0, {:g}] s", name, value, kMaxTimeoutS)};
+  return Ok{};
+}
+
 VehicleLink::VehicleLink(ml::Connection& connection, LinkOptions options, Logger log)
     : connection_(connection), options_(options), log_(std::move(log)) {
+  // A timeout that is not a positive finite time would make every wait below endless.
+  if (auto valid = validate(options_); !valid)
+    throw std::invalid_argument("VehicleLink: " + valid.error().message);
   last_heartbeat_local_s_ = local_now_s();
 }
 
@@ -89,12 +106,16 @@ Status VehicleLink::pump(int timeout_ms) {
     if (auto s = send(hb); !s) return s;
     last_gcs_heartbeat_local_s_ = local;
   }
+  // Drain what has arrived, for a bounded time: a peer flooding frames (none of them the
+  // vehicle's HEARTBEAT) must not keep the caller from its deadlines.
+  const double drain_until = local + std::max(timeout_ms, 0) * 1e-3 + kMaxDrainS;
   for (int wait = timeout_ms;; wait = 0) {
     auto f = connection_.receive(wait);
     if (!f) return f.error();
     if (!*f) break;
     auto m = ml::decode(**f);
     if (m) handle(**f, *m);
+    if (local_now_s() > drain_until) break;
   }
   if (have_target_ && local_now_s() - last_heartbeat_local_s_ > options_.heartbeat_timeout_s)
     return Error{fmt::format("link lost: no HEARTBEAT from the vehicle for {:g} s",
@@ -106,8 +127,10 @@ Status VehicleLink::wait_heartbeat() {
   const double deadline = local_now_s() + options_.connect_timeout_s;
   while (!have_target_) {
     if (local_now_s() > deadline)
-      return Error{fmt::format("no HEARTBEAT from an autopilot within {:g} s on {}",
-                               options_.connect_timeout_s, connection_.link().describe())};
+      return Error{fmt::format(
+          "no HEARTBEAT from an autopilot within {:g} s on {} (--connect-timeout); is the "
+          "vehicle on that link?",
+          options_.connect_timeout_s, connection_.link().describe())};
     if (auto s = pump(20); !s) return s;
   }
   last_heartbeat_local_s_ = local_now_s();

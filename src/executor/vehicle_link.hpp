@@ -53,6 +53,13 @@ struct LinkOptions {
   double retry_delay_s = 1.0;        // before the one retry of a refused command
 };
 
+// Every timeout must be a finite time in (0, kMaxTimeoutS]: callers check with validate();
+// VehicleLink refuses (std::invalid_argument) options that would make a wait endless.
+inline constexpr double kMaxTimeoutS = 86400.0;
+Status validate(const LinkOptions& options);
+// pump() drains arrived frames for at most its timeout plus this, then returns.
+inline constexpr double kMaxDrainS = 0.05;
+
 using Logger = std::function<void(const std::string&)>;
 
 class VehicleLink {

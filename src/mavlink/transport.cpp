@@ -352,14 +352,17 @@ Status Connection::send(const Message& msg) {
 Expected<std::optional<Frame>> Connection::receive(int timeout_ms) {
   if (auto f = parser_.next()) return std::optional<Frame>(std::move(f));
   uint8_t buf[2048];
-  // One wait for bytes, then drain what is already there without waiting.
-  for (int wait = timeout_ms;; wait = 0) {
+  // One wait for bytes, then drain what is already there without waiting; a bounded number
+  // of reads, so a peer streaming bytes that never form a frame cannot hold the caller here.
+  int reads = 0;
+  for (int wait = timeout_ms; reads < kMaxReadsPerReceive; wait = 0, ++reads) {
     auto n = link_->read(buf, wait);
     if (!n) return n.error();
     if (*n == 0) return std::optional<Frame>();
     parser_.feed(std::span<const uint8_t>(buf, *n));
     if (auto f = parser_.next()) return std::optional<Frame>(std::move(f));
   }
+  return std::optional<Frame>();
 }
 
 }  // namespace staygo::mavlink

@@ -55,8 +55,10 @@ class Connection {
  public:
   Connection(std::unique_ptr<Link> link, uint8_t sysid, uint8_t compid);
   Status send(const Message& msg);
-  // The next verified frame, waiting at most timeout_ms for bytes; nullopt on timeout.
+  // The next verified frame, waiting at most timeout_ms for bytes; nullopt on timeout, and
+  // after kMaxReadsPerReceive reads without a whole frame (bytes that never parse).
   Expected<std::optional<Frame>> receive(int timeout_ms);
+  static constexpr int kMaxReadsPerReceive = 64;
   Link& link() { return *link_; }
   const ParserStats& parser_stats() const { return parser_.stats(); }
   uint8_t sysid() const { return sysid_; }
