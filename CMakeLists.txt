@@ -33,6 +33,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
 # Modules, in dependency order: each folder declares its library with staygo_module().

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build g++ pkg-config
   libeigen3-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev
-  libgeographiclib-dev libsqlite3-dev libsqlitecpp-dev
+  libgeographiclib-dev libsqlite3-dev libsqlitecpp-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   gnuplot-nox python3 python3-sklearn python3-numpy
   clang clang-format clang-tidy libclang-rt-14-dev

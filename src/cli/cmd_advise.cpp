@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
 #include "storage/advisor.hpp"
@@ -17,6 +18,7 @@ namespace {
 
 struct AdviseOptions {
   SetupOptions setup;
+  PolicyOptions policy;
   std::string db;
   std::string start;
   bool json = false;
@@ -35,11 +37,21 @@ int run_advise(const AdviseOptions& o) {
   if (!start) return input_error("--start: " + start.error().message);
   auto setup = resolve(o.setup, /*with_world=*/false, /*with_scenario=*/false);
   if (!setup) return input_error(setup.error().message);
-  // Advice never creates a store: without one there is simply no experience yet.
+  // Advice never creates or writes a store: without one there is simply no experience yet (and
+  // the settings are those a new store would get from the options).
+  auto settings = new_store_settings(o.policy);
+  if (!settings) return input_error(settings.error().message);
   std::error_code ec;
   const bool exists = std::filesystem::exists(o.db, ec);
-  auto advisor = storage::Advisor::open(exists ? o.db : ":memory:");
-  if (!advisor) return input_error(advisor.error().message);
+  storage::OpenOptions open;
+  open.mode = exists ? storage::OpenMode::read_only : storage::OpenMode::create_if_missing;
+  open.settings_for_new = *settings;
+  auto advisor = storage::Advisor::open(exists ? o.db : ":memory:", open);
+  if (!advisor) return store_error(advisor.error());
+  if (exists) {
+    if (auto same = check_store_settings(o.policy, advisor->settings(), o.db); !same)
+      return input_error(same.error().message);
+  }
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   auto estimates = advisor->begin_mission(*setup->mission, *start);
   if (!estimates) return input_error(estimates.error().message);
@@ -85,6 +97,7 @@ const Registration registration{
       app.add_option("--db", o->db, "Experience store (SQLite); a missing file means no experience")
           ->required();
       o->setup.add_to(app, /*with_world=*/false, /*with_scenario=*/false);
+      o->policy.add_learned_to(app);
       app.add_option("--start", o->start, "Mission start clock HH:MM[:SS]")->required();
       app.add_flag("--json", o->json, "Write JSON instead of a table");
       return [o] { return run_advise(*o); };

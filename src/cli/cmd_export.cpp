@@ -20,9 +20,9 @@ struct ExportOptions {
 
 int run_export(const ExportOptions& o) {
   storage::OpenOptions options;
-  options.mode = storage::OpenMode::must_exist;
+  options.mode = storage::OpenMode::read_only;
   auto advisor = storage::Advisor::open(o.db, options);
-  if (!advisor) return input_error(advisor.error().message);
+  if (!advisor) return store_error(advisor.error());
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   const auto entries = advisor->experience();
   if (o.out == "-") {

@@ -1,4 +1,6 @@
-// staygo history: the missions of an experience store, oldest first.
+// staygo history: the missions of an experience store, oldest first; --check: the store's
+// problems of meaning, one line each, and an exit status saying whether it is sound. Read-only:
+// the file is never created, migrated or written.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -14,15 +16,40 @@ namespace {
 struct HistoryOptions {
   std::string db;
   bool json = false;
+  bool check = false;
 };
+
+// 0: sound; 1: problems (listed on stdout, one line each); 2: not a store it can read.
+int run_check(const storage::Store& store, bool json) {
+  const auto& problems = store.problems();
+  if (json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& p : problems)
+      list.push_back({{"mission", p.mission ? nlohmann::json(*p.mission) : nlohmann::json(nullptr)},
+                      {"where", p.where},
+                      {"problem", p.what}});
+    const nlohmann::json out = {
+        {"store", store.path()}, {"clean", problems.empty()}, {"problems", list}};
+    std::cout << out.dump(2) << "\n";
+  } else if (problems.empty()) {
+    auto count = store.mission_count();
+    fmt::print("{}: {} missions, no problems\n", store.path(), count ? *count : 0);
+  } else {
+    for (const auto& p : problems) fmt::print("{}: {}\n", store.path(), p.message());
+  }
+  return problems.empty() ? 0 : 1;
+}
 
 int run_history(const HistoryOptions& o) {
   storage::OpenOptions options;
-  options.mode = storage::OpenMode::must_exist;
+  options.mode = storage::OpenMode::read_only;
   auto store = storage::Store::open(o.db, options);
-  if (!store) return input_error(store.error().message);
+  if (!store) return store_error(store.error());
+  if (o.check) return run_check(*store, o.json);
+  if (!store->problems().empty())
+    fmt::print(stderr, "staygo: warning: {}\n", store->problem_summary());
   auto missions = store->missions();
-  if (!missions) return input_error(missions.error().message);
+  if (!missions) return store_error(missions.error());
   nlohmann::json rows = nlohmann::json::array();
   if (!o.json) {
     fmt::print("{}: {} missions; {}\n", o.db, missions->size(), describe(store->settings()));
@@ -62,11 +89,14 @@ int run_history(const HistoryOptions& o) {
 }
 
 const Registration registration{
-    "history", "List the missions of an experience store, oldest first",
+    "history", "List the missions of an experience store, oldest first (--check: its problems)",
     [](CLI::App& app) -> Runner {
       auto o = std::make_shared<HistoryOptions>();
       app.add_option("--db", o->db, "Experience store (SQLite)")->required();
       app.add_flag("--json", o->json, "Write a JSON array of missions instead of a table");
+      app.add_flag("--check", o->check,
+                   "Check the store's meaning (visit counts, visits outside the plan, values, "
+                   "checksums, settings): one line per problem; exit 0 clean, 1 problems");
       return [o] { return run_history(*o); };
     },
     72};

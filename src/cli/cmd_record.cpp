@@ -35,7 +35,7 @@ int run_record(const RecordOptions& o) {
                     o.log, log->plan_name, log->fingerprint, o.plan, plan->fingerprint()));
   }
   auto advisor = storage::Advisor::open(o.db);
-  if (!advisor) return input_error(advisor.error().message);
+  if (!advisor) return store_error(advisor.error());
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   auto summary = advisor->record_log(*log, *plan, o.log);
   if (!summary) return input_error(summary.error().message);

@@ -61,13 +61,14 @@ int run_run(const RunOptions& o) {
     if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
     if (traces->size() != 1)
       return input_error("--db: one store holds one campaign: give one trace");
-    auto config = learned_config(o.policy);
-    if (!config) return input_error(config.error().message);
+    auto settings = new_store_settings(o.policy);
+    if (!settings) return input_error(settings.error().message);
     storage::OpenOptions open;
-    open.settings_for_new = {config->regressor, config->memory, o.policy.reset, config->op_time_s,
-                             config->seed};
+    open.settings_for_new = *settings;
     auto opened = storage::Advisor::open(o.db_file, open);
-    if (!opened) return input_error(opened.error().message);
+    if (!opened) return store_error(opened.error());
+    if (auto same = check_store_settings(o.policy, opened->settings(), o.db_file); !same)
+      return input_error(same.error().message);
     advisor.emplace(std::move(*opened));
     auto stored = advisor->missions();
     if (!stored) return input_error(stored.error().message);
@@ -95,7 +96,7 @@ int run_run(const RunOptions& o) {
     for (const auto& row : rows) {
       if (row.day < days->first) continue;
       fmt::print(out, "{},{},{},{},{},{},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{}\n",
-                 (*policy)->name(), w.name(), o.setup.scenario, o.setup.proc_s, row.trace, row.day,
+                 flown.name(), w.name(), o.setup.scenario, o.setup.proc_s, row.trace, row.day,
                  row.start_clock_s, row.mission_time_s, row.oracle_time_s, row.ri_percent,
                  row.daily_penalty_s, row.reset ? 1 : 0, row.go_count, row.event_count);
     }

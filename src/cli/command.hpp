@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "core/expected.hpp"
+
 namespace staygo::cli {
 
 using Runner = std::function<int()>;
@@ -35,5 +37,11 @@ struct Registration {
 
 // Prints "staygo: <message>" to stderr and returns 2: the one exit path for bad input.
 int input_error(const std::string& message);
+
+// Exit status of a store that another process holds locked past the busy timeout: try again.
+inline constexpr int kExitStoreLocked = 3;
+// A store's failure: printed as input_error does; exit status kExitStoreLocked when the store
+// is locked, 2 otherwise (not a store, corrupt, refused).
+int store_error(const staygo::Error& error);
 
 }  // namespace staygo::cli

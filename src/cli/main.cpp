@@ -19,6 +19,11 @@ int input_error(const std::string& message) {
   return 2;
 }
 
+int store_error(const staygo::Error& error) {
+  fmt::print(stderr, "staygo: {}\n", error.message);
+  return 2;
+}
+
 }  // namespace staygo::cli
 
 int main(int argc, char** argv) {

@@ -1,5 +1,7 @@
 #include "cli/policy_options.hpp"
 
+#include <fmt/format.h>
+
 #include "learning/regressor.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/static_policies.hpp"
@@ -10,15 +12,53 @@ void PolicyOptions::add_to(CLI::App& app, const std::string& default_policy) {
   policy = default_policy;
   app.add_option("--policy", policy, "Policy: wait, go, random, oracle or learned")
       ->capture_default_str();
-  app.add_option("--regressor", regressor, "Learned policy: linear, tree or bayes")
-      ->capture_default_str();
-  app.add_option("--memory", memory, "Learned policy: experience memory H per (POI, hour), or inf")
-      ->capture_default_str();
-  app.add_option("--reset", reset, "Learned policy: anomaly reset none, reset1 or reset2")
-      ->capture_default_str();
-  app.add_option("--op-time", op_time_s, "Learned policy: opT, seconds (context of hours to fit)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  add_learned_to(app);
+}
+
+void PolicyOptions::add_learned_to(CLI::App& app) {
+  regressor_option =
+      app.add_option("--regressor", regressor, "Learned policy: linear, tree or bayes")
+          ->capture_default_str();
+  memory_option = app.add_option("--memory", memory,
+                                 "Learned policy: experience memory H per (POI, hour), or inf")
+                      ->capture_default_str();
+  reset_option =
+      app.add_option("--reset", reset, "Learned policy: anomaly reset none, reset1 or reset2")
+          ->capture_default_str();
+  op_time_option = app.add_option("--op-time", op_time_s,
+                                  "Learned policy: opT, seconds (context of hours to fit)")
+                       ->capture_default_str()
+                       ->check(CLI::NonNegativeNumber);
+}
+
+namespace {
+bool given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
+}  // namespace
+
+Status check_store_settings(const PolicyOptions& o, const storage::Settings& stored,
+                            const std::string& db) {
+  auto memory = policies::parse_memory(o.memory);
+  if (!memory) return Error{"--memory: " + memory.error().message};
+  std::string differing;
+  const auto note = [&](bool differs, const CLI::Option* option, const std::string& value) {
+    if (differs && given(option)) differing += fmt::format(" {} {}", option->get_name(), value);
+  };
+  note(o.regressor != stored.regressor, o.regressor_option, o.regressor);
+  note(*memory != stored.memory, o.memory_option, o.memory);
+  note(o.reset != stored.reset, o.reset_option, o.reset);
+  note(o.op_time_s != stored.op_time_s, o.op_time_option, fmt::format("{:g}", o.op_time_s));
+  if (differing.empty()) return Ok{};
+  return Error{fmt::format(
+      "the command line asks for{} but the store {} was made with {}; leave those options out "
+      "to use the store's settings, or use another store",
+      differing, db, storage::describe(stored))};
+}
+
+Expected<storage::Settings> new_store_settings(const PolicyOptions& o) {
+  auto config = learned_config(o);
+  if (!config) return config.error();
+  return storage::Settings{config->regressor, config->memory, o.reset, config->op_time_s,
+                           config->seed};
 }
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options) {

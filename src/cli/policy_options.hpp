@@ -8,6 +8,7 @@
 #include "core/expected.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/policy.hpp"
+#include "storage/store.hpp"
 
 namespace staygo::world {
 class World;
@@ -21,9 +22,24 @@ struct PolicyOptions {
   std::string memory = "12";
   std::string reset = "reset1";
   double op_time_s = 1800;
+  // The learned policy's options as CLI11 holds them: which were given on the command line.
+  CLI::Option* regressor_option = nullptr;
+  CLI::Option* memory_option = nullptr;
+  CLI::Option* reset_option = nullptr;
+  CLI::Option* op_time_option = nullptr;
 
   void add_to(CLI::App& app, const std::string& default_policy = "wait");
+  // --regressor, --memory, --reset, --op-time only (advise: the policy is the store's).
+  void add_learned_to(CLI::App& app);
 };
+
+// A store keeps the settings it was created with (its missions replay through them). The
+// learned-policy options given on the command line must agree with them: one that differs is
+// refused with one line naming both; options left out take the store's settings.
+Status check_store_settings(const PolicyOptions& options, const storage::Settings& stored,
+                            const std::string& db);
+// The settings of a store created by this command.
+Expected<storage::Settings> new_store_settings(const PolicyOptions& options);
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options);
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,

@@ -213,6 +213,8 @@ Advisor::~Advisor() = default;
 Expected<Advisor> Advisor::open(const std::string& path, const OpenOptions& options) {
   auto store = Store::open(path, options);
   if (!store) return store.error();
+  // A store with problems (opened read-only) would replay missions it cannot vouch for.
+  if (!store->problems().empty()) return Error{store->problem_summary()};
   auto impl = std::make_unique<Impl>(std::move(*store));
   const Settings& s = impl->store.settings();
   auto reset = policies::parse_reset_method(s.reset);

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "storage/rows.hpp"
 #include "storage/store.hpp"
 
 namespace staygo::storage::schema {
@@ -60,6 +61,30 @@ void migrate_to_v2(SQLite::Database& db) {
   db.exec("PRAGMA user_version = 2");
 }
 
+void migrate_to_v3(SQLite::Database& db) {
+  // Checksums: of each mission's row and visits, and of the settings (storage/rows.hpp), so a
+  // change SQLite cannot see (a byte flipped inside a page) is found on open. Existing rows get
+  // theirs now: the migration vouches for what the store holds at that moment.
+  db.exec(R"sql(
+    ALTER TABLE missions ADD COLUMN checksum INTEGER;
+    ALTER TABLE settings ADD COLUMN checksum INTEGER;
+  )sql");
+  const auto stored = rows::read_rows(db, 2);
+  SQLite::Statement update(db, "UPDATE missions SET checksum = ? WHERE id = ?");
+  for (const auto& m : stored.missions) {
+    update.bind(1, static_cast<std::int64_t>(rows::checksum(m)));
+    update.bind(2, m.id);
+    update.exec();
+    update.reset();
+  }
+  if (const auto settings = rows::read_settings(db, 2)) {
+    SQLite::Statement set(db, "UPDATE settings SET checksum = ? WHERE id = 1");
+    set.bind(1, static_cast<std::int64_t>(rows::checksum(settings->first)));
+    set.exec();
+  }
+  db.exec("PRAGMA user_version = 3");
+}
+
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (target < 1 || target > kSchemaVersion)
     throw std::logic_error(fmt::format("no schema version {}", target));
@@ -83,7 +108,9 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
     insert.exec();
     version = 1;
   }
+  // One function per version, applied in order.
   if (version < 2 && target >= 2) migrate_to_v2(db);
+  if (version < 3 && target >= 3) migrate_to_v3(db);
   transaction.commit();
 }
 

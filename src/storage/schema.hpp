@@ -27,5 +27,6 @@ void migrate(SQLite::Database& db, int target, const Settings& settings);
 // Single steps, for migrate() and the tests: version n-1 -> n.
 void migrate_to_v1(SQLite::Database& db);
 void migrate_to_v2(SQLite::Database& db);
+void migrate_to_v3(SQLite::Database& db);
 
 }  // namespace staygo::storage::schema

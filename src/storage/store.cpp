@@ -4,10 +4,16 @@
 #include <fmt/core.h>
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 
 #include "core/text.hpp"
+#include "storage/rows.hpp"
 #include "storage/schema.hpp"
 
 namespace staygo::storage {
@@ -60,10 +66,6 @@ std::string where(const MissionRecord& m) {
   return fmt::format("mission of day {} starting {}", m.day, format_clock(m.start_clock_s, 0));
 }
 
-policies::Decision decision_from(const std::string& text) {
-  return text == "go" ? policies::Decision::go : policies::Decision::wait;
-}
-
 }  // namespace
 
 Error Store::failure(const std::exception& e, const std::string& doing) const {
@@ -78,22 +80,121 @@ Store::Store(Store&&) noexcept = default;
 Store& Store::operator=(Store&&) noexcept = default;
 Store::~Store() = default;
 
+namespace {
+
+// Error kinds, so a caller can tell a locked store from a corrupt or foreign one.
+Error corrupt_error(std::string message) { return Error{std::move(message)}; }
+Error foreign_error(std::string message) { return Error{std::move(message)}; }
+
+// Looks at the file's header before SQLite opens it (read-only opens): an empty file, a file
+// that is not SQLite or a SQLite database of another program is refused without SQLite ever
+// touching it. Skipped while a -wal file exists (the header may then be in the WAL).
+Status check_header(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path + "-wal", ec)) return Ok{};
+  if (std::filesystem::is_directory(path, ec))
+    return foreign_error(fmt::format("{}: a directory, not a staygo store", path));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return Error{fmt::format("{}: cannot read ({})", path, ec.message())};
+  if (size == 0)
+    return foreign_error(
+        fmt::format("{}: an empty file, not a staygo store; left untouched", path));
+  std::ifstream in(path, std::ios::binary);
+  std::array<unsigned char, 100> header{};
+  if (!in.read(reinterpret_cast<char*>(header.data()), header.size()) ||
+      std::memcmp(header.data(), "SQLite format 3", 16) != 0)
+    return corrupt_error(fmt::format("{}: not a SQLite database; left untouched", path));
+  const auto be32 = [&](std::size_t at) {
+    return (std::uint32_t{header[at]} << 24) | (std::uint32_t{header[at + 1]} << 16) |
+           (std::uint32_t{header[at + 2]} << 8) | std::uint32_t{header[at + 3]};
+  };
+  if (be32(68) != static_cast<std::uint32_t>(schema::kApplicationId))
+    return foreign_error(
+        fmt::format("{}: {} SQLite database, not a staygo store; left untouched", path,
+                    be32(68) == 0 && be32(60) == 0 ? "an empty or foreign" : "another program's"));
+  return Ok{};
+}
+
+std::string mission_where(std::int64_t id, std::int64_t day, double start_clock_s) {
+  return fmt::format("mission {} (day {} starting {})", id, day, format_clock(start_clock_s, 0));
+}
+
+// The checks of one mission's values that need no store (shared by check_new_mission and the
+// checks on open, so a mission the store would refuse is a problem when found stored).
+std::optional<std::string> values_problem(const MissionRecord& m) {
+  if (m.visits.empty()) return "it has no visits";
+  if (m.fingerprint.empty()) return "it names no plan fingerprint";
+  if (!std::isfinite(m.start_clock_s) || !std::isfinite(m.end_clock_s) ||
+      !std::isfinite(m.daily_penalty_s))
+    return "a time is not a number";
+  double clock_s = m.start_clock_s;
+  for (std::size_t i = 0; i < m.visits.size(); ++i) {
+    const auto& v = m.visits[i];
+    if (v.poi != static_cast<int>(i) + 1)
+      return fmt::format("visit {} is at POI {}, expected POI {}", i + 1, v.poi, i + 1);
+    if (!std::isfinite(v.clock_s) || v.clock_s < clock_s)
+      return fmt::format("POI {}: clock time {} goes backwards (before {})", v.poi,
+                         format_clock(v.clock_s), format_clock(clock_s));
+    if (v.hour != hour_of(v.clock_s))
+      return fmt::format("POI {}: hour {} is not the hour of {}", v.poi, v.hour,
+                         format_clock(v.clock_s));
+    if (!std::isfinite(v.gain_s) || !std::isfinite(v.penalty_s) || v.gain_s < 0 || v.penalty_s < 0)
+      return fmt::format("POI {}: gain and penalty must be times >= 0", v.poi);
+    clock_s = v.clock_s;
+  }
+  if (m.end_clock_s < clock_s)
+    return fmt::format("end clock {} is before the last visit ({})", format_clock(m.end_clock_s),
+                       format_clock(clock_s));
+  return std::nullopt;
+}
+
+// The value most rows have (the first one seen on a tie).
+template <typename T, typename Of>
+std::optional<T> most_common(const std::vector<rows::MissionRow>& missions, Of of) {
+  std::vector<std::pair<T, int>> counts;
+  for (const auto& m : missions) {
+    const T value = of(m);
+    auto at =
+        std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == value; });
+    if (at == counts.end())
+      counts.emplace_back(value, 1);
+    else
+      ++at->second;
+  }
+  if (counts.empty()) return std::nullopt;
+  return std::max_element(counts.begin(), counts.end(),
+                          [](const auto& a, const auto& b) { return a.second < b.second; })
+      ->first;
+}
+
+}  // namespace
+
 Expected<Store> Store::open(const std::string& path, const OpenOptions& options) {
+  return open_internal(path, options, /*refuse_problems=*/true);
+}
+
+Expected<Store> Store::open_internal(const std::string& path, const OpenOptions& options,
+                                     bool refuse_problems) {
   Store store;
   store.path_ = path;
   store.busy_timeout_ms_ = options.busy_timeout_ms;
+  store.read_only_ = options.mode == OpenMode::read_only;
   const bool in_memory = path == ":memory:";
   std::error_code ec;
   const bool exists = !in_memory && std::filesystem::exists(path, ec);
-  if (!in_memory && !exists && options.mode == OpenMode::must_exist)
+  if (!in_memory && !exists && options.mode != OpenMode::create_if_missing)
     return Error{fmt::format("{}: no such store", path)};
-  if (!exists) {
+  if (!exists && !store.read_only_) {
     if (auto valid = validate(options.settings_for_new); !valid)
       return Error{fmt::format("{}: settings: {}", path, valid.error().message)};
   }
+  if (store.read_only_ && !in_memory)
+    if (auto header = check_header(path); !header) return header.error();
   try {
     store.db_ = std::make_unique<SQLite::Database>(
-        path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE, options.busy_timeout_ms);
+        path,
+        store.read_only_ ? SQLite::OPEN_READONLY : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE,
+        options.busy_timeout_ms);
   } catch (const std::exception& e) {
     return store.failure(e, "opening");
   }
@@ -105,90 +206,185 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
     const int tables = db.execAndGet("SELECT count(*) FROM sqlite_master").getInt();
     if ((app_id != 0 && app_id != schema::kApplicationId) ||
         (app_id == 0 && (version != 0 || tables != 0)))
-      return Error{
-          fmt::format("{}: a SQLite database but not a staygo store; left untouched", path)};
+      return foreign_error(
+          fmt::format("{}: a SQLite database but not a staygo store; left untouched", path));
     if (version > kSchemaVersion)
       return Error{fmt::format(
           "{}: schema version {} is newer than this staygo supports ({}); upgrade staygo", path,
           version, kSchemaVersion)};
+    if (version == 0 && store.read_only_)
+      return foreign_error(
+          fmt::format("{}: an empty SQLite database, not a staygo store; left untouched", path));
     if (version > 0) {
       const std::string check = db.execAndGet("PRAGMA quick_check").getString();
       if (check != "ok")
-        return Error{fmt::format("{}: the database is corrupt (quick_check: {}); left untouched",
-                                 path, check)};
+        return corrupt_error(fmt::format(
+            "{}: the database is corrupt (quick_check: {}); left untouched", path, check));
     }
-    db.exec("PRAGMA journal_mode = WAL");
-    // FULL: fsync the WAL at every commit; a mission a day makes the cost irrelevant and a
-    // recorded mission then survives a power cut, not only a crash.
-    db.exec("PRAGMA synchronous = FULL");
-    db.exec("PRAGMA foreign_keys = ON");
-    if (version < kSchemaVersion) schema::migrate(db, kSchemaVersion, options.settings_for_new);
-
-    SQLite::Statement q(db,
-                        "SELECT regressor, memory_h, reset, op_time_s, seed FROM settings "
-                        "WHERE id = 1");
-    if (!q.executeStep()) return Error{fmt::format("{}: the store has no settings row", path)};
-    Settings& s = store.settings_;
-    s.regressor = q.getColumn(0).getString();
-    if (q.getColumn(1).isNull())
-      s.memory.reset();
-    else
-      s.memory = q.getColumn(1).getInt();
-    s.reset = q.getColumn(2).getString();
-    s.op_time_s = q.getColumn(3).getDouble();
-    s.seed = static_cast<std::uint64_t>(q.getColumn(4).getInt64());
-    if (auto valid = validate(s); !valid)
-      return Error{fmt::format("{}: stored settings: {}", path, valid.error().message)};
+    if (!store.read_only_) {
+      db.exec("PRAGMA journal_mode = WAL");
+      // FULL: fsync the WAL at every commit; a mission a day makes the cost irrelevant and a
+      // recorded mission then survives a power cut, not only a crash.
+      db.exec("PRAGMA synchronous = FULL");
+      db.exec("PRAGMA foreign_keys = ON");
+      if (version < kSchemaVersion) schema::migrate(db, kSchemaVersion, options.settings_for_new);
+    }
+    store.version_ = schema::user_version(db);
+    auto settings = rows::read_settings(db, store.version_);
+    if (!settings) return corrupt_error(fmt::format("{}: the store has no settings row", path));
+    store.settings_ = settings->first;
+    store.settings_checksum_ = settings->second;
   } catch (const std::exception& e) {
     return store.failure(e, "opening");
   }
+  auto problems = store.audit();
+  if (!problems) return problems.error();
+  store.problems_ = std::move(*problems);
+  if (refuse_problems && !store.read_only_ && !store.problems_.empty())
+    return corrupt_error(store.problem_summary() + "; refused for writing");
   return store;
 }
 
-int Store::schema_version() const { return schema::user_version(*db_); }
+std::string Store::problem_summary() const {
+  if (problems_.empty()) return fmt::format("{}: no problems", path_);
+  return fmt::format(
+      "{}: {} problem{} ({}{}); `staygo history --check --db {}` lists them, `staygo repair --db "
+      "{}` drops the bad missions",
+      path_, problems_.size(), problems_.size() == 1 ? "" : "s", problems_.front().message(),
+      problems_.size() > 1 ? "; ..." : "", path_, path_);
+}
+
+// The checks of meaning, over the rows as stored.
+Expected<std::vector<Problem>> Store::audit() const {
+  try {
+    std::vector<Problem> out;
+    if (auto valid = validate(settings_); !valid)
+      out.push_back({std::nullopt, "settings", valid.error().message});
+    if (version_ >= 3 && (!settings_checksum_ || *settings_checksum_ != rows::checksum(settings_)))
+      out.push_back(
+          {std::nullopt, "settings", "they do not match their checksum (changed outside staygo)"});
+    const auto stored = rows::read_rows(*db_, version_);
+    // The store's plan: the fingerprint and POI count most missions have.
+    const auto plan_fp = most_common<std::string>(
+        stored.missions, [](const rows::MissionRow& m) { return m.fingerprint; });
+    const auto plan_pois = most_common<std::int64_t>(
+        stored.missions, [](const rows::MissionRow& m) { return m.visit_count; });
+    const rows::MissionRow* previous = nullptr;  // the last mission without problems
+    for (const auto& m : stored.missions) {
+      std::vector<std::string> found;
+      if (m.fingerprint != *plan_fp)
+        found.push_back(fmt::format("flown on plan '{}' (fingerprint {}), not the store's ({})",
+                                    m.plan_name, m.fingerprint, *plan_fp));
+      const auto n = static_cast<std::int64_t>(m.visits.size());
+      if (n != m.visit_count)
+        found.push_back(fmt::format("has {} of its {} visits", n, m.visit_count));
+      if (m.visit_count != *plan_pois)
+        found.push_back(fmt::format("says it has {} visits but the store's plan has {} POIs",
+                                    m.visit_count, *plan_pois));
+      bool shape_ok = found.empty();
+      for (std::size_t i = 0; i < m.visits.size(); ++i) {
+        const auto poi = m.visits[i].poi;
+        if (poi == static_cast<std::int64_t>(i) + 1) continue;
+        if (poi < 1 || poi > *plan_pois)
+          found.push_back(
+              fmt::format("a visit at POI {} is outside the plan (POIs 1..{})", poi, *plan_pois));
+        else
+          found.push_back(fmt::format("POI {} has no visit", i + 1));
+        shape_ok = false;
+        break;
+      }
+      std::optional<std::string> bad_value;
+      if (m.reset != 0 && m.reset != 1)
+        bad_value = fmt::format("reset = {} is not 0 or 1", m.reset);
+      for (const auto& v : m.visits) {
+        if (bad_value) break;
+        if (v.decision != "wait" && v.decision != "go")
+          bad_value = fmt::format("POI {}: decision '{}' is not wait or go", v.poi, v.decision);
+        else if (v.event != 0 && v.event != 1)
+          bad_value = fmt::format("POI {}: event = {} is not 0 or 1", v.poi, v.event);
+        else if (v.hour < 0 || v.hour > 23)
+          bad_value = fmt::format("POI {}: hour {} is not 0..23", v.poi, v.hour);
+      }
+      if (!bad_value && shape_ok) bad_value = values_problem(rows::record_of(m));
+      if (bad_value) found.push_back(*bad_value);
+      if (previous && (m.day < previous->day ||
+                       (m.day == previous->day && m.start_clock_s <= previous->start_clock_s)))
+        found.push_back(fmt::format("is not after mission {} (day {} starting {})", previous->id,
+                                    previous->day, format_clock(previous->start_clock_s, 0)));
+      if (version_ >= 3) {
+        if (!m.checksum)
+          found.push_back("has no checksum");
+        else if (static_cast<std::uint32_t>(*m.checksum) != rows::checksum(m) || *m.checksum < 0 ||
+                 *m.checksum > 0xFFFFFFFFLL)
+          found.push_back("its row or visits do not match its checksum (changed outside staygo)");
+      }
+      const std::string where = mission_where(m.id, m.day, m.start_clock_s);
+      for (auto& what : found) out.push_back({m.id, where, std::move(what)});
+      if (found.empty()) previous = &m;
+    }
+    for (const auto& [id, count] : stored.orphans)
+      out.push_back({id, fmt::format("mission {}", id),
+                     fmt::format("{} visits of a mission that does not exist", count)});
+    return out;
+  } catch (const std::exception& e) {
+    return failure(e, "checking the missions");
+  }
+}
+
+Expected<RepairReport> Store::repair(const std::string& path, int busy_timeout_ms) {
+  OpenOptions options;
+  options.mode = OpenMode::must_exist;
+  options.busy_timeout_ms = busy_timeout_ms;
+  auto store = open_internal(path, options, /*refuse_problems=*/false);
+  if (!store) return store.error();
+  auto& db = *store->db_;
+  try {
+    SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
+    RepairReport report;
+    // Checked again under the write lock; dropping a mission can change what the store's
+    // plan is, so check until nothing is left to drop.
+    for (int round = 0; round < 100; ++round) {
+      auto problems = store->audit();
+      if (!problems) return problems.error();
+      if (problems->empty()) break;
+      for (const auto& p : *problems)
+        if (!p.mission)
+          return Error{fmt::format("{}: cannot repair: {}; nothing changed", path, p.message())};
+      std::vector<std::pair<std::int64_t, std::string>> bad;  // mission, what was wrong
+      for (const auto& p : *problems) {
+        if (!bad.empty() && bad.back().first == *p.mission) {
+          bad.back().second += "; " + p.what;
+        } else {
+          bad.emplace_back(*p.mission, p.where + ": " + p.what);
+        }
+      }
+      SQLite::Statement visits(db, "DELETE FROM visits WHERE mission_id = ?");
+      SQLite::Statement mission(db, "DELETE FROM missions WHERE id = ?");
+      for (const auto& [id, what] : bad) {
+        visits.bind(1, id);
+        visits.exec();
+        visits.reset();
+        mission.bind(1, id);
+        mission.exec();
+        mission.reset();
+        report.dropped.push_back("dropped " + what);
+      }
+    }
+    report.missions_left = db.execAndGet("SELECT count(*) FROM missions").getInt64();
+    transaction.commit();
+    return report;
+  } catch (const std::exception& e) {
+    return store->failure(e, "repairing");
+  }
+}
+
+int Store::schema_version() const { return version_; }
 
 Expected<std::vector<MissionRecord>> Store::missions() const {
   try {
-    // One read transaction, so a concurrent writer cannot slip a mission in between the two
-    // queries (WAL readers see one snapshot).
-    SQLite::Transaction snapshot(*db_, SQLite::TransactionBehavior::DEFERRED);
     std::vector<MissionRecord> result;
-    SQLite::Statement m(*db_,
-                        "SELECT id, plan_name, fingerprint, day, start_clock_s, end_clock_s, "
-                        "daily_penalty_s, reset, recorded_at, stream FROM missions ORDER BY id");
-    while (m.executeStep()) {
-      MissionRecord r;
-      r.id = m.getColumn(0).getInt64();
-      r.plan_name = m.getColumn(1).getString();
-      r.fingerprint = m.getColumn(2).getString();
-      r.day = m.getColumn(3).getInt();
-      r.start_clock_s = m.getColumn(4).getDouble();
-      r.end_clock_s = m.getColumn(5).getDouble();
-      r.daily_penalty_s = m.getColumn(6).getDouble();
-      r.reset = m.getColumn(7).getInt() != 0;
-      r.recorded_at = m.getColumn(8).getString();
-      r.stream = static_cast<std::uint64_t>(m.getColumn(9).getInt64());
-      result.push_back(std::move(r));
-    }
-    SQLite::Statement v(*db_,
-                        "SELECT mission_id, poi, clock_s, hour, decision, event, gain_s, "
-                        "penalty_s FROM visits ORDER BY mission_id, poi");
-    std::size_t at = 0;
-    while (v.executeStep()) {
-      const auto id = v.getColumn(0).getInt64();
-      while (at < result.size() && result[at].id < id) ++at;
-      if (at == result.size() || result[at].id != id) continue;  // foreign keys forbid this
-      policies::VisitOutcome visit;
-      visit.poi = v.getColumn(1).getInt();
-      visit.clock_s = v.getColumn(2).getDouble();
-      visit.hour = v.getColumn(3).getInt();
-      visit.decision = decision_from(v.getColumn(4).getString());
-      visit.event = v.getColumn(5).getInt() != 0;
-      visit.gain_s = v.getColumn(6).getDouble();
-      visit.penalty_s = v.getColumn(7).getDouble();
-      result[at].visits.push_back(visit);
-    }
-    snapshot.commit();
+    for (const auto& row : rows::read_rows(*db_, version_).missions)
+      result.push_back(rows::record_of(row));
     return result;
   } catch (const std::exception& e) {
     return failure(e, "reading the missions");
@@ -226,30 +422,8 @@ Status Store::check_locked(const MissionRecord& m) const {
   const auto bad = [&](const std::string& what) {
     return Error{fmt::format("{}: {}: {}; nothing recorded", path_, where(m), what)};
   };
-  if (m.visits.empty()) return bad("it has no visits");
-  if (m.fingerprint.empty()) return bad("it names no plan fingerprint");
-  if (!std::isfinite(m.start_clock_s) || !std::isfinite(m.end_clock_s) ||
-      !std::isfinite(m.daily_penalty_s))
-    return bad("a time is not a number");
-  double clock_s = m.start_clock_s;
-  for (std::size_t i = 0; i < m.visits.size(); ++i) {
-    const auto& v = m.visits[i];
-    if (v.poi != static_cast<int>(i) + 1)
-      return bad(fmt::format("visit {} is at POI {}, expected POI {}", i + 1, v.poi, i + 1));
-    if (!std::isfinite(v.clock_s) || v.clock_s < clock_s)
-      return bad(fmt::format("POI {}: clock time {} goes backwards (before {})", v.poi,
-                             format_clock(v.clock_s), format_clock(clock_s)));
-    if (v.hour != hour_of(v.clock_s))
-      return bad(fmt::format("POI {}: hour {} is not the hour of {}", v.poi, v.hour,
-                             format_clock(v.clock_s)));
-    if (!std::isfinite(v.gain_s) || !std::isfinite(v.penalty_s) || v.gain_s < 0 || v.penalty_s < 0)
-      return bad(fmt::format("POI {}: gain and penalty must be times >= 0", v.poi));
-    clock_s = v.clock_s;
-  }
-  if (m.end_clock_s < clock_s)
-    return bad(fmt::format("end clock {} is before the last visit ({})",
-                           format_clock(m.end_clock_s), format_clock(clock_s)));
-
+  if (read_only_) return bad("the store was opened read-only");
+  if (auto problem = values_problem(m)) return bad(*problem);
   SQLite::Statement first(*db_,
                           "SELECT fingerprint, plan_name, (SELECT count(*) FROM visits WHERE "
                           "mission_id = missions.id) FROM missions ORDER BY id LIMIT 1");
@@ -318,6 +492,15 @@ Expected<std::int64_t> Store::insert_mission(const MissionRecord& m) {
       visit.exec();
       visit.reset();
     }
+    // The checksum over the row as stored (recorded_at is the store's clock).
+    SQLite::Statement recorded(*db_, "SELECT recorded_at FROM missions WHERE id = ?");
+    recorded.bind(1, id);
+    if (!recorded.executeStep()) throw std::logic_error("the mission just inserted is missing");
+    SQLite::Statement sum(*db_, "UPDATE missions SET checksum = ? WHERE id = ?");
+    sum.bind(1, static_cast<std::int64_t>(
+                    rows::checksum(rows::row_of(m, id, recorded.getColumn(0).getString()))));
+    sum.bind(2, id);
+    sum.exec();
     transaction.commit();
     return id;
   } catch (const std::exception& e) {
@@ -370,13 +553,9 @@ Status Store::integrity_check() const {
       if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
     }
     if (!problems.empty()) return Error{fmt::format("{}: integrity_check: {}", path_, problems)};
-    SQLite::Statement half(*db_,
-                           "SELECT id, visit_count, (SELECT count(*) FROM visits WHERE "
-                           "mission_id = missions.id) AS n FROM missions WHERE n != visit_count");
-    if (half.executeStep())
-      return Error{fmt::format("{}: mission {} has {} of its {} visits", path_,
-                               half.getColumn(0).getInt64(), half.getColumn(2).getInt64(),
-                               half.getColumn(1).getInt64())};
+    auto meaning = audit();
+    if (!meaning) return meaning.error();
+    if (!meaning->empty()) return Error{fmt::format("{}: {}", path_, meaning->front().message())};
     return Ok{};
   } catch (const std::exception& e) {
     return failure(e, "checking integrity");

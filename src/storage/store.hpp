@@ -7,7 +7,10 @@
 // is written in ONE transaction: a crash at any moment leaves all of it or none of it.
 // Safety: a file that is not SQLite, not a staygo store, fails quick_check or comes from a newer
 // schema is refused with a message and never written to. A store locked by another writer is
-// waited for (busy timeout), then reported.
+// waited for (busy timeout), then reported (ErrorCode::store_locked, told apart from a corrupt
+// store, ErrorCode::store_corrupt).
+// Meaning: every open also checks what the rows say (see Problem) and each mission's checksum;
+// a store with problems is refused for writing until `repair` drops the bad missions.
 // Thread safety: a Store is one connection; use it from one thread at a time. Other processes
 // (and other Store objects) may read the same file concurrently; writers are serialised by
 // SQLite's lock.
@@ -57,18 +60,45 @@ struct MissionRecord {
   std::vector<policies::VisitOutcome> visits;  // POIs 1..n in visiting order
 };
 
-// Schema versions this build knows: 1 (missions, visits, settings) and 2 (adds
+// Schema versions this build knows: 1 (missions, visits, settings), 2 (adds
 // missions.visit_count, so a half-written mission is detectable, missions.stream, and a unique
-// index on
-// (fingerprint, day, start_clock_s), so a mission cannot be stored twice).
-inline constexpr int kSchemaVersion = 2;
+// index on (fingerprint, day, start_clock_s), so a mission cannot be stored twice) and 3 (adds
+// a checksum to every mission and to the settings; storage/rows.hpp).
+inline constexpr int kSchemaVersion = 3;
 
-enum class OpenMode { create_if_missing, must_exist };
+enum class OpenMode {
+  create_if_missing,  // read-write: creates a new store, migrates an older one
+  must_exist,         // read-write: the file must already be a store
+  // SQLITE_OPEN_READONLY: never creates, migrates or writes the file. An empty file, a file
+  // that is not SQLite, an empty or foreign SQLite database are refused before SQLite opens
+  // them. Reads every schema version this build knows. (SQLite itself may leave its -wal and
+  // -shm side files beside a store in WAL mode: a reader needs them while a writer may be
+  // active; the store's own file is never written.)
+  read_only,
+};
 
 struct OpenOptions {
   OpenMode mode = OpenMode::create_if_missing;
   int busy_timeout_ms = 5000;
   Settings settings_for_new;  // used only when the store is created
+};
+
+// A problem of meaning the store's checks found on open: a mission whose visit count
+// disagrees with its visits (a half mission), a visit outside the plan, a value outside its
+// range, a checksum that does not match (a change SQLite cannot see), visits without their
+// mission, settings outside their ranges.
+struct Problem {
+  // The mission at fault (dropping it repairs the store); nullopt for the settings, which no
+  // repair can fix.
+  std::optional<std::int64_t> mission;
+  std::string where;  // "mission 4 (day 3 starting 08:00:00)", "settings"
+  std::string what;   // "has 25 of its 50 visits"
+  std::string message() const { return where + ": " + what; }
+};
+
+struct RepairReport {
+  std::vector<std::string> dropped;  // one line per dropped mission, with its problems
+  std::int64_t missions_left = 0;
 };
 
 class Store {
@@ -96,19 +126,38 @@ class Store {
   // check_new_mission, then the mission and its visits in one transaction. Returns its id.
   Expected<std::int64_t> insert_mission(const MissionRecord& mission);
 
+  // The problems of meaning found when the store was opened (empty: the store is sound). A
+  // store with problems opens read-only only; a read-write open is refused.
+  const std::vector<Problem>& problems() const { return problems_; }
+  bool read_only() const { return read_only_; }
+  // "F: 2 problems (the first); `staygo history --check --db F` lists them, ...": one line.
+  std::string problem_summary() const;
+
+  // Drops every mission with a problem (and visits without a mission) in one transaction, and
+  // says what it dropped. Settings outside their ranges cannot be repaired: refused, nothing
+  // changed. The missions that remain are untouched, so they replay as before.
+  static Expected<RepairReport> repair(const std::string& path, int busy_timeout_ms = 5000);
+
   // Every row of every table and the schema version, as text: equal dumps, equal stores.
   Expected<std::string> dump() const;
-  // PRAGMA integrity_check, plus every mission holding all its visits.
+  // PRAGMA integrity_check, plus the checks of meaning (problems()) run again now.
   Status integrity_check() const;
 
  private:
   Store() = default;
+  static Expected<Store> open_internal(const std::string& path, const OpenOptions& options,
+                                       bool refuse_problems);
+  Expected<std::vector<Problem>> audit() const;
   Status check_locked(const MissionRecord& mission) const;
   Error failure(const std::exception& e, const std::string& doing) const;
 
   std::string path_;
   Settings settings_;
   int busy_timeout_ms_ = 0;
+  int version_ = 0;
+  bool read_only_ = false;
+  std::optional<std::int64_t> settings_checksum_;
+  std::vector<Problem> problems_;
   std::unique_ptr<SQLite::Database> db_;
 };
 

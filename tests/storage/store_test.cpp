@@ -1,6 +1,7 @@
 // The experience store: round trip, refusals that leave the file unchanged, schema migration,
 // corrupt and foreign files, locks.
 #include <SQLiteCpp/SQLiteCpp.h>
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -141,8 +142,9 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
   }
   auto store = Store::open(path);
   ASSERT_TRUE(store) << store.error().message;
-  EXPECT_EQ(store->schema_version(), 2);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().memory, std::optional<int>(8));
+  EXPECT_TRUE(store->problems().empty());
   auto missions = store->missions();
   ASSERT_TRUE(missions);
   ASSERT_EQ(missions->size(), 1u);
@@ -171,14 +173,20 @@ TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
   ASSERT_TRUE(Store::open(path));
   {
     SQLite::Database db(path, SQLite::OPEN_READWRITE);
-    db.exec("PRAGMA user_version = 3");
+    db.exec(fmt::format("PRAGMA user_version = {}", kSchemaVersion + 1));
   }
   const auto bytes = file_bytes(path);
-  auto store = Store::open(path);
-  ASSERT_FALSE(store);
-  EXPECT_NE(store.error().message.find("schema version 3 is newer"), std::string::npos)
-      << store.error().message;
-  EXPECT_EQ(file_bytes(path), bytes);
+  for (const auto mode : {OpenMode::create_if_missing, OpenMode::read_only}) {
+    OpenOptions options;
+    options.mode = mode;
+    auto store = Store::open(path, options);
+    ASSERT_FALSE(store);
+    EXPECT_NE(
+        store.error().message.find(fmt::format("schema version {} is newer", kSchemaVersion + 1)),
+        std::string::npos)
+        << store.error().message;
+    EXPECT_EQ(file_bytes(path), bytes);
+  }
 }
 
 TEST(Store, RefusesFilesThatAreNotStoresAndNeverOverwritesThem) {

@@ -1,0 +1,170 @@
+#include "storage/rows.hpp"
+
+#include <SQLiteCpp/SQLiteCpp.h>
+#include <fmt/format.h>
+#include <sqlite3.h>
+#include <zlib.h>
+
+#include <map>
+
+#include "storage/store.hpp"
+
+namespace staygo::storage::rows {
+
+std::optional<std::pair<Settings, std::optional<std::int64_t>>> read_settings(SQLite::Database& db,
+                                                                              int version) {
+  SQLite::Statement q(db, fmt::format("SELECT regressor, memory_h, reset, op_time_s, seed, {} FROM "
+                                      "settings WHERE id = 1",
+                                      version >= 3 ? "checksum" : "NULL"));
+  if (!q.executeStep()) return std::nullopt;
+  Settings s;
+  s.regressor = q.getColumn(0).getString();
+  if (q.getColumn(1).isNull())
+    s.memory.reset();
+  else
+    s.memory = q.getColumn(1).getInt();
+  s.reset = q.getColumn(2).getString();
+  s.op_time_s = q.getColumn(3).getDouble();
+  s.seed = static_cast<std::uint64_t>(q.getColumn(4).getInt64());
+  std::optional<std::int64_t> sum;
+  if (!q.getColumn(5).isNull()) sum = q.getColumn(5).getInt64();
+  return std::pair{s, sum};
+}
+
+StoredRows read_rows(SQLite::Database& db, int version) {
+  StoredRows out;
+  // One read transaction, so a concurrent writer cannot slip a mission in between the two
+  // queries (WAL readers see one snapshot); inside the caller's, when it has one (migration,
+  // repair).
+  std::optional<SQLite::Transaction> snapshot;
+  if (sqlite3_get_autocommit(db.getHandle()) != 0)
+    snapshot.emplace(db, SQLite::TransactionBehavior::DEFERRED);
+  const std::string visit_count =
+      version >= 2 ? "visit_count"
+                   : "(SELECT count(*) FROM visits WHERE visits.mission_id = missions.id)";
+  const std::string stream = version >= 2 ? "stream" : "0";
+  const std::string checksum = version >= 3 ? "checksum" : "NULL";
+  SQLite::Statement m(db, fmt::format("SELECT id, plan_name, fingerprint, day, start_clock_s, "
+                                      "end_clock_s, daily_penalty_s, reset, recorded_at, {}, {}, "
+                                      "{} FROM missions ORDER BY id",
+                                      visit_count, stream, checksum));
+  std::map<std::int64_t, std::size_t> index;
+  while (m.executeStep()) {
+    MissionRow r;
+    r.id = m.getColumn(0).getInt64();
+    r.plan_name = m.getColumn(1).getString();
+    r.fingerprint = m.getColumn(2).getString();
+    r.day = m.getColumn(3).getInt64();
+    r.start_clock_s = m.getColumn(4).getDouble();
+    r.end_clock_s = m.getColumn(5).getDouble();
+    r.daily_penalty_s = m.getColumn(6).getDouble();
+    r.reset = m.getColumn(7).getInt64();
+    r.recorded_at = m.getColumn(8).getString();
+    r.visit_count = m.getColumn(9).getInt64();
+    r.stream = m.getColumn(10).getInt64();
+    if (!m.getColumn(11).isNull()) r.checksum = m.getColumn(11).getInt64();
+    index[r.id] = out.missions.size();
+    out.missions.push_back(std::move(r));
+  }
+  SQLite::Statement v(db,
+                      "SELECT mission_id, poi, clock_s, hour, decision, event, gain_s, penalty_s "
+                      "FROM visits ORDER BY mission_id, poi");
+  while (v.executeStep()) {
+    const auto id = v.getColumn(0).getInt64();
+    const auto at = index.find(id);
+    if (at == index.end()) {
+      if (out.orphans.empty() || out.orphans.back().first != id) out.orphans.emplace_back(id, 0);
+      ++out.orphans.back().second;
+      continue;
+    }
+    VisitRow visit;
+    visit.poi = v.getColumn(1).getInt64();
+    visit.clock_s = v.getColumn(2).getDouble();
+    visit.hour = v.getColumn(3).getInt64();
+    visit.decision = v.getColumn(4).getString();
+    visit.event = v.getColumn(5).getInt64();
+    visit.gain_s = v.getColumn(6).getDouble();
+    visit.penalty_s = v.getColumn(7).getDouble();
+    out.missions[at->second].visits.push_back(std::move(visit));
+  }
+  if (snapshot) snapshot->commit();
+  return out;
+}
+
+MissionRow row_of(const MissionRecord& m, std::int64_t id, const std::string& recorded_at) {
+  MissionRow r;
+  r.id = id;
+  r.plan_name = m.plan_name;
+  r.fingerprint = m.fingerprint;
+  r.day = m.day;
+  r.start_clock_s = m.start_clock_s;
+  r.end_clock_s = m.end_clock_s;
+  r.daily_penalty_s = m.daily_penalty_s;
+  r.reset = m.reset ? 1 : 0;
+  r.recorded_at = recorded_at;
+  r.visit_count = static_cast<std::int64_t>(m.visits.size());
+  r.stream = static_cast<std::int64_t>(m.stream);
+  for (const auto& v : m.visits) {
+    r.visits.push_back({v.poi, v.clock_s, v.hour,
+                        v.decision == policies::Decision::go ? "go" : "wait", v.event ? 1 : 0,
+                        v.gain_s, v.penalty_s});
+  }
+  return r;
+}
+
+MissionRecord record_of(const MissionRow& r) {
+  MissionRecord m;
+  m.id = r.id;
+  m.plan_name = r.plan_name;
+  m.fingerprint = r.fingerprint;
+  m.day = static_cast<int>(r.day);
+  m.stream = static_cast<std::uint64_t>(r.stream);
+  m.start_clock_s = r.start_clock_s;
+  m.end_clock_s = r.end_clock_s;
+  m.daily_penalty_s = r.daily_penalty_s;
+  m.reset = r.reset != 0;
+  m.recorded_at = r.recorded_at;
+  for (const auto& v : r.visits) {
+    policies::VisitOutcome visit;
+    visit.poi = static_cast<int>(v.poi);
+    visit.clock_s = v.clock_s;
+    visit.hour = static_cast<int>(v.hour);
+    visit.decision = v.decision == "go" ? policies::Decision::go : policies::Decision::wait;
+    visit.event = v.event != 0;
+    visit.gain_s = v.gain_s;
+    visit.penalty_s = v.penalty_s;
+    m.visits.push_back(visit);
+  }
+  return m;
+}
+
+namespace {
+
+std::uint32_t crc32_of(const std::string& text) {
+  return static_cast<std::uint32_t>(
+      ::crc32(0L, reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
+}
+
+}  // namespace
+
+// The canonical text: every column in a fixed order, doubles in their shortest exact form (fmt
+// "{}" round-trips), fields separated by a byte that never occurs in them unescaped.
+std::uint32_t checksum(const MissionRow& r) {
+  fmt::memory_buffer text;
+  fmt::format_to(std::back_inserter(text),
+                 "mission\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1e",
+                 r.id, r.plan_name, r.fingerprint, r.day, r.start_clock_s, r.end_clock_s,
+                 r.daily_penalty_s, r.reset, r.recorded_at, r.visit_count, r.stream);
+  for (const auto& v : r.visits)
+    fmt::format_to(std::back_inserter(text), "{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1e", v.poi,
+                   v.clock_s, v.hour, v.decision, v.event, v.gain_s, v.penalty_s);
+  return crc32_of(fmt::to_string(text));
+}
+
+std::uint32_t checksum(const Settings& s) {
+  return crc32_of(fmt::format("settings\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", s.regressor,
+                              s.memory ? std::to_string(*s.memory) : std::string("inf"), s.reset,
+                              s.op_time_s, s.seed));
+}
+
+}  // namespace staygo::storage::rows

@@ -1,0 +1,76 @@
+#pragma once
+// The store's rows as SQLite holds them (internal to the storage module and its tests): the
+// raw values, before any interpretation, so a value edited or flipped outside staygo (a
+// decision 'gx', an event 7, a POI beyond the plan) is seen as it is, and checksums are
+// computed over exactly what is stored.
+//
+// Checksums (schema version 3): each mission row carries the CRC-32 (zlib) of a canonical text
+// of its columns and of all its visits' columns; the settings row carries the CRC-32 of the
+// settings. They are written in the same transaction as the rows and checked on every open,
+// so a byte changed inside a page (which SQLite's quick_check does not read) is found.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace SQLite {
+class Database;
+}
+
+namespace staygo::storage {
+struct Settings;
+struct MissionRecord;
+}  // namespace staygo::storage
+
+namespace staygo::storage::rows {
+
+struct VisitRow {
+  std::int64_t poi = 0;
+  double clock_s = 0;
+  std::int64_t hour = 0;
+  std::string decision;  // 'wait' | 'go'
+  std::int64_t event = 0;
+  double gain_s = 0;
+  double penalty_s = 0;
+};
+
+struct MissionRow {
+  std::int64_t id = 0;
+  std::string plan_name;
+  std::string fingerprint;
+  std::int64_t day = 0;
+  double start_clock_s = 0;
+  double end_clock_s = 0;
+  double daily_penalty_s = 0;
+  std::int64_t reset = 0;
+  std::string recorded_at;
+  std::int64_t visit_count = 0;          // schema >= 2; before: the visits found
+  std::int64_t stream = 0;               // schema >= 2; before: 0
+  std::optional<std::int64_t> checksum;  // schema >= 3; NULL before the migration filled it
+  std::vector<VisitRow> visits;          // ordered by POI
+};
+
+struct StoredRows {
+  std::vector<MissionRow> missions;  // ordered by id
+  // Visits whose mission row does not exist (mission id -> count).
+  std::vector<std::pair<std::int64_t, std::int64_t>> orphans;
+};
+
+// The settings row (id = 1) as stored, and its checksum (schema >= 3, NULL before).
+std::optional<std::pair<Settings, std::optional<std::int64_t>>> read_settings(SQLite::Database& db,
+                                                                              int version);
+
+// Reads every mission and visit of a store of schema `version` (1..3) as stored. Throws
+// SQLite::Exception.
+StoredRows read_rows(SQLite::Database& db, int version);
+
+// The mission as the store writes it (decision text, 0/1 flags).
+MissionRow row_of(const MissionRecord& mission, std::int64_t id, const std::string& recorded_at);
+// The mission as the advisor reads it.
+MissionRecord record_of(const MissionRow& row);
+
+std::uint32_t checksum(const MissionRow& mission);
+std::uint32_t checksum(const Settings& settings);
+
+}  // namespace staygo::storage::rows
