@@ -18,14 +18,16 @@ namespace {
 
 struct AdviseOptions {
   SetupOptions setup;
-  PolicyOptions policy;
+  PolicyOptions learned;  // --regressor, --memory, --reset, --op-time
   std::string db;
   std::string start;
+  std::string policy;  // empty: the store's (a store not created yet: learned)
   bool json = false;
 };
 
 nlohmann::json settings_json(const storage::Settings& s) {
-  return {{"regressor", s.regressor},
+  return {{"policy", s.policy},
+          {"regressor", s.regressor},
           {"memory", s.memory ? nlohmann::json(*s.memory) : nlohmann::json("inf")},
           {"reset", s.reset},
           {"op_time_s", s.op_time_s},
@@ -39,17 +41,23 @@ int run_advise(const AdviseOptions& o) {
   if (!setup) return input_error(setup.error().message);
   // Advice never creates or writes a store: without one there is simply no experience yet (and
   // the settings are those a new store would get from the options).
-  auto settings = new_store_settings(o.policy);
+  auto settings = new_store_settings(o.learned);
   if (!settings) return input_error(settings.error().message);
   std::error_code ec;
   const bool exists = std::filesystem::exists(o.db, ec);
+  if (!o.policy.empty() && o.policy != "learned" && o.policy != "adaptive")
+    return input_error(fmt::format("--policy: '{}' is not learned or adaptive", o.policy));
+  settings->policy = o.policy.empty() ? "learned" : o.policy;
   storage::OpenOptions open;
   open.mode = exists ? storage::OpenMode::read_only : storage::OpenMode::create_if_missing;
   open.settings_for_new = *settings;
   auto advisor = storage::Advisor::open(exists ? o.db : ":memory:", open);
   if (!advisor) return store_error(advisor.error());
+  if (!o.policy.empty() && advisor->settings().policy != o.policy)
+    return input_error(fmt::format("--policy {}: {} was created with the {} policy", o.policy, o.db,
+                                   advisor->settings().policy));
   if (exists) {
-    if (auto same = check_store_settings(o.policy, advisor->settings(), o.db); !same)
+    if (auto same = check_store_settings(o.learned, advisor->settings(), o.db); !same)
       return input_error(same.error().message);
   }
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
@@ -97,8 +105,10 @@ const Registration registration{
       app.add_option("--db", o->db, "Experience store (SQLite); a missing file means no experience")
           ->required();
       o->setup.add_to(app, /*with_world=*/false, /*with_scenario=*/false);
-      o->policy.add_learned_to(app);
+      o->learned.add_learned_to(app);
       app.add_option("--start", o->start, "Mission start clock HH:MM[:SS]")->required();
+      app.add_option("--policy", o->policy,
+                     "learned or adaptive; default: the store's (a new store: learned)");
       app.add_flag("--json", o->json, "Write JSON instead of a table");
       return [o] { return run_advise(*o); };
     },

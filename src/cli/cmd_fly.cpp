@@ -72,6 +72,12 @@ class AdvisorPolicy final : public policies::Policy {
     }
     return advice->decision;
   }
+  // Each result goes to the advisor as soon as it is known, so the policy learns in flight.
+  void observe(const policies::VisitOutcome& visit) override {
+    if (!status_) return;
+    if (auto s = advisor_.record_visit(visit.poi, visit.clock_s, visit.decision, visit.event); !s)
+      status_ = s.error();
+  }
   const Status& status() const { return status_; }
 
  private:
@@ -109,15 +115,8 @@ int run_fly(const FlyOptions& o) {
   int day = events_spec ? events_spec->day : 0;
   const std::uint64_t stream = events_spec ? static_cast<std::uint64_t>(events_spec->trace) : 0;
   if (!o.db.empty()) {
-    if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
-    auto settings = new_store_settings(o.policy);
-    if (!settings) return input_error(settings.error().message);
-    storage::OpenOptions open;
-    open.settings_for_new = *settings;
-    auto opened = storage::Advisor::open(o.db, open);
+    auto opened = open_store_advisor(o.db, o.policy);
     if (!opened) return store_error(opened.error());
-    if (auto same = check_store_settings(o.policy, opened->settings(), o.db); !same)
-      return input_error(same.error().message);
     advisor.emplace(std::move(*opened));
     for (const auto& warning : advisor->warnings())
       fmt::print(stderr, "staygo: warning: {}\n", warning);
@@ -188,13 +187,7 @@ int run_fly(const FlyOptions& o) {
     return 1;
   }
   if (advisor) {
-    for (const auto& v : result->visits) {
-      if (auto s = advisor->record_visit(v.poi, v.clock_s, v.decision, v.event); !s) {
-        log(fmt::format("store {}: {}; nothing was recorded", o.db, s.error().message));
-        advisor->abandon_mission();
-        return 1;
-      }
-    }
+    // Every visit was recorded in flight (AdvisorPolicy::observe).
     auto summary = advisor->end_mission(result->end_clock_s);
     if (!summary) {
       log(fmt::format("store {}: {}; nothing was recorded", o.db, summary.error().message));

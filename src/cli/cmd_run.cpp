@@ -58,17 +58,10 @@ int run_run(const RunOptions& o) {
   int first_day = 0;
   if (!o.db_file.empty()) {
     // The campaign continues the store's: its missions are the days already flown.
-    if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
     if (traces->size() != 1)
       return input_error("--db: one store holds one campaign: give one trace");
-    auto settings = new_store_settings(o.policy);
-    if (!settings) return input_error(settings.error().message);
-    storage::OpenOptions open;
-    open.settings_for_new = *settings;
-    auto opened = storage::Advisor::open(o.db_file, open);
+    auto opened = open_store_advisor(o.db_file, o.policy);
     if (!opened) return store_error(opened.error());
-    if (auto same = check_store_settings(o.policy, opened->settings(), o.db_file); !same)
-      return input_error(same.error().message);
     advisor.emplace(std::move(*opened));
     auto stored = advisor->missions();
     if (!stored) return input_error(stored.error().message);

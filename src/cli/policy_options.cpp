@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "learning/regressor.hpp"
+#include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/static_policies.hpp"
 
@@ -10,7 +11,7 @@ namespace staygo::cli {
 
 void PolicyOptions::add_to(CLI::App& app, const std::string& default_policy) {
   policy = default_policy;
-  app.add_option("--policy", policy, "Policy: wait, go, random, oracle or learned")
+  app.add_option("--policy", policy, "Policy: wait, go, random, oracle, learned or adaptive")
       ->capture_default_str();
   add_learned_to(app);
 }
@@ -37,6 +38,7 @@ bool given(const CLI::Option* option) { return option != nullptr && option->coun
 
 Status check_store_settings(const PolicyOptions& o, const storage::Settings& stored,
                             const std::string& db) {
+  if (stored.policy != "learned") return Ok{};  // the learned options do not apply
   auto memory = policies::parse_memory(o.memory);
   if (!memory) return Error{"--memory: " + memory.error().message};
   std::string differing;
@@ -57,8 +59,14 @@ Status check_store_settings(const PolicyOptions& o, const storage::Settings& sto
 Expected<storage::Settings> new_store_settings(const PolicyOptions& o) {
   auto config = learned_config(o);
   if (!config) return config.error();
-  return storage::Settings{config->regressor, config->memory, o.reset, config->op_time_s,
-                           config->seed};
+  storage::Settings settings;
+  settings.policy = o.policy == "adaptive" ? "adaptive" : "learned";
+  settings.regressor = config->regressor;
+  settings.memory = config->memory;
+  settings.reset = o.reset;
+  settings.op_time_s = config->op_time_s;
+  settings.seed = config->seed;
+  return settings;
 }
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options) {
@@ -78,6 +86,24 @@ Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options) {
   return config;
 }
 
+Expected<storage::Advisor> open_store_advisor(const std::string& path,
+                                              const PolicyOptions& options) {
+  if (options.policy != "learned" && options.policy != "adaptive")
+    return Error{"--db needs --policy learned or adaptive"};
+  auto settings = new_store_settings(options);
+  if (!settings) return settings.error();
+  storage::OpenOptions open;
+  open.settings_for_new = *settings;
+  auto opened = storage::Advisor::open(path, open);
+  if (!opened) return opened.error();
+  if (opened->settings().policy != options.policy)
+    return Error{fmt::format("--policy {}: {} was created with the {} policy", options.policy, path,
+                             opened->settings().policy)};
+  if (auto same = check_store_settings(options, opened->settings(), path); !same)
+    return same.error();
+  return opened;
+}
+
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world) {
   if (options.policy == "learned") {
@@ -85,6 +111,8 @@ Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& opt
     if (!config) return config.error();
     return std::unique_ptr<policies::Policy>(std::make_unique<policies::LearnedPolicy>(*config));
   }
+  if (options.policy == "adaptive")
+    return std::unique_ptr<policies::Policy>(std::make_unique<policies::AdaptivePolicy>());
   auto made = policies::make_static_policy(options.policy, world);
   if (!made) return Error{"--policy: " + made.error().message};
   return made;

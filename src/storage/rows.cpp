@@ -13,9 +13,10 @@ namespace staygo::storage::rows {
 
 std::optional<std::pair<Settings, std::optional<std::int64_t>>> read_settings(SQLite::Database& db,
                                                                               int version) {
-  SQLite::Statement q(db, fmt::format("SELECT regressor, memory_h, reset, op_time_s, seed, {} FROM "
-                                      "settings WHERE id = 1",
-                                      version >= 3 ? "checksum" : "NULL"));
+  SQLite::Statement q(
+      db, fmt::format("SELECT regressor, memory_h, reset, op_time_s, seed, {}, {} "
+                      "FROM settings WHERE id = 1",
+                      version >= 4 ? "checksum" : "NULL", version >= 3 ? "policy" : "'learned'"));
   if (!q.executeStep()) return std::nullopt;
   Settings s;
   s.regressor = q.getColumn(0).getString();
@@ -28,6 +29,7 @@ std::optional<std::pair<Settings, std::optional<std::int64_t>>> read_settings(SQ
   s.seed = static_cast<std::uint64_t>(q.getColumn(4).getInt64());
   std::optional<std::int64_t> sum;
   if (!q.getColumn(5).isNull()) sum = q.getColumn(5).getInt64();
+  s.policy = q.getColumn(6).getString();
   return std::pair{s, sum};
 }
 
@@ -43,7 +45,7 @@ StoredRows read_rows(SQLite::Database& db, int version) {
       version >= 2 ? "visit_count"
                    : "(SELECT count(*) FROM visits WHERE visits.mission_id = missions.id)";
   const std::string stream = version >= 2 ? "stream" : "0";
-  const std::string checksum = version >= 3 ? "checksum" : "NULL";
+  const std::string checksum = version >= 4 ? "checksum" : "NULL";
   SQLite::Statement m(db, fmt::format("SELECT id, plan_name, fingerprint, day, start_clock_s, "
                                       "end_clock_s, daily_penalty_s, reset, recorded_at, {}, {}, "
                                       "{} FROM missions ORDER BY id",
@@ -162,7 +164,7 @@ std::uint32_t checksum(const MissionRow& r) {
 }
 
 std::uint32_t checksum(const Settings& s) {
-  return crc32_of(fmt::format("settings\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", s.regressor,
+  return crc32_of(fmt::format("settings\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", s.policy, s.regressor,
                               s.memory ? std::to_string(*s.memory) : std::string("inf"), s.reset,
                               s.op_time_s, s.seed));
 }

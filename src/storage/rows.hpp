@@ -4,7 +4,7 @@
 // decision 'gx', an event 7, a POI beyond the plan) is seen as it is, and checksums are
 // computed over exactly what is stored.
 //
-// Checksums (schema version 3): each mission row carries the CRC-32 (zlib) of a canonical text
+// Checksums (schema version 4): each mission row carries the CRC-32 (zlib) of a canonical text
 // of its columns and of all its visits' columns; the settings row carries the CRC-32 of the
 // settings. They are written in the same transaction as the rows and checked on every open,
 // so a byte changed inside a page (which SQLite's quick_check does not read) is found.
@@ -57,11 +57,12 @@ struct StoredRows {
   std::vector<std::pair<std::int64_t, std::int64_t>> orphans;
 };
 
-// The settings row (id = 1) as stored, and its checksum (schema >= 3, NULL before).
+// The settings row (id = 1) as stored (policy: schema >= 3, else learned), and its checksum
+// (schema >= 4, NULL before).
 std::optional<std::pair<Settings, std::optional<std::int64_t>>> read_settings(SQLite::Database& db,
                                                                               int version);
 
-// Reads every mission and visit of a store of schema `version` (1..3) as stored. Throws
+// Reads every mission and visit of a store of schema `version` (1..4) as stored. Throws
 // SQLite::Exception.
 StoredRows read_rows(SQLite::Database& db, int version);
 

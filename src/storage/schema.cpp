@@ -62,6 +62,16 @@ void migrate_to_v2(SQLite::Database& db) {
 }
 
 void migrate_to_v3(SQLite::Database& db) {
+  // Which policy the store's missions are replayed through: the paper's learned policy (every
+  // store before version 3) or the adaptive one (src/policies/README.md).
+  db.exec(R"sql(
+    ALTER TABLE settings ADD COLUMN policy TEXT NOT NULL DEFAULT 'learned'
+      CHECK (policy IN ('learned', 'adaptive'));
+  )sql");
+  db.exec("PRAGMA user_version = 3");
+}
+
+void migrate_to_v4(SQLite::Database& db) {
   // Checksums: of each mission's row and visits, and of the settings (storage/rows.hpp), so a
   // change SQLite cannot see (a byte flipped inside a page) is found on open. Existing rows get
   // theirs now: the migration vouches for what the store holds at that moment.
@@ -69,7 +79,7 @@ void migrate_to_v3(SQLite::Database& db) {
     ALTER TABLE missions ADD COLUMN checksum INTEGER;
     ALTER TABLE settings ADD COLUMN checksum INTEGER;
   )sql");
-  const auto stored = rows::read_rows(db, 2);
+  const auto stored = rows::read_rows(db, 3);
   SQLite::Statement update(db, "UPDATE missions SET checksum = ? WHERE id = ?");
   for (const auto& m : stored.missions) {
     update.bind(1, static_cast<std::int64_t>(rows::checksum(m)));
@@ -77,12 +87,12 @@ void migrate_to_v3(SQLite::Database& db) {
     update.exec();
     update.reset();
   }
-  if (const auto settings = rows::read_settings(db, 2)) {
+  if (const auto settings = rows::read_settings(db, 3)) {
     SQLite::Statement set(db, "UPDATE settings SET checksum = ? WHERE id = 1");
     set.bind(1, static_cast<std::int64_t>(rows::checksum(settings->first)));
     set.exec();
   }
-  db.exec("PRAGMA user_version = 3");
+  db.exec("PRAGMA user_version = 4");
 }
 
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
@@ -92,6 +102,7 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   // a new store at once do not both create it.
   SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
   int version = user_version(db);
+  const bool created = version == 0;
   if (version == 0) {
     migrate_to_v1(db);
     SQLite::Statement insert(db,
@@ -111,6 +122,13 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   // One function per version, applied in order.
   if (version < 2 && target >= 2) migrate_to_v2(db);
   if (version < 3 && target >= 3) migrate_to_v3(db);
+  // A new store's policy, before the checksums of version 4 are computed over the settings.
+  if (created && target >= 3) {
+    SQLite::Statement policy(db, "UPDATE settings SET policy = ? WHERE id = 1");
+    policy.bind(1, settings.policy);
+    policy.exec();
+  }
+  if (version < 4 && target >= 4) migrate_to_v4(db);
   transaction.commit();
 }
 

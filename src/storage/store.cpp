@@ -19,6 +19,8 @@
 namespace staygo::storage {
 
 Status validate(const Settings& settings) {
+  if (settings.policy != "learned" && settings.policy != "adaptive")
+    return Error{fmt::format("policy '{}' is not learned or adaptive", settings.policy)};
   if (settings.regressor != "linear" && settings.regressor != "tree" &&
       settings.regressor != "bayes")
     return Error{fmt::format("regressor '{}' is not linear, tree or bayes", settings.regressor)};
@@ -32,6 +34,7 @@ Status validate(const Settings& settings) {
 }
 
 std::string describe(const Settings& settings) {
+  if (settings.policy == "adaptive") return "adaptive";
   return fmt::format("{}, H = {}, {}, opT = {} s", settings.regressor,
                      settings.memory ? std::to_string(*settings.memory) : std::string("inf"),
                      settings.reset, settings.op_time_s);
@@ -260,7 +263,7 @@ Expected<std::vector<Problem>> Store::audit() const {
     std::vector<Problem> out;
     if (auto valid = validate(settings_); !valid)
       out.push_back({std::nullopt, "settings", valid.error().message});
-    if (version_ >= 3 && (!settings_checksum_ || *settings_checksum_ != rows::checksum(settings_)))
+    if (version_ >= 4 && (!settings_checksum_ || *settings_checksum_ != rows::checksum(settings_)))
       out.push_back(
           {std::nullopt, "settings", "they do not match their checksum (changed outside staygo)"});
     const auto stored = rows::read_rows(*db_, version_);
@@ -311,7 +314,7 @@ Expected<std::vector<Problem>> Store::audit() const {
                        (m.day == previous->day && m.start_clock_s <= previous->start_clock_s)))
         found.push_back(fmt::format("is not after mission {} (day {} starting {})", previous->id,
                                     previous->day, format_clock(previous->start_clock_s, 0)));
-      if (version_ >= 3) {
+      if (version_ >= 4) {
         if (!m.checksum)
           found.push_back("has no checksum");
         else if (static_cast<std::uint32_t>(*m.checksum) != rows::checksum(m) || *m.checksum < 0 ||

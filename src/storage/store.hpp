@@ -33,6 +33,7 @@ namespace staygo::storage {
 // replayed through it, so changing it later would rewrite the past). Defaults: the paper's
 // chosen configuration.
 struct Settings {
+  std::string policy = "learned";  // learned | adaptive (schema version 3 on)
   std::string regressor = "tree";  // linear | tree | bayes
   std::optional<int> memory = 12;  // H: entries kept per (poi, hour); nullopt = infinite
   std::string reset = "reset1";    // none | reset1 | reset2
@@ -62,9 +63,10 @@ struct MissionRecord {
 
 // Schema versions this build knows: 1 (missions, visits, settings), 2 (adds
 // missions.visit_count, so a half-written mission is detectable, missions.stream, and a unique
-// index on (fingerprint, day, start_clock_s), so a mission cannot be stored twice) and 3 (adds
-// a checksum to every mission and to the settings; storage/rows.hpp).
-inline constexpr int kSchemaVersion = 3;
+// index on (fingerprint, day, start_clock_s), so a mission cannot be stored twice), 3 (adds
+// settings.policy: learned for every older store) and 4 (adds a checksum to every mission and
+// to the settings; storage/rows.hpp).
+inline constexpr int kSchemaVersion = 4;
 
 enum class OpenMode {
   create_if_missing,  // read-write: creates a new store, migrates an older one

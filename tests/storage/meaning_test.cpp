@@ -3,7 +3,7 @@
 // reported by `history --check` (one line per problem, exit 1), refused for writing, and
 // repaired by `repair`, after which the remaining experience replays exactly as a store that
 // only ever held those missions. Read-only commands leave any file byte-identical. A
-// schema-2 store made by the previous code migrates to 3 with its checksums.
+// schema-2 store made by the previous code migrates to the current schema with its checksums.
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <fmt/core.h>
 #include <gtest/gtest.h>
@@ -331,7 +331,7 @@ TEST(StoreMeaning, AStoreMadeBySchema2MigratesWithItsChecksums) {
 
   auto migrated = Store::open(v2);  // read-write: migrates
   ASSERT_TRUE(migrated) << migrated.error().message;
-  EXPECT_EQ(migrated->schema_version(), 3);
+  EXPECT_EQ(migrated->schema_version(), kSchemaVersion);
   EXPECT_TRUE(migrated->problems().empty());
   EXPECT_TRUE(migrated->integrity_check());
   const auto missions = *migrated->missions();

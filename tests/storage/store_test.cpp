@@ -145,6 +145,7 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
   EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().memory, std::optional<int>(8));
   EXPECT_TRUE(store->problems().empty());
+  EXPECT_EQ(store->settings().policy, "learned");
   auto missions = store->missions();
   ASSERT_TRUE(missions);
   ASSERT_EQ(missions->size(), 1u);
@@ -165,6 +166,57 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
                         "end_clock_s, daily_penalty_s, reset) VALUES ('paper', 'fp1', 0, "
                         "28800, 1, 1, 0)"),
                SQLite::Exception);
+}
+
+TEST(Store, MigratesAVersion2StoreToTheLearnedPolicyAndKeepsItsMissions) {
+  TempDir dir;
+  const auto path = dir.file("v2.db");
+  Settings settings;
+  settings.reset = "reset2";
+  {
+    // The version-2 code path: a store as the build before the adaptive policy wrote it.
+    SQLite::Database db(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    schema::migrate(db, 2, settings);
+    ASSERT_EQ(schema::user_version(db), 2);
+    ASSERT_FALSE(db.execAndGet("SELECT count(*) FROM pragma_table_info('settings') WHERE "
+                               "name = 'policy'")
+                     .getInt());
+    db.exec(
+        "INSERT INTO missions (id, plan_name, fingerprint, day, start_clock_s, end_clock_s, "
+        "daily_penalty_s, reset, recorded_at, visit_count, stream) VALUES (3, 'paper', 'fp2', 0, "
+        "28800, 30000, 4.5, 1, '2025-01-01T00:00:00Z', 1, 9)");
+    db.exec("INSERT INTO visits VALUES (3, 1, 28900, 8, 'go', 1, 10, 20)");
+  }
+  auto store = Store::open(path);
+  ASSERT_TRUE(store) << store.error().message;
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
+  EXPECT_EQ(store->settings().policy, "learned");
+  EXPECT_EQ(store->settings().reset, "reset2");
+  auto missions = store->missions();
+  ASSERT_TRUE(missions);
+  ASSERT_EQ(missions->size(), 1u);
+  EXPECT_EQ((*missions)[0].stream, 9u);
+  EXPECT_TRUE((*missions)[0].reset);
+  ASSERT_EQ((*missions)[0].visits.size(), 1u);
+  EXPECT_TRUE((*missions)[0].visits[0].event);
+  EXPECT_TRUE(store->integrity_check());
+  // The new column refuses a policy this build does not know.
+  SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+  EXPECT_THROW(raw.exec("UPDATE settings SET policy = 'perceptron'"), SQLite::Exception);
+}
+
+TEST(Store, ANewStoreKeepsItsPolicy) {
+  TempDir dir;
+  OpenOptions options;
+  options.settings_for_new.policy = "adaptive";
+  ASSERT_TRUE(Store::open(dir.file("a.db"), options));
+  auto reopened = Store::open(dir.file("a.db"));  // the stored policy wins over the default
+  ASSERT_TRUE(reopened);
+  EXPECT_EQ(reopened->settings().policy, "adaptive");
+  options.settings_for_new.policy = "tree";
+  auto bad = Store::open(dir.file("b.db"), options);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("policy 'tree'"), std::string::npos) << bad.error().message;
 }
 
 TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
