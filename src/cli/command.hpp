@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/expected.hpp"
+
 namespace staygo::cli {
 
 using Runner = std::function<int()>;
@@ -45,5 +47,11 @@ int output_error(const std::string& message);
 // ends, in main), any other name goes through staygo::write_output_file (core/output_file.hpp).
 // Returns 0, or 1 after printing the error, which names the file.
 int write_output(const std::string& name, std::string_view content);
+
+// Exit status of a store that another process holds locked past the busy timeout: try again.
+inline constexpr int kExitStoreLocked = 3;
+// A store's failure: printed as input_error does; exit status kExitStoreLocked when the store
+// is locked, 2 otherwise (not a store, corrupt, refused).
+int store_error(const staygo::Error& error);
 
 }  // namespace staygo::cli

@@ -58,6 +58,11 @@ int run_and_close(const std::function<int()>& command) {
 
 }  // namespace
 
+int store_error(const staygo::Error& error) {
+  fmt::print(stderr, "staygo: {}\n", error.message);
+  return 2;
+}
+
 }  // namespace staygo::cli
 
 int main(int argc, char** argv) {
