@@ -48,7 +48,7 @@ def table_commands(text):
         names.add(row)
     # Rows listing several commands: `staygo record ...` / `history ...` / `export ...`.
     for row in re.findall(r"^\| `staygo [^|]*\|", text, flags=re.M):
-        names.update(re.findall(r"/ `([a-z]+) ", row))
+        names.update(re.findall(r"/ `(?:staygo )?([a-z]+) ", row))
     return names
 
 
