@@ -31,6 +31,7 @@ nlohmann::json params_json(const flight::FlightParams& p) {
           {"WPNAV_SPEED_DN", p.wpnav_speed_dn_mps * 100},
           {"WPNAV_ACCEL_Z", p.wpnav_accel_z_mps2 * 100},
           {"PSC_JERK_Z", p.psc_jerk_z_mps3},
+          {"WPNAV_RADIUS", p.wpnav_radius_m * 100},
           {"LAND_SPEED", p.land_speed_mps * 100},
           {"LAND_ALT_LOW", p.land_alt_low_m * 100},
           {"PSC_POSXY_P", p.psc_posxy_p},
@@ -44,7 +45,8 @@ nlohmann::json params_json(const flight::FlightParams& p) {
           {"STAYGO_ARRIVAL_SPEED", p.arrival_speed_mps},
           {"STAYGO_ACCEL_TC", p.accel_tc_s},
           {"STAYGO_TAKEOFF_DELAY", p.takeoff_delay_s},
-          {"STAYGO_LAND_DELAY", p.land_detect_delay_s}};
+          {"STAYGO_LAND_DELAY", p.land_detect_delay_s},
+          {"STAYGO_AUTO_START_DELAY", p.auto_start_delay_s}};
 }
 
 struct Options {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flight/auto_motion.hpp"
 #include "flight/motion.hpp"
 #include "flight/scurve.hpp"
 #include "flight/timings.hpp"
@@ -50,24 +51,14 @@ class KinematicModel final : public FlightModel {
   Profile profile_;
 };
 
-// First time in [lo, hi] at which the S-curve (or its last phase) satisfies the arrival rule;
-// on the final phase distance-to-go and speed both shrink, so the rule switches once.
-double scurve_arrival_s(const SCurve& curve, const FlightParams& p) {
-  const auto arrived = [&](double t) {
-    const AxisState s = curve.state_at(t);
-    return curve.distance_m() - s.pos_m <= p.arrival_radius_m &&
-           std::fabs(s.vel_mps) < p.arrival_speed_mps;
-  };
-  const double end_s = curve.duration_s();
-  if (arrived(0.0)) return 0.0;
-  double lo = std::max(0.0, end_s - curve.accel_phase_s());
-  if (arrived(lo)) lo = 0.0;  // short legs: search the whole curve
-  double hi = end_s;
-  for (int i = 0; i < 36; ++i) {  // ~1e-10 of the curve's length: far below a loop step
-    const double mid = 0.5 * (lo + hi);
-    (arrived(mid) ? hi : lo) = mid;
+// Flies an AutoMotion until the arrival rule holds (or guard_s passed); returns the time taken.
+double fly_auto_until_arrived(AutoMotion& motion, double guard_s) {
+  const double start_s = motion.time_s();
+  while (!motion.arrived()) {
+    if (motion.time_s() - start_s >= guard_s) return guard_s;
+    motion.step(kLoopDt_s);
   }
-  return hi;
+  return motion.time_s() - start_s;
 }
 
 }  // namespace
@@ -116,19 +107,33 @@ double land_mode_time_s(const FlightParams& p) {
 }
 
 double auto_leg_time_s(const FlightParams& p, double distance_m) {
-  return scurve_arrival_s(SCurve::rest_to_rest(SCurveLimits::from(p), distance_m), p);
+  // The table's AUTO legs start with the mode command: the start delay, then the S-curve.
+  return p.auto_start_delay_s + auto_leg_flight_time_s(p, distance_m);
+}
+
+double auto_leg_flight_time_s(const FlightParams& p, double distance_m) {
+  const Vector3d start(0.0, 0.0, p.mission_alt_m);
+  AutoMotion motion(p, start);
+  motion.set_destination(start + Vector3d(std::max(distance_m, 0.0), 0.0, 0.0));
+  return fly_auto_until_arrived(motion, time_guard_s(distance_m, p.wpnav_speed_mps));
 }
 
 double auto_penalty_time_s(const FlightParams& p, double leg_m, double proc_s) {
-  const SCurveLimits lim = SCurveLimits::from(p);
+  // The return is timed from DO_SET_MISSION_CURRENT; proc_s counts from the vehicle leaving
+  // wp_i (the SITL table shows no start delay in the penalty rows: calibration/README.md).
   const double leg_s = auto_leg_time_s(p, leg_m);
   if (proc_s >= leg_s) return leg_s;
-  const SCurve out = SCurve::rest_to_rest(lim, leg_m);
-  const AxisState at = out.state_at(std::max(proc_s, 0.0));
-  // Braking: an S-curve speed change from the current speed to rest (the current acceleration
-  // is ignored), then a fresh S-curve leg back to the start.
-  const SCurve brake = SCurve::stop_from(lim, at.vel_mps);
-  return brake.duration_s() + auto_leg_time_s(p, at.pos_m + brake.distance_m());
+  const Vector3d home(0.0, 0.0, p.mission_alt_m);
+  AutoMotion motion(p, home);
+  motion.set_destination(home + Vector3d(std::max(leg_m, 0.0), 0.0, 0.0));
+  const double guard_s = time_guard_s(leg_m, p.wpnav_speed_mps);
+  while (motion.time_s() < proc_s - 0.5 * kLoopDt_s) {
+    if (motion.arrived() || motion.time_s() > guard_s) return leg_s;
+    motion.step(kLoopDt_s);
+  }
+  if (motion.arrived()) return leg_s;
+  motion.set_destination(home);  // the current item set back to wp_i: replanned from here
+  return fly_auto_until_arrived(motion, guard_s);
 }
 
 std::string_view to_string(Profile profile) {

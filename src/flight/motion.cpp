@@ -35,20 +35,6 @@ void limit_accel_xy(const Vector2d& vel, Vector2d& accel, double accel_max) {
   accel = cross + unit * along;
 }
 
-// Largest speed along `direction` within the horizontal and vertical limits (kinematic_limit).
-double kinematic_limit(const Vector3d& direction, double max_xy, double max_down, double max_up) {
-  const double length = direction.norm();
-  if (!(length > 0.0) || !(max_xy > 0.0) || !(max_down > 0.0) || !(max_up > 0.0)) return 0.0;
-  const double dir_xy = direction.head<2>().norm() / length;
-  const double dir_z = direction.z() / length;
-  if (dir_xy == 0.0) return dir_z > 0.0 ? max_up : max_down;
-  if (dir_z == 0.0) return max_xy;
-  const double slope = dir_z / dir_xy;
-  const double max_z = slope > 0.0 ? max_up : max_down;
-  if (std::fabs(slope) < max_z / max_xy) return max_xy / dir_xy;
-  return std::fabs(max_z / dir_z);
-}
-
 // Horizontal jerk-limited shaping of (pos, vel, accel) towards a fixed destination: as
 // shape_pos_vel_accel_xy + shape_vel_accel_xy of ArduPilot 4.5-4.7 with zero desired velocity
 // and acceleration. Position error -> velocity by a square-root controller that brakes at half
@@ -97,6 +83,21 @@ void integrate(KinematicState& s, double dt) {
 }
 
 }  // namespace
+
+// Largest speed along `direction` within the horizontal and vertical limits (kinematic_limit).
+double kinematic_limit(const Eigen::Vector3d& direction, double max_xy, double max_down,
+                       double max_up) {
+  const double length = direction.norm();
+  if (!(length > 0.0) || !(max_xy > 0.0) || !(max_down > 0.0) || !(max_up > 0.0)) return 0.0;
+  const double dir_xy = direction.head<2>().norm() / length;
+  const double dir_z = direction.z() / length;
+  if (dir_xy == 0.0) return dir_z > 0.0 ? max_up : max_down;
+  if (dir_z == 0.0) return max_xy;
+  const double slope = dir_z / dir_xy;
+  const double max_z = slope > 0.0 ? max_up : max_down;
+  if (std::fabs(slope) < max_z / max_xy) return max_xy / dir_xy;
+  return std::fabs(max_z / dir_z);
+}
 
 double sqrt_controller(double error, double p, double second_ord_lim, double dt) {
   double rate = 0.0;

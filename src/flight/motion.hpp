@@ -26,6 +26,11 @@ inline constexpr double kLoopDt_s = 1.0 / kLoopRateHz;
 // never overshooting the error within one step of dt (dt <= 0 disables that clamp).
 double sqrt_controller(double error, double p, double second_ord_lim, double dt);
 
+// Largest speed (or acceleration) along `direction` within the horizontal limit max_xy and the
+// vertical ones (AP_Math kinematic_limit); 0 for a zero direction.
+double kinematic_limit(const Eigen::Vector3d& direction, double max_xy, double max_down,
+                       double max_up);
+
 // One shaped kinematic axis set (position, velocity, acceleration) in 3D.
 struct KinematicState {
   Eigen::Vector3d pos_m = Eigen::Vector3d::Zero();

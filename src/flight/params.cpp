@@ -30,6 +30,7 @@ constexpr std::array kSpecs{
     ParamSpec{"WPNAV_SPEED_DN", &FlightParams::wpnav_speed_dn_mps, 0.01, 10, 500, "cm/s"},
     ParamSpec{"WPNAV_ACCEL_Z", &FlightParams::wpnav_accel_z_mps2, 0.01, 50, 500, "cm/s/s"},
     ParamSpec{"PSC_JERK_Z", &FlightParams::psc_jerk_z_mps3, 1.0, 5, 50, "m/s/s/s"},
+    ParamSpec{"WPNAV_RADIUS", &FlightParams::wpnav_radius_m, 0.01, 5, 1000, "cm"},
     ParamSpec{"LAND_SPEED", &FlightParams::land_speed_mps, 0.01, 30, 200, "cm/s"},
     ParamSpec{"LAND_ALT_LOW", &FlightParams::land_alt_low_m, 0.01, 100, 10000, "cm"},
     ParamSpec{"PSC_POSXY_P", &FlightParams::psc_posxy_p, 1.0, 0.5, 2.0, "1/s"},
@@ -45,6 +46,7 @@ constexpr std::array kSpecs{
     ParamSpec{"STAYGO_ACCEL_TC", &FlightParams::accel_tc_s, 1.0, 0.0, 2.0, "s"},
     ParamSpec{"STAYGO_TAKEOFF_DELAY", &FlightParams::takeoff_delay_s, 1.0, 0.0, 60.0, "s"},
     ParamSpec{"STAYGO_LAND_DELAY", &FlightParams::land_detect_delay_s, 1.0, 0.0, 60.0, "s"},
+    ParamSpec{"STAYGO_AUTO_START_DELAY", &FlightParams::auto_start_delay_s, 1.0, 0.0, 60.0, "s"},
 };
 
 }  // namespace

@@ -18,6 +18,7 @@ struct FlightParams {
   double wpnav_speed_dn_mps = 1.5;  // WPNAV_SPEED_DN 150 cm/s
   double wpnav_accel_z_mps2 = 1.0;  // WPNAV_ACCEL_Z 100 cm/s/s
   double psc_jerk_z_mps3 = 5.0;     // PSC_JERK_Z 5 m/s/s/s
+  double wpnav_radius_m = 2.0;      // WPNAV_RADIUS 200 cm (AUTO: a waypoint counts as reached)
   double land_speed_mps = 0.5;      // LAND_SPEED 50 cm/s
   double land_alt_low_m = 10.0;     // LAND_ALT_LOW 1000 cm
   double mission_alt_m = 10.0;      // choice: mission altitude above home
@@ -40,6 +41,10 @@ struct FlightParams {
   // choice, fitted to SITL: from touchdown until the land detector reports landed (throttle
   // unwinding to its lower limit, then LAND_DETECTOR's 1 s confirmation).
   double land_detect_delay_s = 1.67;
+  // choice, fitted to SITL (flight/README.md): from the AUTO mode command until the vehicle
+  // starts along the first leg. Every AUTO leg in the SITL table is this much longer than
+  // AC_WPNav's S-curve flown from a hover; ArduCopter's source shows no wait there.
+  double auto_start_delay_s = 0.69;
 };
 
 struct ParamFileResult {

@@ -13,8 +13,11 @@ double guided_penalty_time_s(const FlightParams& p, double leg_m, double proc_s)
 double guided_takeoff_time_s(const FlightParams& p);
 // LAND mode from hover at mission_alt_m until the land detector reports landed.
 double land_mode_time_s(const FlightParams& p);
-// AUTO: S-curves (flight/scurve.hpp).
+// AUTO: AutoMotion (flight/auto_motion.hpp) flown at 400 Hz until the arrival rule holds.
+// A leg as the SITL table times it: STAYGO_AUTO_START_DELAY + auto_leg_flight_time_s.
 double auto_leg_time_s(const FlightParams& p, double distance_m);
+// The S-curve leg from a hover alone, without the start delay.
+double auto_leg_flight_time_s(const FlightParams& p, double distance_m);
 double auto_penalty_time_s(const FlightParams& p, double leg_m, double proc_s);
 
 }  // namespace staygo::flight

@@ -49,6 +49,32 @@ TEST(Calibration, GuidedReproducesSitlWithinFivePercent) {
   EXPECT_EQ(rows, 8);
 }
 
+TEST(Calibration, AutoReproducesSitlWithinFivePercent) {
+  std::ifstream in(STAYGO_CALIBRATION_DIR "/arducopter-sitl-auto-4mps.csv");
+  ASSERT_TRUE(in) << "calibration file missing";
+  const auto model = make_kinematic_model(FlightParams{}, Profile::auto_mission);
+  std::string line;
+  std::getline(in, line);  // header
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const auto f = staygo::split_csv(line);
+    ASSERT_EQ(f.size(), 4u) << line;
+    const auto kind = std::string(staygo::trim(f[0]));
+    const double leg_m = *staygo::parse_double(f[1]);
+    const double sitl = *staygo::parse_double(f[3]);
+    const double ours = kind == "leg" ? model->leg_time_s(leg_m)
+                                      : model->penalty_time_s(leg_m, *staygo::parse_double(f[2]));
+    EXPECT_NEAR(ours, sitl, 0.05 * sitl) << line;
+    // The legs share one fitted constant (STAYGO_AUTO_START_DELAY): hold them to 1 %; the
+    // penalties are not fitted at all.
+    if (kind == "leg") {
+      EXPECT_NEAR(ours, sitl, 0.01 * sitl) << line;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, 6);
+}
+
 TEST(ParamFile, BothSyntaxesCommentsAndUnknownNames) {
   std::istringstream in(
       "# a vehicle dump\n"

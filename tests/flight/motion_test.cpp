@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "flight/auto_motion.hpp"
 #include "flight/motion.hpp"
 #include "flight/scurve.hpp"
 #include "flight/timings.hpp"
@@ -145,52 +146,163 @@ TEST(Vertical, TakeoffAndLandClosedForms) {
   EXPECT_LT(land, 10.0 / p.land_speed_mps + 1.5);
 }
 
-// ---- AUTO S-curves ----
+// ---- AUTO S-curves (as ArduPilot's test_scurve.cpp: named cases, physical limits) ----
 
-TEST(SCurve, KnownTimesAndLimits) {
-  struct Case {
-    const char* name;
-    double distance_m;
-    FlightParams p;
-  };
-  std::vector<Case> cases{
-      {"paper_100m", 100.0, {}}, {"short_2m", 2.0, {}}, {"fast", 500.0, with_speed(15.0)}};
-  for (const auto& c : cases) {
+struct CurveCase {
+  const char* name;
+  double distance_m;
+  double speed_mps;
+  double accel_mps2;
+  double jerk_mps3;
+  double input_tc_s;
+};
+
+const std::vector<CurveCase> kCurveCases{
+    {"paper_100m", 100.0, 4.0, 2.5, 1.0, 0.15},   {"paper_25m", 25.0, 4.0, 2.5, 1.0, 0.15},
+    {"short_2m", 2.0, 4.0, 2.5, 1.0, 0.15},       {"tiny_5cm", 0.05, 4.0, 2.5, 1.0, 0.15},
+    {"crawl_0.1mps", 30.0, 0.1, 2.5, 1.0, 0.15},  {"fast_10mps", 200.0, 10.0, 2.5, 1.0, 0.15},
+    {"fast_20mps", 800.0, 20.0, 5.0, 20.0, 0.15}, {"soft_accel", 60.0, 5.0, 0.5, 1.0, 0.15},
+    {"tc_zero", 40.0, 4.0, 2.5, 1.0, 0.0},        {"tc_slow", 40.0, 4.0, 2.5, 3.0, 0.8},
+};
+
+FlightParams curve_params(const CurveCase& c) {
+  FlightParams p;
+  p.wpnav_speed_mps = c.speed_mps;
+  p.wpnav_accel_mps2 = c.accel_mps2;
+  p.wpnav_jerk_mps3 = c.jerk_mps3;
+  p.atc_input_tc_s = c.input_tc_s;
+  return p;
+}
+
+TEST(SCurve, PhysicalLimitsAndDerivatives) {
+  for (const auto& c : kCurveCases) {
     SCOPED_TRACE(c.name);
-    const SCurveLimits lim = SCurveLimits::from(c.p);
+    const SCurveLimits lim = SCurveLimits::from(curve_params(c));
+    // AC_WPNav: snap = jerk * pi / (2 * max(tc, 0.1)) / 2, so one jerk ramp lasts 2 * max(tc, 0.1).
+    EXPECT_NEAR(lim.jerk_time_s(), 2.0 * std::max(c.input_tc_s, 0.1), 1e-12);
     const SCurve s = SCurve::rest_to_rest(lim, c.distance_m);
-    // Closed form: two symmetric speed changes and a cruise at the peak speed.
-    const double vp = s.peak_speed_mps();
-    const double d_acc = vp * s.accel_phase_s() / 2.0;
-    EXPECT_NEAR(s.duration_s(), 2 * s.accel_phase_s() + (c.distance_m - 2 * d_acc) / vp, 1e-9);
+    ASSERT_GT(s.duration_s(), 0.0);
     const AxisState end = s.state_at(s.duration_s());
-    EXPECT_NEAR(end.pos_m, c.distance_m, 1e-6 * std::max(1.0, c.distance_m));
-    EXPECT_NEAR(end.vel_mps, 0.0, 1e-6);
-    double prev_a = 0.0;
-    AxisState prev{};
-    const double dt = 0.01;
-    for (double t = dt; t <= s.duration_s(); t += dt) {
+    EXPECT_NEAR(end.pos_m, c.distance_m, 1e-9 * std::max(1.0, c.distance_m));
+    EXPECT_NEAR(end.vel_mps, 0.0, 1e-9);
+    EXPECT_NEAR(end.accel_mps2, 0.0, 1e-9);
+    const double h = 1e-5;
+    const int n = 4000;
+    double prev_pos = 0.0;
+    for (int i = 1; i < n; ++i) {
+      const double t = s.duration_s() * i / n;
       const AxisState st = s.state_at(t);
-      ASSERT_LE(st.vel_mps, lim.speed_mps + 1e-9);
-      ASSERT_LE(std::fabs(st.accel_mps2), lim.accel_mps2 + 1e-9);
-      ASSERT_LE(std::fabs(st.accel_mps2 - prev_a) / dt, lim.jerk_mps3 + 1e-6);
-      ASSERT_NEAR((st.pos_m - prev.pos_m) / dt, 0.5 * (st.vel_mps + prev.vel_mps), 1e-3);
-      prev_a = st.accel_mps2;
-      prev = st;
+      ASSERT_LE(st.vel_mps, lim.speed_mps * (1 + 1e-9)) << t;
+      ASSERT_GE(st.vel_mps, -1e-9) << t;
+      ASSERT_LE(std::fabs(st.accel_mps2), lim.accel_mps2 * (1 + 1e-9)) << t;
+      ASSERT_LE(std::fabs(st.jerk_mps3), lim.jerk_mps3 * (1 + 1e-9)) << t;
+      ASSERT_GE(st.pos_m, prev_pos - 1e-12) << t;
+      prev_pos = st.pos_m;
+      // Central differences of the closed form: position -> velocity -> acceleration -> jerk,
+      // and the jerk's own slope (snap) within the limit.
+      const AxisState a = s.state_at(t - h);
+      const AxisState b = s.state_at(t + h);
+      ASSERT_NEAR((b.pos_m - a.pos_m) / (2 * h), st.vel_mps, 1e-6) << t;
+      ASSERT_NEAR((b.vel_mps - a.vel_mps) / (2 * h), st.accel_mps2, 1e-6) << t;
+      ASSERT_NEAR((b.accel_mps2 - a.accel_mps2) / (2 * h), st.jerk_mps3, 1e-4) << t;
+      ASSERT_LE(std::fabs(b.jerk_mps3 - a.jerk_mps3) / (2 * h), lim.snap_mps4 * (1 + 1e-3)) << t;
     }
   }
 }
 
-TEST(SCurve, FullAccelerationPhaseClosedForm) {
-  // Peak acceleration reached: rise = 2 ramps + constant jerk; v = a * (rise + hold).
-  FlightParams p;
-  p.wpnav_speed_mps = 10.0;
+TEST(SCurve, LongLegDurationClosedForm) {
+  // Independent closed forms for a leg long enough to cruise. 4 m/s cannot reach WPNAV_ACCEL
+  // (peak a solves a * (tj + a / J) = v); 10 m/s holds it for t4 = (v - a (tj + a / J)) / a.
+  for (const double speed : {4.0, 5.0, 10.0}) {
+    SCOPED_TRACE(speed);
+    FlightParams p;
+    p.wpnav_speed_mps = speed;
+    const SCurveLimits lim = SCurveLimits::from(p);
+    const double tj = 0.3;  // 2 * ATC_INPUT_TC
+    const double j = p.wpnav_jerk_mps3;
+    const double a =
+        std::min(p.wpnav_accel_mps2, j * (-tj + std::sqrt(tj * tj + 4 * speed / j)) / 2);
+    const double t4 = std::max(0.0, (speed - a * (tj + a / j)) / a);
+    const double phase_s = 2 * (tj + a / j) + t4;
+    const double length_m = 500.0;
+    const SCurve s = SCurve::rest_to_rest(lim, length_m);
+    EXPECT_NEAR(s.accel_phase_s(), phase_s, 1e-9);
+    EXPECT_NEAR(s.peak_speed_mps(), speed, 1e-9);
+    EXPECT_NEAR(s.duration_s(), 2 * phase_s + (length_m - speed * phase_s) / speed, 1e-9);
+  }
+}
+
+TEST(SCurve, ShortLegNeverCruisesAndCoversItsLength) {
+  const FlightParams p;
   const SCurveLimits lim = SCurveLimits::from(p);
-  const double rise_s = lim.jerk_ramp_s + lim.accel_mps2 / lim.jerk_mps3;
-  const double hold_s = p.wpnav_speed_mps / lim.accel_mps2 - rise_s;
-  ASSERT_GT(hold_s, 0.0);
-  const SCurve s = SCurve::rest_to_rest(lim, 1000.0);
-  EXPECT_NEAR(s.accel_phase_s(), 2 * rise_s + hold_s, 1e-9);
+  for (const double d : {0.05, 0.5, 2.0, 8.0}) {
+    SCOPED_TRACE(d);
+    const SCurve s = SCurve::rest_to_rest(lim, d);
+    EXPECT_LT(s.peak_speed_mps(), p.wpnav_speed_mps);
+    EXPECT_NEAR(s.duration_s(), 2 * s.accel_phase_s(), 1e-9);
+    EXPECT_NEAR(s.state_at(s.accel_phase_s()).pos_m, d / 2, 1e-9);
+  }
+}
+
+// ---- AutoMotion: AC_WPNav's leg and the replanning on a new current item ----
+
+TEST(AutoMotion, IdealTrackingFollowsTheCurveExactly) {
+  for (const auto& c : kCurveCases) {
+    if (c.distance_m < 1.0) continue;
+    SCOPED_TRACE(c.name);
+    const FlightParams p = curve_params(c);
+    AutoMotion m(p, {0, 0, 10});
+    m.set_destination({0, c.distance_m, 10});  // northwards: any horizontal direction
+    const SCurve s = SCurve::rest_to_rest(SCurveLimits::from(p), c.distance_m);
+    double worst_track_m = 0.0;
+    double worst_clock_m = 0.0;
+    while (!m.reached_destination() && m.time_s() < s.duration_s() + 5.0) {
+      m.step(kLoopDt_s);
+      ASSERT_NEAR(m.vehicle().pos_m.x(), 0.0, 1e-12);
+      worst_track_m = std::max(worst_track_m, (m.vehicle().pos_m - m.target().pos_m).norm());
+      // The vehicle keeps up, so track_dt_scalar stays (all but) 1 and the curve runs on real
+      // time; where the target speed tends to 0 the 400 Hz integration's tiny lag dips it.
+      worst_clock_m =
+          std::max(worst_clock_m, std::fabs(m.target().pos_m.y() - s.state_at(m.time_s()).pos_m));
+    }
+    // The target is advanced to the end of the step before the vehicle flies it (as in
+    // ArduCopter's loop), so the vehicle runs one loop step ahead of the printed target.
+    EXPECT_LT(worst_track_m, 1.1 * c.speed_mps * kLoopDt_s + 1e-3);
+    EXPECT_LT(worst_clock_m, 0.1);
+    EXPECT_TRUE(m.reached_destination());
+    EXPECT_LT(m.time_s(), s.duration_s() + 1.0);
+    EXPECT_NEAR(m.target().pos_m.y(), c.distance_m, 1e-9);
+    while (!m.arrived() && m.time_s() < s.duration_s() + 5.0) m.step(kLoopDt_s);
+    EXPECT_TRUE(m.arrived());
+  }
+}
+
+TEST(AutoMotion, NewItemReplansFromTheStoppingPoint) {
+  const FlightParams p;
+  AutoMotion m(p, {0, 0, 10});
+  m.set_destination({50, 0, 10});
+  while (m.time_s() < 6.0) m.step(kLoopDt_s);
+  const double x = m.vehicle().pos_m.x();
+  const double v = m.vehicle().vel_mps.x();
+  ASSERT_GT(v, p.wpnav_accel_mps2 / p.psc_posxy_p);  // past the linear region of the controller
+  // stopping_distance: half the linear distance a/p^2 plus v^2 / 2a.
+  const double stop_x = x + p.wpnav_accel_mps2 / 2 + v * v / (2 * p.wpnav_accel_mps2);
+  EXPECT_NEAR(m.stopping_point_m().x(), stop_x, 1e-9);
+  m.set_destination({0, 0, 10});
+  EXPECT_FALSE(m.reached_destination());
+  m.step(kLoopDt_s);
+  // The new S-curve starts at the stopping point at rest (it moves by jerk * dt^3 / 6 at most).
+  EXPECT_NEAR(m.target().pos_m.x(), stop_x, 1e-6);
+  EXPECT_NEAR(m.target().vel_mps.x(), 0.0, 1e-3);
+  double max_x = 0.0;
+  while (!m.arrived() && m.time_s() < 60.0) {
+    m.step(kLoopDt_s);
+    max_x = std::max(max_x, m.vehicle().pos_m.x());
+  }
+  EXPECT_TRUE(m.arrived());
+  // The vehicle brakes before the stopping point: braking overlaps the way back.
+  EXPECT_LT(max_x, stop_x);
+  EXPECT_GT(max_x, x);
 }
 
 TEST(AutoProfile, LegMonotoneAndPenaltyRules) {
@@ -201,7 +313,10 @@ TEST(AutoProfile, LegMonotoneAndPenaltyRules) {
     EXPECT_GE(t, last);
     last = t;
   }
-  EXPECT_NEAR(auto_leg_time_s(p, 2000) - auto_leg_time_s(p, 1000), 1000 / p.wpnav_speed_mps, 1e-6);
+  // Long legs add distance / WPNAV_SPEED, to the loop step that detects the arrival.
+  EXPECT_NEAR(auto_leg_time_s(p, 2000) - auto_leg_time_s(p, 1000), 1000 / p.wpnav_speed_mps,
+              kLoopDt_s + 1e-9);
+  EXPECT_NEAR(auto_leg_time_s(p, 50) - auto_leg_flight_time_s(p, 50), p.auto_start_delay_s, 1e-12);
   const double leg = auto_leg_time_s(p, 50);
   EXPECT_DOUBLE_EQ(auto_penalty_time_s(p, 50, leg), leg);
   double prev = 0;
@@ -209,6 +324,10 @@ TEST(AutoProfile, LegMonotoneAndPenaltyRules) {
     const double t = auto_penalty_time_s(p, 50, proc);
     EXPECT_GT(t, prev) << proc;
     prev = t;
+    // Replanning beats "stop, then fly back": never longer than a brake at WPNAV_ACCEL from
+    // full speed plus a fresh leg over the whole way out.
+    EXPECT_LT(t, p.wpnav_speed_mps / p.wpnav_accel_mps2 + 2.0 + auto_leg_flight_time_s(p, 50))
+        << proc;
   }
 }
 
