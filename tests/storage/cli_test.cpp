@@ -190,8 +190,10 @@ TEST_F(CliTest, BadInputIsOneLineExitTwoAndTheStoreUnchanged) {
     if (n == 10) {  // clock_s of POI 9 before POI 8's
       auto f = split_csv(line);
       std::string out;
-      for (std::size_t i = 0; i < f.size(); ++i)
-        out += (i ? "," : "") + (i == 6 ? std::string("100") : std::string(f[i]));
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        if (i > 0) out += ',';  // appended apart: GCC 12 -O3 warns (-Wrestrict) on "," + string
+        out += i == 6 ? std::string("100") : std::string(f[i]);
+      }
       line = out;
     }
     return true;
