@@ -28,5 +28,6 @@ void migrate(SQLite::Database& db, int target, const Settings& settings);
 void migrate_to_v1(SQLite::Database& db);
 void migrate_to_v2(SQLite::Database& db);
 void migrate_to_v3(SQLite::Database& db);
+void migrate_to_v4(SQLite::Database& db);
 
 }  // namespace staygo::storage::schema
