@@ -36,7 +36,7 @@ find_package(SQLiteCpp REQUIRED)
 find_package(Threads REQUIRED)
 
 # Modules, in dependency order: each folder declares its library with staygo_module().
-foreach(module core flight mission world learning policies sim experiments storage mavlink executor)
+foreach(module core flight mission world learning policies sim experiments benchmark storage mavlink executor)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

@@ -1,5 +1,6 @@
 // staygo traces: draw the detection events of a world (paper-setup §4) for one seed and save them.
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <cstdio>
 #include <fstream>
@@ -55,7 +56,8 @@ int run(const Options& o) {
 staygo::cli::Runner setup(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("--world", o->world,
-                 "World: stable, changing (the paper's) or a TOML file (src/world/README.md)")
+                 fmt::format("World: a built-in one ({}) or a TOML file (src/world/README.md)",
+                             fmt::join(staygo::world::builtin_world_names(), ", ")))
       ->required();
   app.add_option("--plan", o->plan,
                  "Mission plan: paper, or a CSV / QGroundControl .plan / QGC WPL 110 file")

@@ -1,15 +1,17 @@
 #include "cli/policy_options.hpp"
 
+#include <fmt/format.h>
+
 #include "learning/regressor.hpp"
 #include "policies/learned_policy.hpp"
+#include "policies/registry.hpp"
 #include "policies/static_policies.hpp"
 
 namespace staygo::cli {
 
 void PolicyOptions::add_to(CLI::App& app, const std::string& default_policy) {
   policy = default_policy;
-  app.add_option("--policy", policy, "Policy: wait, go, random, oracle or learned")
-      ->capture_default_str();
+  app.add_option("--policy", policy, "Policy: " + policies::policy_names())->capture_default_str();
   app.add_option("--regressor", regressor, "Learned policy: linear, tree or bayes")
       ->capture_default_str();
   app.add_option("--memory", memory, "Learned policy: experience memory H per (POI, hour), or inf")
@@ -19,6 +21,31 @@ void PolicyOptions::add_to(CLI::App& app, const std::string& default_policy) {
   app.add_option("--op-time", op_time_s, "Learned policy: opT, seconds (context of hours to fit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  const policies::PerceptronConfig d;
+  app.add_option("--neighbourhood", perceptron.neighbourhood_m,
+                 "Perceptron: neighbourhood D, metres (POIs within D feed a POI's perceptron)")
+      ->default_val(d.neighbourhood_m);
+  app.add_option("--history", perceptron.history,
+                 "Perceptron: history H, the missions remembered per POI")
+      ->default_val(d.history);
+  app.add_option("--threshold", perceptron.threshold_s,
+                 "Perceptron: training threshold theta, seconds (train when |y| <= theta)")
+      ->default_val(d.threshold_s);
+  app.add_option("--learning-rate", perceptron.learning_rate,
+                 "Perceptron: learning rate eta, the weight step")
+      ->default_val(d.learning_rate);
+}
+
+Expected<policies::PerceptronConfig> perceptron_config(const PolicyOptions& options) {
+  if (auto why = policies::check(options.perceptron); !why.empty()) {
+    // Name the option the user gave.
+    const char* option = why.starts_with("neighbourhood") ? "--neighbourhood"
+                         : why.starts_with("history")     ? "--history"
+                         : why.starts_with("threshold")   ? "--threshold"
+                                                          : "--learning-rate";
+    return Error{fmt::format("{}: {}", option, why)};
+  }
+  return options.perceptron;
 }
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options) {
@@ -44,6 +71,11 @@ Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& opt
     auto config = learned_config(options);
     if (!config) return config.error();
     return std::unique_ptr<policies::Policy>(std::make_unique<policies::LearnedPolicy>(*config));
+  }
+  if (options.policy == "perceptron") {
+    auto config = perceptron_config(options);
+    if (!config) return config.error();
+    return std::unique_ptr<policies::Policy>(std::make_unique<policies::PerceptronPolicy>(*config));
   }
   auto made = policies::make_static_policy(options.policy, world);
   if (!made) return Error{"--policy: " + made.error().message};

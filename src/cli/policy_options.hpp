@@ -7,6 +7,7 @@
 
 #include "core/expected.hpp"
 #include "policies/learned_policy.hpp"
+#include "policies/perceptron_policy.hpp"
 #include "policies/policy.hpp"
 
 namespace staygo::world {
@@ -21,11 +22,13 @@ struct PolicyOptions {
   std::string memory = "12";
   std::string reset = "reset1";
   double op_time_s = 1800;
+  policies::PerceptronConfig perceptron;
 
   void add_to(CLI::App& app, const std::string& default_policy = "wait");
 };
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options);
+Expected<policies::PerceptronConfig> perceptron_config(const PolicyOptions& options);
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world);
 

@@ -1,12 +1,14 @@
 #include "cli/setup_options.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <fstream>
 
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "mission/plan_io.hpp"
+#include "world/world.hpp"
 
 namespace staygo::cli {
 
@@ -19,7 +21,9 @@ void SetupOptions::add_to(CLI::App& app, bool with_world, bool with_scenario) {
   app.add_option("--plan", plan, "Mission plan: 'paper', or a CSV / QGC .plan / QGC WPL file")
       ->capture_default_str();
   if (with_world) {
-    app.add_option("--world", world, "World: 'stable', 'changing', or a TOML world file")
+    app.add_option("--world", world,
+                   fmt::format("World: a built-in one ({}) or a TOML world file",
+                               fmt::join(world::builtin_world_names(), ", ")))
         ->capture_default_str();
   }
   app.add_option("--params", params_file, "ArduPilot parameter file (NAME,VALUE or NAME VALUE)");

@@ -90,10 +90,15 @@ PaperComparison not_run(std::string result, std::string paper, std::string note)
 PaperComparison memory_row(const json& s) {
   PaperComparison row{"stable world, tree, RI for H = 8, 12, 16, 20 (average of the 3 scenarios)",
                       "", "1.8 %, 0.7 %, 0.7 %, 0.6 %", "",
-                      "Our RI scale follows from our penaltyT/procT ratio (kinematic GUIDED model, "
-                      "50 m legs) and our regions and start clocks, none published by the authors; "
-                      "what must hold is that H = 8 is visibly worse than the larger memories."};
-  const json* by = find(s, {"ri_tree_by_memory"});
+                      "Compared like with like: the paper's numbers describe the policies once "
+                      "learning has converged, so ours are the mean over days 12–30 (the mean "
+                      "over days 1–30, in brackets, also counts the first days' learning). Our "
+                      "RI scale follows from our penaltyT/procT ratio (kinematic GUIDED model, "
+                      "50 m legs) and our regions and start clocks, none published by the "
+                      "authors; what must hold is that H = 8 is visibly worse than the larger "
+                      "memories."};
+  const json* by = find(s, {"ri_tree_by_memory_after_day12"});
+  const json* all_days = find(s, {"ri_tree_by_memory"});
   if (!by || !by->is_object()) return not_run(row.result, row.paper, row.note);
   std::vector<std::string> parts;
   for (const auto& [m, v] : by->items()) parts.push_back(m);
@@ -107,9 +112,11 @@ PaperComparison memory_row(const json& s) {
   });
   std::vector<std::string> shown;
   for (const auto& m : parts) {
-    shown.push_back(fmt::format("{}: {}", memory_title(m), pct(number(*by, {m}))));
+    const auto whole = all_days ? number(*all_days, {m}) : std::nullopt;
+    shown.push_back(fmt::format("{}: {}{}", memory_title(m), pct(number(*by, {m})),
+                                whole ? fmt::format(" ({})", pct(whole)) : std::string()));
   }
-  row.ours = fmt::format("{} (days 1–30)", fmt::join(shown, ", "));
+  row.ours = fmt::format("{} (days 12–30; days 1–30 in brackets)", fmt::join(shown, ", "));
   const std::vector<std::pair<std::string, double>> paper = {
       {"8", 1.8}, {"12", 0.7}, {"16", 0.7}, {"20", 0.6}};
   const auto h8 = number(*by, {"8"});
@@ -133,26 +140,43 @@ PaperComparison memory_row(const json& s) {
 }
 
 PaperComparison convergence_row(const json& s) {
-  PaperComparison row{"learned policies reach the oracle's performance by", "", "day 12", "",
-                      "We call a scenario converged from the first day after which the mean RI "
-                      "of H = 12 stays below the setup's convergence_ri_percent (1 %), while the "
-                      "paper reads it off its figure, so one late bad day moves ours."};
+  PaperComparison row{
+      "learned policies reach the oracle's performance by", "", "day 12", "",
+      fmt::format(
+          "H = 12, a rule robust to the noise of a 20-trace mean: a scenario has converged from "
+          "the day after the last day whose mean RI lies above its plateau (the mean over the "
+          "second half of the run, in brackets) by more than {:g} standard errors (a one-sided "
+          "test, family-wise about 95 % over 30 days). The plain rule \"stays below 1 % from\" "
+          "(second list) is moved to days 28–29 by single noisy days of scenarios whose "
+          "plateau is near 1 %; the paper reads the day off its figure.",
+          kConvergenceZ)};
   const json* c = find(s, {"convergence_day"});
   if (!c || !c->is_object() || c->empty()) return not_run(row.result, row.paper, row.note);
-  std::vector<std::string> shown;
+  const json* plateau = find(s, {"convergence_plateau_ri"});
+  const json* plain = find(s, {"convergence_day_below_threshold"});
+  std::vector<std::string> shown, plain_shown;
   int by12 = 0, converged = 0, total = 0;
   for (const auto& sc : scenarios_in(*c)) {
     const auto d = number(*c, {sc});
+    const auto level = plateau ? number(*plateau, {sc}) : std::nullopt;
     ++total;
-    if (d && *d >= 0) {
+    // Converged to the oracle: a plateau below the setup's threshold.
+    const bool low = !level || *level < number(s, {"convergence_ri_percent"}).value_or(1.0);
+    if (d && *d >= 0 && low) {
       ++converged;
       by12 += *d <= 12;
-      shown.push_back(fmt::format("{}: day {:.0f}", sc, *d));
-    } else {
-      shown.push_back(fmt::format("{}: never", sc));
+    }
+    shown.push_back(fmt::format("{}: day {}{}", sc, d ? fmt::format("{:.0f}", *d) : "?",
+                                level ? fmt::format(" ({})", pct(level)) : std::string()));
+    if (plain) {
+      const auto p = number(*plain, {sc});
+      plain_shown.push_back(p && *p >= 0 ? fmt::format("{}: day {:.0f}", sc, *p)
+                                         : fmt::format("{}: never", sc));
     }
   }
   row.ours = fmt::format("{}", fmt::join(shown, ", "));
+  if (!plain_shown.empty())
+    row.ours += fmt::format("; below 1 % from: {}", fmt::join(plain_shown, ", "));
   row.holds = by12 == total ? "yes" : (by12 > 0 || converged == total) ? "partly" : "no";
   return row;
 }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 namespace staygo::experiments {
 
@@ -34,6 +36,47 @@ double mean_over_days(const std::vector<double>& by_day, int first, int last) {
     sum += by_day[static_cast<std::size_t>(d)];
   }
   return n ? sum / n : std::nan("");
+}
+
+namespace {
+// Mean and standard error of the mean over traces.
+std::pair<double, double> mean_and_se(const std::vector<double>& v) {
+  const auto n = static_cast<double>(v.size());
+  if (v.empty()) return {std::nan(""), std::nan("")};
+  double sum = 0;
+  for (double x : v) sum += x;
+  const double mean = sum / n;
+  if (v.size() < 2) return {mean, 0.0};
+  double ss = 0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return {mean, std::sqrt(ss / (n - 1) / n)};
+}
+}  // namespace
+
+Convergence convergence(const Run& run, int last_day) {
+  Convergence c;
+  c.plateau_first_day = (last_day + 1) / 2;
+  std::vector<double> per_trace;
+  for (const auto& trace : run.by_trace) {
+    double sum = 0;
+    int n = 0;
+    for (int d = c.plateau_first_day; d <= last_day && d < static_cast<int>(trace.size()); ++d, ++n)
+      sum += trace[static_cast<std::size_t>(d)].ri_percent;
+    if (n) per_trace.push_back(sum / n);
+  }
+  std::tie(c.plateau_ri, c.plateau_se) = mean_and_se(per_trace);
+  int last_above = -1;
+  for (int d = 0; d <= last_day; ++d) {
+    std::vector<double> day;
+    for (const auto& trace : run.by_trace)
+      if (d < static_cast<int>(trace.size()))
+        day.push_back(trace[static_cast<std::size_t>(d)].ri_percent);
+    const auto [mean, se] = mean_and_se(day);
+    if (mean - c.plateau_ri > kConvergenceZ * std::sqrt(se * se + c.plateau_se * c.plateau_se))
+      last_above = d;
+  }
+  c.day = last_above + 1;
+  return c;
 }
 
 const Run* find_run(const Reproduction& r, const std::string& id, const std::string& policy,
@@ -125,7 +168,13 @@ nlohmann::json summarize(const Reproduction& r) {
       after12[memory_label(m)] = round_to(late / static_cast<double>(scenarios.size()), 4);
     }
     for (const auto& sc : scenarios) {
-      const auto ri = mean_ri_by_day(need(r, "E1", label(chosen_h, ""), sc));
+      const Run& run = need(r, "E1", label(chosen_h, ""), sc);
+      // The noise-robust rule (convergence()), and the plain threshold rule beside it: the
+      // first day after which the mean RI stays below convergence_ri_percent.
+      const auto c = convergence(run, last_stable);
+      s["convergence_day"][sc] = c.day;
+      s["convergence_plateau_ri"][sc] = round_to(c.plateau_ri, 4);
+      const auto ri = mean_ri_by_day(run);
       int day = -1;
       for (int d = last_stable; d >= 0; --d) {
         if (ri[static_cast<std::size_t>(d)] < setup.convergence_ri_percent)
@@ -133,8 +182,9 @@ nlohmann::json summarize(const Reproduction& r) {
         else
           break;
       }
-      s["convergence_day"][sc] = day;
+      s["convergence_day_below_threshold"][sc] = day;
     }
+    s["convergence_ri_percent"] = setup.convergence_ri_percent;
     for (const std::string reset : {"reset1", "reset2"}) {
       int resets = 0, days = 0;
       for (const auto& sc : scenarios) {

@@ -16,6 +16,22 @@ std::vector<double> mean_time_by_day(const Run& run);
 // Average of a per-day series over days first..last (inclusive).
 double mean_over_days(const std::vector<double>& by_day, int first, int last);
 
+// When a learner has converged (paper-setup §7's "reaches the oracle's performance by day 12"),
+// by a rule robust to the day-to-day noise of a mean over a few traces: the plateau is the mean
+// RI over the second half of days 0..last_day; a day is above it when its mean over traces
+// exceeds the plateau by more than z = 3 standard errors (of the day's mean and the plateau's,
+// from the spread over traces): a one-sided test with a family-wise level of about 95 % over
+// 30 days (Bonferroni: 0.05 / 31 per day gives z = 2.96). The learner has converged from the
+// day after the last day above its plateau.
+struct Convergence {
+  int day = 0;            // first day from which no day is above the plateau
+  double plateau_ri = 0;  // the plateau's mean RI (%)
+  double plateau_se = 0;  // its standard error
+  int plateau_first_day = 0;
+};
+Convergence convergence(const Run& run, int last_day);
+inline constexpr double kConvergenceZ = 3.0;
+
 // The run of experiment `id` for (policy label, scenario, procT); nullptr if not reproduced.
 const Run* find_run(const Reproduction& r, const std::string& id, const std::string& policy,
                     const std::string& scenario, double proc_s = -1);

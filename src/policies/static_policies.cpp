@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "policies/registry.hpp"
 #include "world/world.hpp"
 
 namespace staygo::policies {
@@ -49,7 +50,7 @@ Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
   if (name == "go") return std::unique_ptr<Policy>(std::make_unique<GoPolicy>());
   if (name == "random") return std::unique_ptr<Policy>(std::make_unique<RandomPolicy>());
   if (name == "oracle") return std::unique_ptr<Policy>(std::make_unique<OraclePolicy>(world));
-  return Error{fmt::format("unknown policy '{}' (wait, go, random, oracle, learned)", name)};
+  return Error{fmt::format("unknown policy '{}' ({})", name, policy_names())};
 }
 
 }  // namespace staygo::policies

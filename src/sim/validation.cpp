@@ -44,11 +44,13 @@ std::vector<ValidationRun> run_v1(const flight::FlightModel& model,
 }
 
 ValidationRun run_v2(const flight::FlightModel& model, const mission::TaskTimes& tasks) {
+  // The plan built whole, then moved in: GCC 12 at -O3 misreads assigning a short literal to
+  // a member of a member as a read of uninitialised memory (-Wmaybe-uninitialized).
+  mission::Plan plan{"v2", {-50, 0}, {}};
+  for (int i = 0; i < 8; ++i) plan.pois.push_back({50.0 * i, 0});
   ValidationRun run;
   run.name = "V2";
-  run.plan.name = "v2";
-  run.plan.home = {-50, 0};
-  for (int i = 0; i < 8; ++i) run.plan.pois.push_back({50.0 * i, 0});
+  run.plan = std::move(plan);
   // Right wait, right go, wrong wait, wrong go, twice.
   run.decisions = {Decision::wait, Decision::go, Decision::wait, Decision::go,
                    Decision::wait, Decision::go, Decision::wait, Decision::go};

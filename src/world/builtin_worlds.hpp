@@ -11,7 +11,7 @@ struct BuiltinWorldText {
   std::string_view toml;
 };
 
-// "stable" | "changing"; nullopt for any other name.
+// A built-in world's text by name ("stable", "changing", "flip7", ...); nullopt for any other.
 std::optional<BuiltinWorldText> builtin_world_text(const std::string& name);
 
 }  // namespace staygo::world

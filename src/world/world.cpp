@@ -1,6 +1,7 @@
 #include "world/world.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <fstream>
@@ -38,6 +39,18 @@ int World::change_day() const {
   return -1;
 }
 
+World World::extended(int day_count) const {
+  if (day_count <= day_count_) return *this;
+  World out(name_, day_count, poi_count_);
+  const auto per_day = static_cast<std::size_t>(poi_count_) * 24;
+  std::copy(table_.begin(), table_.end(), out.table_.begin());
+  for (int day = day_count_; day < day_count; ++day)
+    std::copy(
+        table_.end() - static_cast<std::ptrdiff_t>(per_day), table_.end(),
+        out.table_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(day) * per_day));
+  return out;
+}
+
 Expected<World> builtin_world(const std::string& name) {
   return load_world(name, mission::paper_plan());
 }
@@ -49,8 +62,8 @@ Expected<World> load_world(const std::string& name_or_path, const mission::Plan&
   }
   std::ifstream file(name_or_path, std::ios::binary);
   if (!file)
-    return Error{fmt::format("{}: cannot open the world file (built-in worlds: stable, changing)",
-                             name_or_path)};
+    return Error{fmt::format("{}: cannot open the world file (built-in worlds: {})", name_or_path,
+                             fmt::join(builtin_world_names(), ", "))};
   return parse_world_toml(file, name_or_path, plan);
 }
 

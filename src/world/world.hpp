@@ -30,6 +30,12 @@ class World {
   double p(int day, int poi, int hour) const { return table_[index(day, poi, hour)]; }
   void set_p(int day, int poi, int hour, double probability);
 
+  // The same world over `day_count` days, its last day held after its end (a copy when
+  // day_count <= day_count()). The benchmark flies every world for the same number of days;
+  // a trace of the extended world begins with the trace of this one (paper-setup §4 draws
+  // day by day).
+  World extended(int day_count) const;
+
  private:
   std::size_t index(int day, int poi, int hour) const {
     return (static_cast<std::size_t>(day) * static_cast<std::size_t>(poi_count_) +
@@ -43,17 +49,21 @@ class World {
   std::vector<double> table_;
 };
 
-// The paper's worlds on the paper's plan, built from the built-in TOML descriptions
-// (config/worlds/*.toml, compiled in): "stable" (days 0..30) and "changing" (days 0..40,
-// probabilities swapped from day 21).
+// The built-in worlds on the paper's plan, built from their TOML descriptions
+// (config/worlds/*.toml, compiled in): the paper's "stable" (days 0..30) and "changing"
+// (days 0..40, probabilities swapped from day 21), and the benchmark's worlds that change
+// over days, 0..60 ("flip7", "drift", "seasonal", "moving"; src/world/README.md).
 Expected<World> builtin_world(const std::string& name);
+
+// The names builtin_world() knows, the paper's two first.
+std::vector<std::string> builtin_world_names();
 
 // A world from a TOML description (format: src/world/README.md) for a plan with `poi_count`
 // POIs (and the plan itself, for regions given as rectangles).
 Expected<World> parse_world_toml(std::istream& in, const std::string& source,
                                  const mission::Plan& plan);
 
-// "stable" | "changing" -> builtin_world(); otherwise reads the TOML file.
+// A built-in world's name -> builtin_world(); otherwise reads the TOML file.
 Expected<World> load_world(const std::string& name_or_path, const mission::Plan& plan);
 
 }  // namespace staygo::world

@@ -4,6 +4,7 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iterator>
 #include <limits>
@@ -157,6 +158,158 @@ class Reader {
 
 }  // namespace
 
+namespace {
+
+// One rule's cells: its POIs, hours and (without a schedule) days.
+struct RuleCells {
+  std::vector<int> pois, hours, days;
+  double p = 0;
+};
+
+using RegionMap = std::map<std::string, std::vector<int>, std::less<>>;
+
+// Reads the rules at `path` (an array of tables). `allow_days`: whether a rule may name its
+// days (not under a day schedule, whose keyframes give the days).
+Expected<std::vector<RuleCells>> read_rules(const Reader& r, const toml::node& node,
+                                            const std::string& path, const RegionMap& regions,
+                                            int day_count, bool allow_days) {
+  const auto* rules = node.as_array();
+  if (!rules) return r.error(node.source(), path, "expected an array of tables [[" + path + "]]");
+  std::vector<int> all_pois(static_cast<std::size_t>(r.poi_count()));
+  for (int i = 0; i < r.poi_count(); ++i) all_pois[static_cast<std::size_t>(i)] = i + 1;
+  std::vector<RuleCells> out;
+  for (std::size_t i = 0; i < rules->size(); ++i) {
+    const auto& rule_node = *rules->get(i);
+    const std::string at = fmt::format("{}[{}]", path, i);
+    const auto* rule = rule_node.as_table();
+    if (!rule) return r.error(rule_node.source(), at, "expected a table");
+    if (!allow_days) {
+      if (const auto* d = rule->get("days"))
+        return r.error(d->source(), at + ".days",
+                       "not allowed with [[keyframes]]: the day schedule gives the days");
+    }
+    if (auto s = r.check_keys(*rule, at, {"pois", "region", "hours", "days", "probability"}); !s)
+      return s.error();
+    RuleCells cells;
+    const auto* p_node = rule->get("probability");
+    if (!p_node) return r.error(rule->source(), at, "probability: missing");
+    auto p = r.probability(*p_node, at + ".probability");
+    if (!p) return p.error();
+    cells.p = *p;
+
+    // No pois and no region: every POI of the plan.
+    cells.pois = all_pois;
+    const auto* pois_node = rule->get("pois");
+    const auto* region_node = rule->get("region");
+    if (pois_node && region_node)
+      return r.error(rule->source(), at, "give either pois or region, not both");
+    if (pois_node) {
+      auto set = r.int_set(*pois_node, at + ".pois", "POI", 1, r.poi_count());
+      if (!set) return set.error();
+      cells.pois = std::move(*set);
+    } else if (region_node) {
+      if (!region_node->is_string())
+        return r.error(region_node->source(), at + ".region", "expected a region name");
+      const auto it = regions.find(region_node->as_string()->get());
+      if (it == regions.end())
+        return r.error(region_node->source(), at + ".region",
+                       fmt::format("unknown region '{}'", region_node->as_string()->get()));
+      cells.pois = it->second;
+    }
+    if (const auto* h = rule->get("hours")) {
+      auto set = r.int_set(*h, at + ".hours", "hour", 0, 23);
+      if (!set) return set.error();
+      cells.hours = std::move(*set);
+    } else {
+      for (int h = 0; h < 24; ++h) cells.hours.push_back(h);
+    }
+    if (const auto* d = rule->get("days")) {
+      auto set = r.int_set(*d, at + ".days", "day", 0, day_count - 1);
+      if (!set) return set.error();
+      cells.days = std::move(*set);
+    } else {
+      for (int d = 0; d < day_count; ++d) cells.days.push_back(d);
+    }
+    out.push_back(std::move(cells));
+  }
+  return out;
+}
+
+// A table of one day: (poi - 1) * 24 + hour.
+using DayTable = std::vector<double>;
+
+void paint(DayTable& table, const std::vector<RuleCells>& rules) {
+  for (const auto& rule : rules)
+    for (int poi : rule.pois)
+      for (int hour : rule.hours)
+        table[static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hour)] = rule.p;
+}
+
+enum class Interpolation { step, linear, cosine };
+
+struct Keyframe {
+  int day = 0;
+  DayTable table;
+};
+
+// The day schedule (src/world/README.md): keyframes held (step) or interpolated between
+// (linear, or cosine: a half cosine from one keyframe to the next), optionally repeating
+// with a period. Day d of a periodic schedule is day d mod period of one cycle, whose last
+// keyframe moves toward the first keyframe of the next cycle.
+void apply_schedule(World& world, const std::vector<Keyframe>& keys, Interpolation how,
+                    std::optional<int> period) {
+  const int poi_count = world.poi_count();
+  auto set_day = [&](int day, const DayTable& a, const DayTable& b, double s) {
+    for (int poi = 1; poi <= poi_count; ++poi)
+      for (int hour = 0; hour < 24; ++hour) {
+        const auto i = static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hour);
+        // s = 0 exactly at a keyframe (and always for step): its value, bit for bit.
+        world.set_p(day, poi, hour, s == 0.0 ? a[i] : a[i] + (b[i] - a[i]) * s);
+      }
+  };
+  const auto m = keys.size();
+  for (int day = 0; day < world.day_count(); ++day) {
+    const int phase = period ? day % *period : day;
+    // The segment [from, to) holding phase, in the (periodically extended) keyframe list.
+    const Keyframe* from = nullptr;
+    const Keyframe* to = nullptr;
+    int from_day = 0;
+    int to_day = 0;
+    for (std::size_t k = 0; k < m; ++k)
+      if (keys[k].day <= phase) from = &keys[k];
+    if (from == nullptr) {  // before the first keyframe
+      if (!period) {
+        set_day(day, keys.front().table, keys.front().table, 0.0);
+        continue;
+      }
+      from = &keys.back();
+      from_day = keys.back().day - *period;
+      to = &keys.front();
+      to_day = keys.front().day;
+    } else {
+      from_day = from->day;
+      const auto k = static_cast<std::size_t>(from - keys.data());
+      if (k + 1 < m) {
+        to = &keys[k + 1];
+        to_day = to->day;
+      } else if (period) {
+        to = &keys.front();
+        to_day = keys.front().day + *period;
+      }
+    }
+    if (to == nullptr || how == Interpolation::step || phase == from_day) {
+      set_day(day, from->table, from->table, 0.0);
+      continue;
+    }
+    const double t = static_cast<double>(phase - from_day) / static_cast<double>(to_day - from_day);
+    constexpr double kPi = 3.14159265358979323846;
+    const double s = how == Interpolation::linear ? t : (1.0 - std::cos(kPi * t)) / 2.0;
+    set_day(day, from->table, to->table, s);
+  }
+}
+
+}  // namespace
+
 Expected<World> parse_world_toml(std::istream& in, const std::string& source,
                                  const mission::Plan& plan) {
   const std::string text(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>{});
@@ -167,7 +320,9 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
     return Error{fmt::format("{}:{}: {}", source, e.source().begin.line, e.description())};
   }
   const Reader r(source, plan);
-  if (auto s = r.check_keys(root, "", {"name", "days", "default_probability", "regions", "rules"});
+  if (auto s = r.check_keys(
+          root, "",
+          {"name", "days", "default_probability", "regions", "rules", "schedule", "keyframes"});
       !s)
     return s.error();
 
@@ -191,7 +346,7 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
     initial = *p;
   }
 
-  std::map<std::string, std::vector<int>, std::less<>> regions;
+  RegionMap regions;
   if (const auto* node = root.get("regions")) {
     const auto* table = node->as_table();
     if (!table) return r.error(node->source(), "regions", "expected a table of regions");
@@ -202,65 +357,103 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
     }
   }
 
-  World world(name, day_count, r.poi_count(), initial);
-  std::vector<int> all_pois(static_cast<std::size_t>(r.poi_count()));
-  for (int i = 0; i < r.poi_count(); ++i) all_pois[static_cast<std::size_t>(i)] = i + 1;
+  const auto* keyframes_node = root.get("keyframes");
+  const auto* schedule_node = root.get("schedule");
+  if (schedule_node && !keyframes_node)
+    return r.error(schedule_node->source(), "schedule",
+                   "a day schedule needs [[keyframes]] (each with a day and its rules)");
 
+  std::vector<RuleCells> rules;
   if (const auto* node = root.get("rules")) {
-    const auto* rules = node->as_array();
-    if (!rules) return r.error(node->source(), "rules", "expected an array of tables [[rules]]");
-    for (std::size_t i = 0; i < rules->size(); ++i) {
-      const auto& rule_node = *rules->get(i);
-      const std::string path = fmt::format("rules[{}]", i);
-      const auto* rule = rule_node.as_table();
-      if (!rule) return r.error(rule_node.source(), path, "expected a table");
-      if (auto s = r.check_keys(*rule, path, {"pois", "region", "hours", "days", "probability"});
-          !s)
-        return s.error();
-      const auto* p_node = rule->get("probability");
-      if (!p_node) return r.error(rule->source(), path, "probability: missing");
-      auto p = r.probability(*p_node, path + ".probability");
-      if (!p) return p.error();
+    auto read = read_rules(r, *node, "rules", regions, day_count, keyframes_node == nullptr);
+    if (!read) return read.error();
+    rules = std::move(*read);
+  }
 
-      // No pois and no region: every POI of the plan.
-      std::vector<int> pois = all_pois;
-      const auto* pois_node = rule->get("pois");
-      const auto* region_node = rule->get("region");
-      if (pois_node && region_node)
-        return r.error(rule->source(), path, "give either pois or region, not both");
-      if (pois_node) {
-        auto set = r.int_set(*pois_node, path + ".pois", "POI", 1, r.poi_count());
-        if (!set) return set.error();
-        pois = std::move(*set);
-      } else if (region_node) {
-        if (!region_node->is_string())
-          return r.error(region_node->source(), path + ".region", "expected a region name");
-        const auto it = regions.find(region_node->as_string()->get());
-        if (it == regions.end())
-          return r.error(region_node->source(), path + ".region",
-                         fmt::format("unknown region '{}'", region_node->as_string()->get()));
-        pois = it->second;
-      }
-      std::vector<int> hours, days;
-      if (const auto* h = rule->get("hours")) {
-        auto set = r.int_set(*h, path + ".hours", "hour", 0, 23);
-        if (!set) return set.error();
-        hours = std::move(*set);
+  World world(name, day_count, r.poi_count(), initial);
+  if (!keyframes_node) {
+    for (const auto& rule : rules)
+      for (int day : rule.days)
+        for (int poi : rule.pois)
+          for (int hour : rule.hours) world.set_p(day, poi, hour, rule.p);
+    return world;
+  }
+
+  // A day schedule: interpolation and period first, since the period bounds the keyframes.
+  Interpolation how = Interpolation::step;
+  std::optional<int> period;
+  const toml::node* period_node = nullptr;
+  if (schedule_node) {
+    const auto* table = schedule_node->as_table();
+    if (!table)
+      return r.error(schedule_node->source(), "schedule",
+                     "expected a table: [schedule] interpolation = \"step\", period_days = 14");
+    if (auto s = r.check_keys(*table, "schedule", {"interpolation", "period_days"}); !s)
+      return s.error();
+    if (const auto* node = table->get("interpolation")) {
+      const auto* value = node->as_string();
+      const std::string v = value ? value->get() : std::string();
+      if (v == "step") {
+        how = Interpolation::step;
+      } else if (v == "linear") {
+        how = Interpolation::linear;
+      } else if (v == "cosine") {
+        how = Interpolation::cosine;
       } else {
-        for (int h = 0; h < 24; ++h) hours.push_back(h);
+        return r.error(node->source(), "schedule.interpolation",
+                       "expected \"step\", \"linear\" or \"cosine\"");
       }
-      if (const auto* d = rule->get("days")) {
-        auto set = r.int_set(*d, path + ".days", "day", 0, day_count - 1);
-        if (!set) return set.error();
-        days = std::move(*set);
-      } else {
-        for (int d = 0; d < day_count; ++d) days.push_back(d);
-      }
-      for (int day : days)
-        for (int poi : pois)
-          for (int hour : hours) world.set_p(day, poi, hour, *p);
+    }
+    if ((period_node = table->get("period_days"))) {
+      if (!period_node->is_integer() || period_node->as_integer()->get() < 1 ||
+          period_node->as_integer()->get() > 100000)
+        return r.error(period_node->source(), "schedule.period_days",
+                       "expected a whole number of days, 1..100000");
+      period = static_cast<int>(period_node->as_integer()->get());
     }
   }
+
+  const auto* keyframes = keyframes_node->as_array();
+  if (!keyframes || keyframes->empty())
+    return r.error(keyframes_node->source(), "keyframes",
+                   "expected one or more tables [[keyframes]] with a day and rules");
+  std::vector<Keyframe> keys;
+  for (std::size_t i = 0; i < keyframes->size(); ++i) {
+    const auto& key_node = *keyframes->get(i);
+    const std::string at = fmt::format("keyframes[{}]", i);
+    const auto* key = key_node.as_table();
+    if (!key) return r.error(key_node.source(), at, "expected a table");
+    if (auto s = r.check_keys(*key, at, {"day", "rules"}); !s) return s.error();
+    const auto* day_node = key->get("day");
+    if (!day_node) return r.error(key->source(), at, "day: missing");
+    // A periodic schedule's keyframes are bounded by the period (checked below), others by
+    // the world's days.
+    const long long last_day = period ? 100000 : day_count - 1;
+    if (!day_node->is_integer() || day_node->as_integer()->get() < 0 ||
+        day_node->as_integer()->get() > last_day)
+      return r.error(day_node->source(), at + ".day",
+                     fmt::format("expected a day 0..{}", last_day));
+    const int day = static_cast<int>(day_node->as_integer()->get());
+    if (!keys.empty() && day <= keys.back().day)
+      return r.error(day_node->source(), at + ".day",
+                     fmt::format("day {} does not come after the previous keyframe's day {} "
+                                 "(keyframe days must increase)",
+                                 day, keys.back().day));
+    Keyframe frame{day, DayTable(static_cast<std::size_t>(r.poi_count()) * 24, initial)};
+    paint(frame.table, rules);  // the rules shared by every keyframe first
+    if (const auto* own = key->get("rules")) {
+      auto read = read_rules(r, *own, at + ".rules", regions, day_count, false);
+      if (!read) return read.error();
+      paint(frame.table, *read);
+    }
+    keys.push_back(std::move(frame));
+  }
+  if (period && keys.back().day >= *period)
+    return r.error(period_node->source(), "schedule.period_days",
+                   fmt::format("a period of {} days is shorter than the keyframes (the last is on "
+                               "day {}; the period must exceed it)",
+                               *period, keys.back().day));
+  apply_schedule(world, keys, how, period);
   return world;
 }
 

@@ -1,0 +1,177 @@
+#include "benchmark/benchmark.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "mission/plan_io.hpp"
+#include "policies/registry.hpp"
+#include "world/trace.hpp"
+#include "world/world.hpp"
+
+namespace staygo::benchmark {
+
+Expected<BenchResult> run_benchmark(const BenchRequest& request) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (request.traces < 1) return Error{"--traces: at least 1 trace"};
+  if (request.days < 2) return Error{"--days: at least 2 days (day 0 is not scored)"};
+  const auto& setup = request.setup;
+  BenchResult out;
+  out.traces = request.traces;
+  out.days = request.days;
+  out.jobs = std::max(1, request.jobs);
+
+  auto plan = mission::load_plan(setup.plan);
+  if (!plan) return plan.error();
+  auto model = experiments::make_flight_model(setup, setup.params_file, setup.calibration_file);
+  if (!model) return model.error();
+
+  std::vector<std::string> world_names = request.worlds;
+  if (world_names.empty()) world_names = world::builtin_world_names();
+  std::vector<world::World> worlds;
+  for (const auto& name : world_names) {
+    auto w = world::load_world(name, *plan);
+    if (!w) return w.error();
+    out.change_days.push_back(w->change_day());
+    out.worlds.push_back(w->name());
+    worlds.push_back(w->extended(request.days));
+  }
+
+  std::vector<const policies::RegisteredPolicy*> kinds;
+  if (request.policies.empty()) {
+    for (const auto& p : policies::registered_policies())
+      if (p.benchmarked) kinds.push_back(&p);
+  } else {
+    for (const auto& name : request.policies) {
+      const auto* p = policies::find_policy(name);
+      if (!p)
+        return Error{
+            fmt::format("--policies: unknown policy '{}' ({})", name, policies::policy_names())};
+      kinds.push_back(p);
+    }
+  }
+  for (const auto* k : kinds) out.policies.emplace_back(k->name);
+
+  std::unique_ptr<sim::MissionSetup> mission_setup;
+  try {
+    mission_setup = std::make_unique<sim::MissionSetup>(*plan, **model, setup.tasks);
+  } catch (const std::out_of_range& e) {
+    return Error{e.what()};
+  }
+  for (const auto& s : setup.scenarios) out.scenarios.push_back(s.name);
+
+  // Cells, world-major; each scenario's start clock from day 0 of its world (its first phase).
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    for (std::size_t s = 0; s < setup.scenarios.size(); ++s) {
+      auto start = sim::scenario_start_clock_s(setup.scenarios[s], *mission_setup, worlds[w]);
+      if (!start) return start.error();
+      for (std::size_t p = 0; p < kinds.size(); ++p) {
+        BenchCell cell;
+        cell.world = w;
+        cell.scenario = s;
+        cell.policy = p;
+        cell.start_clock_s = *start;
+        cell.by_trace.resize(static_cast<std::size_t>(request.traces));
+        out.cells.push_back(std::move(cell));
+      }
+    }
+  }
+
+  // Traces per world, shared by its cells.
+  std::vector<std::vector<world::Trace>> traces(worlds.size());
+  for (std::size_t w = 0; w < worlds.size(); ++w)
+    for (int k = 0; k < request.traces; ++k)
+      traces[w].push_back(world::generate_trace(worlds[w], static_cast<std::uint64_t>(k)));
+
+  const auto trace_count = static_cast<std::size_t>(request.traces);
+  const std::size_t total = out.cells.size() * trace_count;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::string failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    for (std::size_t task = next++; task < total && !failed; task = next++) {
+      BenchCell& cell = out.cells[task / trace_count];
+      const auto k = task % trace_count;
+      const world::World& w = worlds[cell.world];
+      try {
+        const auto policy = kinds[cell.policy]->make({&w, setup.learning_seed});
+        sim::CampaignRequest campaign;
+        campaign.start_clock_s = cell.start_clock_s;
+        campaign.trace_index = static_cast<int>(k);
+        campaign.last_day = request.days - 1;
+        cell.by_trace[k] =
+            sim::run_campaign(*mission_setup, w, traces[cell.world][k], *policy, campaign);
+      } catch (const std::exception& e) {
+        std::lock_guard lock(failure_mutex);
+        failure = e.what();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < out.jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (failed) return Error{failure};
+  out.missions_flown = 2 * total * static_cast<std::size_t>(request.days);
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double at = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(at));
+  const auto hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (values[hi] - values[lo]) * (at - static_cast<double>(lo));
+}
+
+CellMetrics cell_metrics(const BenchCell& cell) { return pooled_metrics({&cell}); }
+
+CellMetrics pooled_metrics(const std::vector<const BenchCell*>& cells) {
+  CellMetrics m;
+  std::size_t days = 0, traces = 0;
+  for (const auto* cell : cells) {
+    traces += cell->by_trace.size();
+    for (const auto& trace : cell->by_trace) days = std::max(days, trace.size());
+  }
+  m.mean_ri_by_day.assign(days, 0.0);
+  std::vector<double> ri, minutes;
+  for (const auto* cell : cells) {
+    for (const auto& trace : cell->by_trace) {
+      for (const auto& row : trace) {
+        m.mean_ri_by_day[static_cast<std::size_t>(row.day)] += row.ri_percent;
+        if (row.day < 1) continue;
+        ri.push_back(row.ri_percent);
+        minutes.push_back(row.mission_time_s / 60.0);
+      }
+    }
+  }
+  for (auto& v : m.mean_ri_by_day) v /= static_cast<double>(std::max<std::size_t>(1, traces));
+  m.missions = ri.size();
+  if (ri.empty()) return m;
+  double sum = 0;
+  for (double v : ri) sum += v;
+  m.mean_ri_percent = sum / static_cast<double>(ri.size());
+  m.median_ri_percent = quantile(ri, 0.5);
+  m.p95_ri_percent = quantile(ri, 0.95);
+  m.max_ri_percent = *std::max_element(ri.begin(), ri.end());
+  m.median_time_min = quantile(std::move(minutes), 0.5);
+  m.max_time_min = 0;
+  for (const auto* cell : cells)
+    for (const auto& trace : cell->by_trace)
+      for (const auto& row : trace)
+        if (row.day >= 1) m.max_time_min = std::max(m.max_time_min, row.mission_time_s / 60.0);
+  return m;
+}
+
+}  // namespace staygo::benchmark

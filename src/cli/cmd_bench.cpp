@@ -1,0 +1,120 @@
+// staygo bench: the decision benchmark, every built-in world x scenario x policy in one command.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <fstream>
+#include <thread>
+
+#include "benchmark/benchmark.hpp"
+#include "benchmark/output.hpp"
+#include "cli/command.hpp"
+#include "experiments/config.hpp"
+
+namespace staygo::cli {
+namespace {
+
+struct BenchOptions {
+  std::string out_dir = "bench";
+  std::vector<std::string> worlds;
+  std::vector<std::string> policies;
+  int traces = 20;
+  int days = 61;
+  int jobs = 0;  // 0: every core
+  bool quiet = false;
+  bool no_figures = false;
+  std::string setup_file;
+  std::string plan;
+  std::string params_file;
+  std::string calibration_file;
+  std::string command;
+};
+
+int run_bench(const BenchOptions& o) {
+  benchmark::BenchRequest request;
+  if (o.setup_file.empty()) {
+    request.setup = experiments::paper_setup();
+  } else {
+    std::ifstream in(o.setup_file);
+    if (!in) return input_error(fmt::format("{}: cannot open the setup file", o.setup_file));
+    auto parsed = experiments::parse_setup_toml(in, o.setup_file);
+    if (!parsed) return input_error(parsed.error().message);
+    request.setup = *parsed;
+  }
+  if (!o.plan.empty()) request.setup.plan = o.plan;
+  if (!o.params_file.empty()) request.setup.params_file = o.params_file;
+  if (!o.calibration_file.empty()) request.setup.calibration_file = o.calibration_file;
+  request.worlds = o.worlds;
+  request.policies = o.policies;
+  request.traces = o.traces;
+  request.days = o.days;
+  request.jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  auto result = benchmark::run_benchmark(request);
+  if (!result) return input_error(result.error().message);
+  auto written =
+      benchmark::write_bench(*result, {o.out_dir, !o.no_figures, o.command, request.jobs});
+  if (!written) {
+    fmt::print(stderr, "staygo: {}\n", written.error().message);
+    return 1;
+  }
+  if (!o.quiet) {
+    fmt::print(
+        "staygo bench: {} worlds x {} scenarios x {} policies x {} traces x {} days: {} "
+        "missions in {:.3f} s ({} jobs)\n",
+        result->worlds.size(), result->scenarios.size(), result->policies.size(), result->traces,
+        result->days, result->missions_flown, result->wall_s, request.jobs);
+    fmt::print("wrote:\n");
+    for (const auto& f : *written) fmt::print("  {}\n", f);
+  }
+  return 0;
+}
+
+const Registration registration{
+    "bench",
+    "The decision benchmark: every world x scenario x policy, median and worst case against "
+    "the oracle (CSV, JSON, figures, ranking)",
+    [](CLI::App& app) -> Runner {
+      auto o = std::make_shared<BenchOptions>();
+      app.add_option("--out", o->out_dir, "Output folder")->capture_default_str();
+      app.add_option("--worlds", o->worlds,
+                     "Worlds, built-in names or TOML files (default: every built-in world)")
+          ->delimiter(',');
+      app.add_option("--policies", o->policies,
+                     "Policies (default: every registered policy but the oracle)")
+          ->delimiter(',');
+      app.add_option("--traces", o->traces, "Number of traces")
+          ->capture_default_str()
+          ->check(CLI::PositiveNumber);
+      app.add_option("--days", o->days, "Days flown, 0..days-1 (a shorter world holds its last)")
+          ->capture_default_str()
+          ->check(CLI::Range(2, 100000));
+      app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
+          ->check(CLI::PositiveNumber);
+      app.add_flag("--quiet", o->quiet, "Print nothing");
+      app.add_flag("--no-figures", o->no_figures,
+                   "bench.csv and bench.json only: no gnuplot, no report");
+      app.add_option("--setup", o->setup_file, "A setup TOML in the shape of config/paper.toml");
+      app.add_option("--plan", o->plan, "Your mission plan instead of the setup's");
+      app.add_option("--params", o->params_file, "ArduPilot parameter file over the setup's");
+      app.add_option("--calibration", o->calibration_file,
+                     "Calibration table CSV instead of the model");
+      app.final_callback([o, &app] {
+        // The command line for the report, as the user could type it again; without --jobs and
+        // --quiet, which change nothing written, so the report is the same for any --jobs.
+        std::string line = "staygo bench";
+        for (const auto* opt : app.get_options()) {
+          const auto name = opt->get_name();
+          if (opt->count() == 0 || name == "--help" || name == "--jobs" || name == "--quiet")
+            continue;
+          const auto results = opt->results();
+          line += fmt::format(" {}", name);
+          if (opt->get_type_size() != 0) line += fmt::format(" {}", fmt::join(results, ","));
+        }
+        o->command = line;
+      });
+      return [o] { return run_bench(*o); };
+    },
+    11};
+
+}  // namespace
+}  // namespace staygo::cli

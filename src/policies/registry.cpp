@@ -1,0 +1,57 @@
+#include "policies/registry.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "policies/learned_policy.hpp"
+#include "policies/perceptron_policy.hpp"
+#include "policies/static_policies.hpp"
+
+namespace staygo::policies {
+
+namespace {
+
+template <class P>
+std::unique_ptr<Policy> make_plain(const PolicyEnvironment&) {
+  return std::make_unique<P>();
+}
+
+std::unique_ptr<Policy> make_oracle(const PolicyEnvironment& environment) {
+  if (environment.world == nullptr) throw std::logic_error("the oracle needs the world");
+  return std::make_unique<OraclePolicy>(*environment.world);
+}
+
+std::unique_ptr<Policy> make_learned(const PolicyEnvironment& environment) {
+  LearnedConfig config;  // the paper's: tree, H = 12, reset1, opT 30 min
+  config.seed = environment.learning_seed;
+  return std::make_unique<LearnedPolicy>(config);
+}
+
+constexpr RegisteredPolicy kPolicies[] = {
+    {"wait", "always stay (paper's Wait)", true, make_plain<WaitPolicy>},
+    {"go", "always go (paper's Go)", true, make_plain<GoPolicy>},
+    {"random", "a fair coin per POI (paper's Random)", true, make_plain<RandomPolicy>},
+    {"oracle", "the optimal decision with the true p (the yardstick)", false, make_oracle},
+    {"learned", "the paper's learned policy: tree, H = 12, reset1", true, make_learned},
+    {"perceptron", "P25's perceptron predictor: D = 75 m, H = 8", true,
+     make_plain<PerceptronPolicy>},
+};
+
+}  // namespace
+
+std::span<const RegisteredPolicy> registered_policies() { return kPolicies; }
+
+const RegisteredPolicy* find_policy(std::string_view name) {
+  for (const auto& p : kPolicies)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::string policy_names() {
+  std::string out;
+  for (const auto& p : kPolicies) out += fmt::format("{}{}", out.empty() ? "" : ", ", p.name);
+  return out;
+}
+
+}  // namespace staygo::policies

@@ -1,0 +1,1 @@
+set(TEST_EXTRA_LIBS nlohmann_json::nlohmann_json)
