@@ -3,12 +3,15 @@
 #include <fmt/format.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "experiments/report_rows.hpp"
 
@@ -83,37 +86,79 @@ Expected<std::vector<std::string>> write_report(const Reproduction& reproduction
   if (ec) return Error{fmt::format("{}: cannot create the folder: {}", out.string(), ec.message())};
   std::vector<std::string> written;
 
+  // The figures' gnuplot processes start first and run beside the CSV formatting (both are
+  // pure functions of the reproduction, so the files do not depend on their timing).
+  const fs::path figures = out / "figures";
+  std::vector<FigureData> figure_list;
+  std::vector<std::string> figure_written;
+  std::vector<Status> figure_status;
+  std::vector<std::thread> gnuplots;
+  const bool draw = options.figures && gnuplot_on_path();
+  auto join_gnuplots = [&] {
+    for (auto& t : gnuplots) t.join();
+    gnuplots.clear();
+  };
+  if (draw) {
+    fs::create_directories(figures, ec);
+    if (ec)
+      return Error{fmt::format("{}: cannot create the folder: {}", figures.string(), ec.message())};
+    for (std::size_t e = 0; e < reproduction.experiments.size(); ++e) {
+      figure_list.push_back(figure_data(reproduction, e));
+      const auto& f = figure_list.back();
+      for (const auto& [ext, text] :
+           {std::pair{".dat", figure_dat(f)}, std::pair{".gp", figure_script(f)}}) {
+        if (auto status = write_file(figures / (f.name + ext), text, &figure_written); !status) {
+          return status.error();
+        }
+      }
+    }
+    figure_status.assign(figure_list.size(), Ok{});
+    for (std::size_t i = 0; i < figure_list.size(); ++i) {
+      gnuplots.emplace_back(
+          [&, i] { figure_status[i] = run_gnuplot(figures, figure_list[i].name); });
+    }
+  }
+
+  // The CSVs, formatted in parallel (each experiment's text in its own slot).
+  std::vector<std::string> csv(reproduction.experiments.size());
+  {
+    std::atomic<std::size_t> next{0};
+    auto format = [&] {
+      for (std::size_t e = next++; e < csv.size(); e = next++)
+        csv[e] = experiment_csv(reproduction, e);
+    };
+    std::vector<std::thread> threads;
+    const unsigned helpers = std::min<unsigned>(std::max(1U, std::thread::hardware_concurrency()),
+                                                static_cast<unsigned>(csv.size())) -
+                             (csv.empty() ? 0 : 1);
+    for (unsigned t = 0; t < helpers; ++t) threads.emplace_back(format);
+    format();
+    for (auto& t : threads) t.join();
+  }
   for (std::size_t e = 0; e < reproduction.experiments.size(); ++e) {
-    auto status = write_file(out / (reproduction.experiments[e].id + ".csv"),
-                             experiment_csv(reproduction, e), &written);
-    if (!status) return status.error();
+    auto status = write_file(out / (reproduction.experiments[e].id + ".csv"), csv[e], &written);
+    if (!status) {
+      join_gnuplots();
+      return status.error();
+    }
   }
   if (auto status = write_file(out / "summary.json", summary.dump(2) + "\n", &written); !status) {
+    join_gnuplots();
     return status.error();
   }
   if (!options.figures) return written;
-
-  const fs::path figures = out / "figures";
-  fs::create_directories(figures, ec);
-  if (ec)
-    return Error{fmt::format("{}: cannot create the folder: {}", figures.string(), ec.message())};
-  const bool have_gnuplot = gnuplot_on_path();
+  if (!draw) {
+    return Error{fmt::format(
+        "figure {}: gnuplot is not on PATH (install gnuplot-nox, or skip the figures and the "
+        "report)",
+        reproduction.experiments.empty() ? std::string("?") : figure_data(reproduction, 0).name)};
+  }
+  join_gnuplots();
+  written.insert(written.end(), figure_written.begin(), figure_written.end());
   std::map<std::string, std::string> png_base64;
-  for (std::size_t e = 0; e < reproduction.experiments.size(); ++e) {
-    const auto f = figure_data(reproduction, e);
-    if (!have_gnuplot) {
-      return Error{
-          fmt::format("figure {}: gnuplot is not on PATH (install gnuplot-nox, or skip "
-                      "the figures and the report)",
-                      f.name)};
-    }
-    for (const auto& [ext, text] :
-         {std::pair{".dat", figure_dat(f)}, std::pair{".gp", figure_script(f)}}) {
-      if (auto status = write_file(figures / (f.name + ext), text, &written); !status) {
-        return status.error();
-      }
-    }
-    if (auto status = run_gnuplot(figures, f.name); !status) return status.error();
+  for (std::size_t i = 0; i < figure_list.size(); ++i) {
+    const auto& f = figure_list[i];
+    if (!figure_status[i]) return figure_status[i].error();
     const auto png = read_file(figures / (f.name + ".png"));
     if (!png) return Error{fmt::format("figure {}: cannot read {}.png", f.name, f.name)};
     png_base64[f.name] = base64(*png);

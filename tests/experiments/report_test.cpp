@@ -250,8 +250,11 @@ TEST(Report, AgreementBand) {
 // A summary with the paper's own numbers and orderings.
 json paper_like() {
   return json::parse(R"({
-    "ri_tree_by_memory": {"8": 1.8, "12": 0.7, "16": 0.7, "20": 0.6, "inf": 0.6},
+    "ri_tree_by_memory": {"8": 2.5, "12": 1.2, "16": 1.2, "20": 1.1, "inf": 1.0},
+    "ri_tree_by_memory_after_day12": {"8": 1.8, "12": 0.7, "16": 0.7, "20": 0.6, "inf": 0.6},
     "convergence_day": {"out": 10, "out-in": 12, "in-out": 8},
+    "convergence_plateau_ri": {"out": 0.5, "out-in": 0.3, "in-out": 0.9},
+    "convergence_ri_percent": 1.0,
     "fpr": {"reset1": 0.1, "reset2": 3.1},
     "ri_after_day12_reset": {"out": {"reset1": 0.7, "reset2": 1.3},
                              "out-in": {"reset1": 0.3, "reset2": 0.7},
@@ -316,12 +319,18 @@ TEST(Report, EveryRowIsNotRunWithoutItsData) {
 
 TEST(Report, VerdictsFollowTheStatedRule) {
   auto s = paper_like();
-  s["ri_tree_by_memory"]["8"] = 0.5;  // H = 8 no longer worse than any larger memory
+  // The memory row compares the means after day 12 (like the paper's converged numbers).
+  s["ri_tree_by_memory_after_day12"]["8"] = 0.5;  // H = 8 no longer worse than any larger
   EXPECT_EQ(verdicts(s).at(kMemory), "no");
-  s["ri_tree_by_memory"]["8"] = 5.0;  // worse, but 5.0 is not within 2x / 0.5 points of 1.8
+  s["ri_tree_by_memory_after_day12"]["8"] = 5.0;  // worse, but not within 2x / 0.5 pp of 1.8
   EXPECT_EQ(verdicts(s).at(kMemory), "partly");
-  s["ri_tree_by_memory"]["8"] = 0.65;  // worse than 20 only
+  s["ri_tree_by_memory_after_day12"]["8"] = 0.65;  // worse than 20 only
   EXPECT_EQ(verdicts(s).at(kMemory), "partly");
+  s = paper_like();
+  s["ri_tree_by_memory"]["8"] = 0.1;  // the days 1-30 means are shown, not judged
+  EXPECT_EQ(verdicts(s).at(kMemory), "yes");
+  s.erase("ri_tree_by_memory_after_day12");
+  EXPECT_EQ(verdicts(s).at(kMemory), "not run");
 
   s = paper_like();
   s["convergence_day"] = {{"out", 20}, {"out-in", -1}, {"in-out", 5}};
@@ -330,6 +339,10 @@ TEST(Report, VerdictsFollowTheStatedRule) {
   EXPECT_EQ(verdicts(s).at(kConvergence), "partly");
   s["convergence_day"] = {{"out", -1}, {"out-in", 14}, {"in-out", -1}};
   EXPECT_EQ(verdicts(s).at(kConvergence), "no");
+  // Converged early, but to a plateau above the setup's threshold: not the oracle's level.
+  s = paper_like();
+  s["convergence_plateau_ri"]["in-out"] = 1.4;
+  EXPECT_EQ(verdicts(s).at(kConvergence), "partly");
 
   s = paper_like();
   s["fpr"] = {{"reset1", 3.0}, {"reset2", 0.5}};
