@@ -9,6 +9,7 @@
 #include "policies/learned_policy.hpp"
 #include "policies/perceptron_policy.hpp"
 #include "policies/policy.hpp"
+#include "storage/advisor.hpp"
 
 namespace staygo::world {
 class World;
@@ -29,6 +30,10 @@ struct PolicyOptions {
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options);
 Expected<policies::PerceptronConfig> perceptron_config(const PolicyOptions& options);
+// Opens (or creates) a store for --policy learned or adaptive; an existing store keeps the policy
+// it was created with, and a different --policy is refused.
+Expected<storage::Advisor> open_store_advisor(const std::string& path,
+                                              const PolicyOptions& options);
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world);
 

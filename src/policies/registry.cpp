@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/perceptron_policy.hpp"
 #include "policies/static_policies.hpp"
@@ -36,6 +37,8 @@ constexpr RegisteredPolicy kPolicies[] = {
     {"learned", "the paper's learned policy: tree, H = 12, reset1", true, make_learned},
     {"perceptron", "P25's perceptron predictor: D = 75 m, H = 8", true,
      make_plain<PerceptronPolicy>},
+    {"adaptive", "learns during the mission, detects change (issue 10)", true,
+     make_plain<AdaptivePolicy>},
 };
 
 }  // namespace
