@@ -61,7 +61,9 @@ TEST(AdaptiveCampaign, TheChangingWorldsSwapIsDeclaredOnItsDay) {
       const auto rows = run_campaign(paper.setup, *world, trace, policy, request);
       ASSERT_EQ(rows.size(), 41u);
       for (const auto& row : rows) {
-        if (row.day < 21) EXPECT_FALSE(row.reset) << scenario.name << " trace " << k;
+        if (row.day < 21) {
+          EXPECT_FALSE(row.reset) << scenario.name << " trace " << k;
+        }
       }
       EXPECT_TRUE(rows[21].reset) << scenario.name << " trace " << k;
     }
