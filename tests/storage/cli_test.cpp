@@ -191,7 +191,7 @@ TEST_F(CliTest, BadInputIsOneLineExitTwoAndTheStoreUnchanged) {
       auto f = split_csv(line);
       std::string out;
       for (std::size_t i = 0; i < f.size(); ++i)
-        out += (i ? "," : "") + (i == 6 ? std::string("100") : std::string(f[i]));
+        out += fmt::format("{}{}", i ? "," : "", i == 6 ? std::string_view("100") : f[i]);
       line = out;
     }
     return true;
