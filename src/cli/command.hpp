@@ -38,10 +38,9 @@ struct Registration {
 // Prints "staygo: <message>" to stderr and returns 2: the one exit path for bad input.
 int input_error(const std::string& message);
 
-// Exit status of a store that another process holds locked past the busy timeout: try again.
-inline constexpr int kExitStoreLocked = 3;
-// A store's failure: printed as input_error does; exit status kExitStoreLocked when the store
-// is locked, 2 otherwise (not a store, corrupt, refused).
+// A store's failure (locked, corrupt, not a store, refused): printed as input_error does,
+// exit status 2. The one place where a locked store will get its own status once Error
+// carries an error code.
 int store_error(const staygo::Error& error);
 
 }  // namespace staygo::cli
