@@ -7,6 +7,7 @@
 
 #include "core/expected.hpp"
 #include "policies/learned_policy.hpp"
+#include "policies/perceptron_policy.hpp"
 #include "policies/policy.hpp"
 #include "storage/advisor.hpp"
 #include "storage/store.hpp"
@@ -23,6 +24,7 @@ struct PolicyOptions {
   std::string memory = "12";
   std::string reset = "reset1";
   double op_time_s = 1800;
+  policies::PerceptronConfig perceptron;
   // The learned policy's options as CLI11 holds them: which were given on the command line.
   CLI::Option* regressor_option = nullptr;
   CLI::Option* memory_option = nullptr;
@@ -43,6 +45,7 @@ Status check_store_settings(const PolicyOptions& options, const storage::Setting
 Expected<storage::Settings> new_store_settings(const PolicyOptions& options);
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options);
+Expected<policies::PerceptronConfig> perceptron_config(const PolicyOptions& options);
 // Opens (or creates) a store for --policy learned or adaptive; an existing store keeps the policy
 // it was created with, and a different --policy is refused.
 Expected<storage::Advisor> open_store_advisor(const std::string& path,
