@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "experiments/report.hpp"
 #include "policies/registry.hpp"
 
 namespace staygo::benchmark {
@@ -146,16 +147,7 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-Status write_file(const fs::path& path, const std::string& text,
-                  std::vector<std::string>* written) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Error{fmt::format("{}: cannot open for writing", path.string())};
-  out << text;
-  out.close();
-  if (!out) return Error{fmt::format("{}: write failed", path.string())};
-  written->push_back(path.string());
-  return Ok{};
-}
+using experiments::write_file;
 
 // Runs one figure's script in its folder; the error names the figure and quotes gnuplot.
 Status run_gnuplot(const fs::path& dir, const std::string& name) {

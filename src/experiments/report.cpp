@@ -17,11 +17,8 @@
 
 namespace staygo::experiments {
 
-namespace {
-
-namespace fs = std::filesystem;
-
-Status write_file(const fs::path& path, const std::string& text,
+// Declared in report.hpp: the benchmark's output uses it too.
+Status write_file(const std::filesystem::path& path, const std::string& text,
                   std::vector<std::string>* written) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) return Error{fmt::format("{}: cannot open for writing", path.string())};
@@ -31,6 +28,10 @@ Status write_file(const fs::path& path, const std::string& text,
   written->push_back(path.string());
   return Ok{};
 }
+
+namespace {
+
+namespace fs = std::filesystem;
 
 std::optional<std::string> read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -3,6 +3,7 @@
 // (PNG and SVG, drawn by gnuplot) and report.md / report.html.
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <string>
 
 #include "core/expected.hpp"
@@ -16,6 +17,11 @@ struct ReportOptions {
 };
 
 // Files written, in order, for the caller to list.
+// Writes `text` to `path` and appends the path to `*written`; a failed open or write is an
+// error naming the file.
+Status write_file(const std::filesystem::path& path, const std::string& text,
+                  std::vector<std::string>* written);
+
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
                                                 const nlohmann::json& summary,
                                                 const ReportOptions& options);
