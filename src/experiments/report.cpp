@@ -19,18 +19,18 @@
 
 namespace staygo::experiments {
 
-namespace {
-
-namespace fs = std::filesystem;
-
-// Every output goes through core's write_output_file: a failure names the file, and nothing
-// half-written is left under its name.
-Status write_file(const fs::path& path, const std::string& text,
+// Declared in report.hpp: the benchmark's output uses it too. Every output goes through core's
+// write_output_file: a failure names the file, and nothing half-written is left under its name.
+Status write_file(const std::filesystem::path& path, const std::string& text,
                   std::vector<std::string>* written) {
   if (auto status = write_output_file(path, text); !status) return status.error();
   written->push_back(path.string());
   return Ok{};
 }
+
+namespace {
+
+namespace fs = std::filesystem;
 
 std::optional<std::string> read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
