@@ -35,8 +35,11 @@ find_package(SQLite3 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
 find_package(Threads REQUIRED)
 
-# Modules, in dependency order: each folder declares its library with staygo_module().
-foreach(module core flight mission world learning policies sim experiments storage mavlink executor)
+# Modules, in dependency order: each folder declares its library with staygo_module(), whose
+# DEPS are the modules its files include (the true dependency graph).
+set(STAYGO_MODULES core flight mission world learning policies sim experiments report storage
+                   advisor mavlink vehicle executor)
+foreach(module ${STAYGO_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

@@ -1,7 +1,7 @@
 # Each bench/bench_<name>.cpp is one Google Benchmark program, linked with every staygo module.
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 set(bench_deps)
-foreach(module core flight mission world learning policies sim experiments storage mavlink executor)
+foreach(module ${STAYGO_MODULES})
   if(TARGET staygo_${module})
     list(APPEND bench_deps staygo_${module})
   endif()

@@ -3,7 +3,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(staygo ${cli_sources})
 set(cli_deps)
-foreach(module core flight mission world learning policies sim experiments storage mavlink executor)
+foreach(module ${STAYGO_MODULES})
   if(TARGET staygo_${module})
     list(APPEND cli_deps staygo_${module})
   endif()

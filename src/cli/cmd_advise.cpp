@@ -7,10 +7,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
-#include "storage/advisor.hpp"
 
 namespace staygo::cli {
 namespace {

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "learning/experience_csv.hpp"
 #include "learning/experience_memory.hpp"
-#include "storage/advisor.hpp"
 
 namespace staygo::cli {
 namespace {

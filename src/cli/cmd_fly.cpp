@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/policy_options.hpp"
@@ -17,7 +18,6 @@
 #include "executor/processing.hpp"
 #include "mavlink/transport.hpp"
 #include "sim/mission_log.hpp"
-#include "storage/advisor.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::cli {

@@ -6,10 +6,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "mission/plan_io.hpp"
 #include "sim/mission_log.hpp"
-#include "storage/advisor.hpp"
 
 namespace staygo::cli {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "cli/command.hpp"
 #include "experiments/config.hpp"
-#include "experiments/report.hpp"
 #include "experiments/reproduce.hpp"
-#include "experiments/summary.hpp"
+#include "report/report.hpp"
+#include "report/summary.hpp"
 
 namespace staygo::cli {
 namespace {

@@ -6,12 +6,12 @@
 #include <iostream>
 #include <optional>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
 #include "sim/campaign.hpp"
-#include "storage/advisor.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::cli {

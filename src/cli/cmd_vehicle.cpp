@@ -12,7 +12,7 @@
 #include "core/text.hpp"
 #include "flight/params.hpp"
 #include "mavlink/transport.hpp"
-#include "mavlink/vehicle.hpp"
+#include "vehicle/emulator.hpp"
 
 namespace staygo::cli {
 namespace {

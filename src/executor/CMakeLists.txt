@@ -1,4 +1,4 @@
 staygo_module(executor SOURCES vehicle_link.cpp processing.cpp mission_executor.cpp calibrate.cpp
-              DEPS staygo_mavlink staygo_storage staygo_sim staygo_policies staygo_flight
-                   staygo_mission staygo_world staygo_core
+              DEPS staygo_mavlink staygo_sim staygo_policies staygo_flight staygo_mission
+                   staygo_core
               LIBS fmt::fmt Eigen3::Eigen)

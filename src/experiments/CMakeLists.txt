@@ -6,5 +6,5 @@ file(GLOB experiment_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 staygo_module(experiments
   SOURCES ${experiment_sources}
   DEPS staygo_sim staygo_policies staygo_flight staygo_world staygo_mission staygo_core
-  LIBS fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)
+  LIBS fmt::fmt tomlplusplus::tomlplusplus Threads::Threads)
 target_include_directories(staygo_experiments PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,2 +1,2 @@
-staygo_module(mavlink SOURCES messages.cpp codec.cpp transport.cpp vehicle.cpp
-              DEPS staygo_core staygo_flight LIBS fmt::fmt Eigen3::Eigen)
+# The MAVLink 2 codec (messages, frames, CRC, signing) and the links (TCP, UDP, serial).
+staygo_module(mavlink SOURCES messages.cpp codec.cpp transport.cpp DEPS staygo_core LIBS fmt::fmt)

@@ -22,7 +22,6 @@ std::vector<DayRow> run_campaign(const MissionSetup& setup, const world::World& 
     policies::MissionOutcome outcome{day, flown.start_clock_s, flown.mission_time_s,
                                      flown.daily_penalty_s, flown.visits};
     const policies::MissionReport report = policy.end_mission(outcome);
-    if (request.on_mission) request.on_mission(flown, report, day);
     fly_mission(setup, oracle, events, mission, best);
 
     DayRow row;

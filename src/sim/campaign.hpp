@@ -2,7 +2,6 @@
 // A campaign: the same mission flown every day of a trace by one policy, with the Oracle
 // flown on the same events for the relative increase (RI, paper-setup §6).
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "sim/simulator.hpp"
@@ -32,8 +31,6 @@ struct CampaignRequest {
   int trace_index = 0;  // also the policy's random stream
   int last_day = 0;     // days first_day..last_day are flown (a learner needs them all)
   int first_day = 0;    // > 0 only to continue a campaign whose earlier days the policy saw
-  // Called after each mission is closed; e.g. to record it in an experience store.
-  std::function<void(const MissionResult&, const policies::MissionReport&, int day)> on_mission;
 };
 
 std::vector<DayRow> run_campaign(const MissionSetup& setup, const world::World& world,

@@ -46,7 +46,7 @@ std::vector<ValidationRun> run_v1(const flight::FlightModel& model,
 ValidationRun run_v2(const flight::FlightModel& model, const mission::TaskTimes& tasks) {
   ValidationRun run;
   run.name = "V2";
-  run.plan.name = "v2";
+  run.plan.name = std::string("v2");  // not = "v2": g++ 12 -O3 false maybe-uninitialized
   run.plan.home = {-50, 0};
   for (int i = 0; i < 8; ++i) run.plan.pois.push_back({50.0 * i, 0});
   // Right wait, right go, wrong wait, wrong go, twice.

@@ -1,4 +1,3 @@
-#The experience store and the onboard advisor, which wraps the simulator's learned policy.
-staygo_module(storage SOURCES schema.cpp store.cpp advisor.cpp DEPS staygo_policies staygo_sim
-                  staygo_learning staygo_mission staygo_core LIBS SQLiteCpp
-                      SQLite::SQLite3 fmt::fmt)
+# The SQLite experience store (store.hpp) and its schema and migrations (schema.hpp).
+staygo_module(storage SOURCES schema.cpp store.cpp DEPS staygo_policies staygo_core
+              LIBS SQLiteCpp SQLite::SQLite3 fmt::fmt)

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "mavlink/transport.hpp"
-#include "mavlink/vehicle.hpp"
+#include "vehicle/emulator.hpp"
 
 namespace staygo::testing {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "experiments/summary.hpp"
 #include "policies/learned_policy.hpp"
+#include "report/summary.hpp"
 #include "sim/campaign.hpp"
 #include "world/trace.hpp"
 

@@ -1,4 +1,4 @@
-#include "experiments/report.hpp"
+#include "report/report.hpp"
 
 #include <fmt/format.h>
 #include <sys/wait.h>
@@ -10,7 +10,7 @@
 #include <optional>
 #include <sstream>
 
-#include "experiments/report_rows.hpp"
+#include "report/report_rows.hpp"
 
 namespace staygo::experiments {
 

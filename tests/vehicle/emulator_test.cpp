@@ -1,6 +1,6 @@
 // The emulated ArduCopter, in process, over TCP on 127.0.0.1 (ephemeral port), on a manual
 // clock: every loop is bounded, nothing depends on wall-clock timing.
-#include "mavlink/vehicle.hpp"
+#include "vehicle/emulator.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

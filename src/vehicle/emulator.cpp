@@ -1,4 +1,4 @@
-#include "mavlink/vehicle.hpp"
+#include "vehicle/emulator.hpp"
 
 #include <fmt/format.h>
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 
+#include "../storage/store_fixtures.hpp"
+#include "advisor/advisor.hpp"
 #include "core/splitmix64.hpp"
 #include "core/text.hpp"
 #include "flight/flight_model.hpp"
@@ -16,8 +18,6 @@
 #include "sim/campaign.hpp"
 #include "sim/mission_setup.hpp"
 #include "sim/simulator.hpp"
-#include "storage/advisor.hpp"
-#include "store_fixtures.hpp"
 #include "world/trace.hpp"
 #include "world/world.hpp"
 

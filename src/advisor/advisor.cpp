@@ -1,4 +1,4 @@
-#include "storage/advisor.hpp"
+#include "advisor/advisor.hpp"
 
 #include <fmt/core.h>
 

@@ -1,4 +1,4 @@
-#include "experiments/summary.hpp"
+#include "report/summary.hpp"
 
 #include <fmt/format.h>
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "experiments/report_rows.hpp"
-#include "experiments/summary.hpp"
+#include "report/report_rows.hpp"
+#include "report/summary.hpp"
 
 namespace staygo::experiments {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/text.hpp"
-#include "experiments/report_rows.hpp"
+#include "report/report_rows.hpp"
 
 namespace staygo::experiments {
 

@@ -1,4 +1,4 @@
-#include "experiments/report_rows.hpp"
+#include "report/report_rows.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "core/text.hpp"
-#include "experiments/summary.hpp"
+#include "report/summary.hpp"
 
 namespace staygo::experiments {
 

@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "core/text.hpp"
-#include "experiments/report.hpp"
-#include "experiments/report_rows.hpp"
-#include "experiments/summary.hpp"
+#include "report/report.hpp"
+#include "report/report_rows.hpp"
+#include "report/summary.hpp"
 
 namespace staygo::experiments {
 namespace {

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../storage/store_fixtures.hpp"
+#include "advisor/advisor.hpp"
 #include "core/text.hpp"
 #include "flight/flight_model.hpp"
 #include "learning/experience_csv.hpp"
@@ -19,8 +21,6 @@
 #include "sim/mission_log.hpp"
 #include "sim/mission_setup.hpp"
 #include "sim/simulator.hpp"
-#include "storage/advisor.hpp"
-#include "store_fixtures.hpp"
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
@@ -190,8 +190,10 @@ TEST_F(CliTest, BadInputIsOneLineExitTwoAndTheStoreUnchanged) {
     if (n == 10) {  // clock_s of POI 9 before POI 8's
       auto f = split_csv(line);
       std::string out;
-      for (std::size_t i = 0; i < f.size(); ++i)
-        out += (i ? "," : "") + (i == 6 ? std::string("100") : std::string(f[i]));
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        if (i) out += ",";
+        out += i == 6 ? std::string("100") : std::string(f[i]);
+      }
       line = out;
     }
     return true;
