@@ -5,10 +5,10 @@
 #include <memory>
 #include <string>
 
+#include "advisor/advisor.hpp"
 #include "core/expected.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/policy.hpp"
-#include "storage/advisor.hpp"
 
 namespace staygo::world {
 class World;

@@ -37,7 +37,7 @@ TEST(AdaptiveCampaign, TheStableWorldsLuckDeclaresNoChange) {
     for (int k = 0; k < 20; ++k) {
       const auto trace = world::generate_trace(*world, static_cast<std::uint64_t>(k));
       policies::AdaptivePolicy policy;
-      const CampaignRequest request{*start, k, world->day_count() - 1, 0, {}};
+      const CampaignRequest request{*start, k, world->day_count() - 1, 0};
       for (const auto& row : run_campaign(paper.setup, *world, trace, policy, request)) {
         EXPECT_FALSE(row.reset) << scenario.name << " trace " << k << " day " << row.day;
         ++missions;
@@ -57,11 +57,13 @@ TEST(AdaptiveCampaign, TheChangingWorldsSwapIsDeclaredOnItsDay) {
     for (int k = 0; k < 20; ++k) {
       const auto trace = world::generate_trace(*world, static_cast<std::uint64_t>(k));
       policies::AdaptivePolicy policy;
-      const CampaignRequest request{*start, k, world->day_count() - 1, 0, {}};
+      const CampaignRequest request{*start, k, world->day_count() - 1, 0};
       const auto rows = run_campaign(paper.setup, *world, trace, policy, request);
       ASSERT_EQ(rows.size(), 41u);
       for (const auto& row : rows) {
-        if (row.day < 21) EXPECT_FALSE(row.reset) << scenario.name << " trace " << k;
+        if (row.day < 21) {
+          EXPECT_FALSE(row.reset) << scenario.name << " trace " << k;
+        }
       }
       EXPECT_TRUE(rows[21].reset) << scenario.name << " trace " << k;
     }
