@@ -1,6 +1,6 @@
 #include "cli/policy_options.hpp"
 
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include "learning/regressor.hpp"
 #include "policies/adaptive_policy.hpp"
@@ -13,15 +13,60 @@ void PolicyOptions::add_to(CLI::App& app, const std::string& default_policy) {
   policy = default_policy;
   app.add_option("--policy", policy, "Policy: wait, go, random, oracle, learned or adaptive")
       ->capture_default_str();
-  app.add_option("--regressor", regressor, "Learned policy: linear, tree or bayes")
-      ->capture_default_str();
-  app.add_option("--memory", memory, "Learned policy: experience memory H per (POI, hour), or inf")
-      ->capture_default_str();
-  app.add_option("--reset", reset, "Learned policy: anomaly reset none, reset1 or reset2")
-      ->capture_default_str();
-  app.add_option("--op-time", op_time_s, "Learned policy: opT, seconds (context of hours to fit)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  add_learned_to(app);
+}
+
+void PolicyOptions::add_learned_to(CLI::App& app) {
+  regressor_option =
+      app.add_option("--regressor", regressor, "Learned policy: linear, tree or bayes")
+          ->capture_default_str();
+  memory_option = app.add_option("--memory", memory,
+                                 "Learned policy: experience memory H per (POI, hour), or inf")
+                      ->capture_default_str();
+  reset_option =
+      app.add_option("--reset", reset, "Learned policy: anomaly reset none, reset1 or reset2")
+          ->capture_default_str();
+  op_time_option = app.add_option("--op-time", op_time_s,
+                                  "Learned policy: opT, seconds (context of hours to fit)")
+                       ->capture_default_str()
+                       ->check(CLI::NonNegativeNumber);
+}
+
+namespace {
+bool given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
+}  // namespace
+
+Status check_store_settings(const PolicyOptions& o, const storage::Settings& stored,
+                            const std::string& db) {
+  if (stored.policy != "learned") return Ok{};  // the learned options do not apply
+  auto memory = policies::parse_memory(o.memory);
+  if (!memory) return Error{"--memory: " + memory.error().message};
+  std::string differing;
+  const auto note = [&](bool differs, const CLI::Option* option, const std::string& value) {
+    if (differs && given(option)) differing += fmt::format(" {} {}", option->get_name(), value);
+  };
+  note(o.regressor != stored.regressor, o.regressor_option, o.regressor);
+  note(*memory != stored.memory, o.memory_option, o.memory);
+  note(o.reset != stored.reset, o.reset_option, o.reset);
+  note(o.op_time_s != stored.op_time_s, o.op_time_option, fmt::format("{:g}", o.op_time_s));
+  if (differing.empty()) return Ok{};
+  return Error{fmt::format(
+      "the command line asks for{} but the store {} was made with {}; leave those options out "
+      "to use the store's settings, or use another store",
+      differing, db, storage::describe(stored))};
+}
+
+Expected<storage::Settings> new_store_settings(const PolicyOptions& o) {
+  auto config = learned_config(o);
+  if (!config) return config.error();
+  storage::Settings settings;
+  settings.policy = o.policy == "adaptive" ? "adaptive" : "learned";
+  settings.regressor = config->regressor;
+  settings.memory = config->memory;
+  settings.reset = o.reset;
+  settings.op_time_s = config->op_time_s;
+  settings.seed = config->seed;
+  return settings;
 }
 
 Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options) {
@@ -45,16 +90,17 @@ Expected<storage::Advisor> open_store_advisor(const std::string& path,
                                               const PolicyOptions& options) {
   if (options.policy != "learned" && options.policy != "adaptive")
     return Error{"--db needs --policy learned or adaptive"};
-  auto config = learned_config(options);
-  if (!config) return config.error();
+  auto settings = new_store_settings(options);
+  if (!settings) return settings.error();
   storage::OpenOptions open;
-  open.settings_for_new = {options.policy, config->regressor, config->memory,
-                           options.reset,  config->op_time_s, config->seed};
+  open.settings_for_new = *settings;
   auto opened = storage::Advisor::open(path, open);
   if (!opened) return opened.error();
   if (opened->settings().policy != options.policy)
     return Error{fmt::format("--policy {}: {} was created with the {} policy", options.policy, path,
                              opened->settings().policy)};
+  if (auto same = check_store_settings(options, opened->settings(), path); !same)
+    return same.error();
   return opened;
 }
 

@@ -1,3 +1,4 @@
-# The SQLite experience store (store.hpp) and its schema and migrations (schema.hpp).
-staygo_module(storage SOURCES schema.cpp store.cpp DEPS staygo_policies staygo_core
-              LIBS SQLiteCpp SQLite::SQLite3 fmt::fmt)
+# The SQLite experience store (store.hpp), its rows and checksums (rows.hpp) and its schema and
+# migrations (schema.hpp).
+staygo_module(storage SOURCES schema.cpp rows.cpp store.cpp DEPS staygo_policies staygo_core
+              LIBS SQLiteCpp SQLite::SQLite3 ZLIB::ZLIB fmt::fmt)

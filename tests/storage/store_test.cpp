@@ -144,6 +144,7 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
   ASSERT_TRUE(store) << store.error().message;
   EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().memory, std::optional<int>(8));
+  EXPECT_TRUE(store->problems().empty());
   EXPECT_EQ(store->settings().policy, "learned");
   auto missions = store->missions();
   ASSERT_TRUE(missions);
@@ -188,7 +189,7 @@ TEST(Store, MigratesAVersion2StoreToTheLearnedPolicyAndKeepsItsMissions) {
   }
   auto store = Store::open(path);
   ASSERT_TRUE(store) << store.error().message;
-  EXPECT_EQ(store->schema_version(), 3);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().policy, "learned");
   EXPECT_EQ(store->settings().reset, "reset2");
   auto missions = store->missions();
@@ -227,13 +228,17 @@ TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
     db.exec(fmt::format("PRAGMA user_version = {}", kSchemaVersion + 1));
   }
   const auto bytes = file_bytes(path);
-  auto store = Store::open(path);
-  ASSERT_FALSE(store);
-  EXPECT_NE(
-      store.error().message.find(fmt::format("schema version {} is newer", kSchemaVersion + 1)),
-      std::string::npos)
-      << store.error().message;
-  EXPECT_EQ(file_bytes(path), bytes);
+  for (const auto mode : {OpenMode::create_if_missing, OpenMode::read_only}) {
+    OpenOptions options;
+    options.mode = mode;
+    auto store = Store::open(path, options);
+    ASSERT_FALSE(store);
+    EXPECT_NE(
+        store.error().message.find(fmt::format("schema version {} is newer", kSchemaVersion + 1)),
+        std::string::npos)
+        << store.error().message;
+    EXPECT_EQ(file_bytes(path), bytes);
+  }
 }
 
 TEST(Store, RefusesFilesThatAreNotStoresAndNeverOverwritesThem) {
