@@ -55,7 +55,7 @@ void BM_PerceptronCampaign61Days(benchmark::State& state) {
   for (auto _ : state) {
     staygo::policies::PerceptronPolicy policy;
     const auto rows =
-        staygo::sim::run_campaign(f.setup, f.world, f.trace, policy, {8 * 3600.0, 0, 60, 0, {}});
+        staygo::sim::run_campaign(f.setup, f.world, f.trace, policy, {8 * 3600.0, 0, 60, 0});
     benchmark::DoNotOptimize(rows.back().ri_percent);
   }
 }

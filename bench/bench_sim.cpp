@@ -51,7 +51,7 @@ void BM_LearnedCampaign31Days(benchmark::State& state) {
   for (auto _ : state) {
     staygo::policies::LearnedPolicy policy({});
     const auto rows =
-        staygo::sim::run_campaign(f.setup, f.world, f.trace, policy, {8 * 3600.0, 0, 30, 0, {}});
+        staygo::sim::run_campaign(f.setup, f.world, f.trace, policy, {8 * 3600.0, 0, 30, 0});
     benchmark::DoNotOptimize(rows.back().ri_percent);
   }
 }

@@ -16,8 +16,8 @@
 #include <sstream>
 #include <thread>
 
-#include "report/report.hpp"
 #include "policies/registry.hpp"
+#include "report/report.hpp"
 
 namespace staygo::benchmark {
 

@@ -126,7 +126,7 @@ TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
   auto world = world::builtin_world("changing");
   ASSERT_TRUE(world);
   const auto trace = world::generate_trace(*world, 5);
-  const sim::CampaignRequest request{8 * 3600.0, 5, world->day_count() - 1, 0, {}};
+  const sim::CampaignRequest request{8 * 3600.0, 5, world->day_count() - 1, 0};
 
   policies::LearnedPolicy reference(policies::LearnedConfig{});
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
@@ -220,7 +220,7 @@ TEST(AdvisorAdaptive, ACampaignThroughTheStoreMatchesTheAdaptivePolicy) {
   auto world = world::builtin_world("changing");
   ASSERT_TRUE(world);
   const auto trace = world::generate_trace(*world, 6);
-  const sim::CampaignRequest request{8 * 3600.0, 6, world->day_count() - 1, 0, {}};
+  const sim::CampaignRequest request{8 * 3600.0, 6, world->day_count() - 1, 0};
   policies::AdaptivePolicy reference;
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
   OpenOptions options;

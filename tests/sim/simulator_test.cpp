@@ -164,7 +164,7 @@ TEST(Campaign, RelativeIncreaseIsAgainstTheOracleOnTheSameEvents) {
   world::World w("test", 4, 8, 0.4);
   const auto trace = world::generate_trace(w, 11);
   policies::WaitPolicy wait;
-  const auto rows = run_campaign(setup, w, trace, wait, {9 * 3600.0, 11, 3, 0, {}});
+  const auto rows = run_campaign(setup, w, trace, wait, {9 * 3600.0, 11, 3, 0});
   ASSERT_EQ(rows.size(), 4u);
   policies::OraclePolicy oracle(w);
   for (const auto& row : rows) {
