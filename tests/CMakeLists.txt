@@ -26,12 +26,5 @@ foreach(dir ${module_dirs})
   staygo_warnings(test_${module})
   staygo_sanitize(test_${module})
   add_dependencies(test_${module} staygo)
-  # The executor's tests fly against the emulator in real time (speeded up), so a test run beside
-  # them can stretch an interval past their 0.1 s tolerance: run them alone until the executor
-  # and emulator take an injectable clock (issue 13).
-  set(serial "")
-  if(module STREQUAL "executor")
-    set(serial RUN_SERIAL TRUE)
-  endif()
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${serial})
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()

@@ -8,10 +8,10 @@
 
 #include "cli/command.hpp"
 #include "cli/option_checks.hpp"
+#include "cli/vehicle_connection.hpp"
 #include "core/text.hpp"
 #include "executor/calibrate.hpp"
 #include "flight/params.hpp"
-#include "mavlink/transport.hpp"
 
 namespace staygo::cli {
 namespace {
@@ -57,8 +57,7 @@ int run_calibrate(const CalibrateOptions& o) {
     params = parsed->params;
   }
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
-  auto endpoint = mavlink::parse_endpoint(o.connect);
-  if (!endpoint) return input_error("--connect " + endpoint.error().message);
+  if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
   std::ofstream file;
   if (o.out != "-") {
     file.open(o.out);
@@ -67,22 +66,16 @@ int run_calibrate(const CalibrateOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo calibrate: {}\n", line);
   };
-  auto link = mavlink::open_link(*endpoint, mavlink::LinkMode::connect);
-  if (!link) {
-    log(link.error().message);
-    return 1;
-  }
-  mavlink::Connection connection(std::move(*link), static_cast<uint8_t>(o.sysid), 190);
   executor::LinkOptions link_options;
   link_options.heartbeat_timeout_s = o.link_timeout_s;
   link_options.connect_timeout_s = o.connect_timeout_s;
-  executor::VehicleLink vehicle(connection, link_options, log);
-  log(fmt::format("waiting up to {:g} s for the vehicle's HEARTBEAT on {}", o.connect_timeout_s,
-                  connection.link().describe()));
-  if (auto s = vehicle.wait_heartbeat(); !s) {
-    log(s.error().message);
+  auto session =
+      connect_vehicle(o.connect, static_cast<uint8_t>(o.sysid), link_options, params, log);
+  if (!session) {
+    log(session.error().message);
     return 1;
   }
+  executor::VehicleLink& vehicle = *session->link;
   auto options = executor::ExecutorOptions::from(params);
   options.telemetry_hz = o.telemetry_hz;
   auto rows = executor::calibrate(vehicle, options, plan, log);
@@ -96,7 +89,8 @@ const Registration registration{
     [](CLI::App& app) -> Runner {
       auto o = std::make_shared<CalibrateOptions>();
       app.add_option("--connect", o->connect,
-                     "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT or serial:/dev/ttyX:BAUD")
+                     "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT, serial:/dev/ttyX:BAUD, or "
+                     "'emulator' (the built-in emulated ArduCopter, in simulated time)")
           ->required();
       app.add_option("--out", o->out, "Calibration CSV to write ('-': stdout)")
           ->capture_default_str();

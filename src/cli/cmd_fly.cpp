@@ -14,10 +14,10 @@
 #include "cli/option_checks.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
+#include "cli/vehicle_connection.hpp"
 #include "core/text.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/processing.hpp"
-#include "mavlink/transport.hpp"
 #include "sim/mission_log.hpp"
 #include "world/trace.hpp"
 
@@ -105,8 +105,7 @@ int run_fly(const FlyOptions& o) {
                                      o.events, e->day, trace->day_count() - 1));
   }
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
-  auto endpoint = mavlink::parse_endpoint(o.connect);
-  if (!endpoint) return input_error("--connect " + endpoint.error().message);
+  if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
 
   // The policy: the store's advisor with --db, else a fresh one (learned: no experience).
   std::unique_ptr<policies::Policy> own_policy;
@@ -150,27 +149,21 @@ int run_fly(const FlyOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo fly: {}\n", line);
   };
-  auto link = mavlink::open_link(*endpoint, mavlink::LinkMode::connect);
-  if (!link) {
-    log(link.error().message);
-    return 1;
-  }
-  mavlink::Connection connection(std::move(*link), static_cast<uint8_t>(o.sysid), 190);
-  executor::LinkOptions link_options;
-  link_options.heartbeat_timeout_s = o.link_timeout_s;
-  link_options.connect_timeout_s = o.connect_timeout_s;
-  executor::VehicleLink vehicle(connection, link_options, log);
-  log(fmt::format("waiting up to {:g} s for the vehicle's HEARTBEAT on {}", o.connect_timeout_s,
-                  connection.link().describe()));
-  if (auto s = vehicle.wait_heartbeat(); !s) {
-    log(s.error().message);
-    return 1;
-  }
   flight::FlightParams params;
   if (!o.setup.params_file.empty()) {
     std::ifstream in(o.setup.params_file);
     if (auto p = flight::parse_param_file(in, o.setup.params_file)) params = p->params;
   }
+  executor::LinkOptions link_options;
+  link_options.heartbeat_timeout_s = o.link_timeout_s;
+  link_options.connect_timeout_s = o.connect_timeout_s;
+  auto session =
+      connect_vehicle(o.connect, static_cast<uint8_t>(o.sysid), link_options, params, log);
+  if (!session) {
+    log(session.error().message);
+    return 1;
+  }
+  executor::VehicleLink& vehicle = *session->link;
   auto options = executor::ExecutorOptions::from(params);
   options.telemetry_hz = o.telemetry_hz;
   options.process_timeout_s = o.process_timeout_s;
@@ -235,7 +228,8 @@ const Registration registration{
     [](CLI::App& app) -> Runner {
       auto o = std::make_shared<FlyOptions>();
       app.add_option("--connect", o->connect,
-                     "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT or serial:/dev/ttyX:BAUD")
+                     "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT, serial:/dev/ttyX:BAUD, or "
+                     "'emulator' (the built-in emulated ArduCopter, in simulated time)")
           ->required();
       o->policy.add_to(app, "learned");
       o->setup.add_to(app);

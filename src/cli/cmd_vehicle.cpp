@@ -66,7 +66,7 @@ int run(const Options& o) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  mavlink::ScaledClock clock(o.speedup);
+  SteadyClock clock(o.speedup);
   mavlink::Vehicle vehicle(config, clock);
   mavlink::Connection connection(std::move(*link), config.sysid, config.compid);
   mavlink::VehicleServer server(vehicle, connection);

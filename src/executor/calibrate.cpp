@@ -59,7 +59,7 @@ Expected<std::vector<CalibrationRow>> calibrate(VehicleLink& link, const Executo
   };
   if (auto s = run(); !s) {
     log(fmt::format("calibration aborted: {}", s.error().message));
-    safe_action(link, airborne || link.armed(), log);
+    safe_action(link, airborne || !link.on_ground(), log);
     return s.error();
   }
   return rows;

@@ -108,9 +108,9 @@ Expected<TakeoffTimes> prepare_and_take_off(VehicleLink& link, const ExecutorOpt
                     s.error().message));
   if (auto s = link.set_message_rate(ml::ExtendedSysState::kId, options.telemetry_hz); !s)
     log(fmt::format("warning: {} (landing is then detected by the disarm)", s.error().message));
-  const double until = local_now_s() + 10.0;
+  const double until = link.local_now_s() + 10.0;
   while (!link.last_position()) {
-    if (local_now_s() > until)
+    if (link.local_now_s() > until)
       return Error{"no LOCAL_POSITION_NED from the vehicle (no EKF origin yet?)"};
     if (auto s = link.pump(20); !s) return s.error();
   }
@@ -164,9 +164,9 @@ void safe_action(VehicleLink& link, bool airborne, const Logger& log) {
   log("safe action: BRAKE, then RTL");
   if (auto r = link.set_mode(ml::copter_mode::brake); !r)
     log(fmt::format("safe action: {}", r.error().message));
-  // Let it stop (bounded in real time), then hand over to the autopilot's RTL.
-  const double until = local_now_s() + 3.0;
-  while (local_now_s() < until) {
+  // Let it stop (bounded in local time), then hand over to the autopilot's RTL.
+  const double until = link.local_now_s() + 3.0;
+  while (link.local_now_s() < until) {
     if (!link.pump(10)) break;
     const auto& p = link.last_position();
     if (p && p->vel_ned_mps.norm() < 0.5) break;
@@ -371,7 +371,7 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
     log_(fmt::format("mission aborted: {}", s.error().message));
     processing.cancel();
     // A lost link may still carry commands one way; the autopilot's failsafe does the rest.
-    safe_action(link_, airborne || link_.armed(), log_);
+    safe_action(link_, airborne || !link_.on_ground(), log_);
     return s.error();
   }
   return result;

@@ -11,11 +11,6 @@ namespace staygo::executor {
 
 namespace ml = staygo::mavlink;
 
-double local_now_s() {
-  static const auto origin = std::chrono::steady_clock::now();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
-}
-
 void VehicleClock::observe(double local_s, double vehicle_s) {
   if (!window_.empty() && vehicle_s < window_.back().second) window_.clear();  // rebooted
   window_.emplace_back(local_s, vehicle_s);
@@ -44,8 +39,9 @@ Status validate(const LinkOptions& options) {
   return Ok{};
 }
 
-VehicleLink::VehicleLink(ml::Connection& connection, LinkOptions options, Logger log)
-    : connection_(connection), options_(options), log_(std::move(log)) {
+VehicleLink::VehicleLink(ml::Connection& connection, LinkOptions options, Logger log,
+                         const Clock& local_clock)
+    : connection_(connection), options_(options), log_(std::move(log)), local_clock_(local_clock) {
   // A timeout that is not a positive finite time would make every wait below endless.
   if (auto valid = validate(options_); !valid)
     throw std::invalid_argument("VehicleLink: " + valid.error().message);
@@ -85,6 +81,7 @@ void VehicleLink::handle(const ml::Frame& frame, const ml::Message& message) {
   } else if (const auto* g = std::get_if<ml::GlobalPositionInt>(&message)) {
     clock_.observe(local, g->time_boot_ms * 1e-3);
   } else if (const auto* e = std::get_if<ml::ExtendedSysState>(&message)) {
+    landed_state_ = e->landed_state;
     if (e->landed_state == static_cast<uint8_t>(ml::LandedState::on_ground) && clock_.valid())
       on_ground_seen_s_ = clock_.at(local);
   } else if (const auto* a = std::get_if<ml::CommandAck>(&message)) {
@@ -263,6 +260,11 @@ Expected<double> VehicleLink::send_position_target(const Eigen::Vector3d& ned_m)
   const double sent_s = now_s();
   if (auto s = send(t); !s) return s.error();
   return sent_s;
+}
+
+bool VehicleLink::on_ground() const {
+  if (landed_state_) return *landed_state_ == static_cast<uint8_t>(ml::LandedState::on_ground);
+  return !armed_;
 }
 
 std::vector<PositionSample> VehicleLink::take_samples() {

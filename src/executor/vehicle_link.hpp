@@ -3,9 +3,12 @@
 // position telemetry, acknowledged commands and GUIDED position targets.
 //
 // Time: every time the executor reports is the vehicle's (time_boot_ms of its telemetry).
-// Between telemetry frames it is extrapolated with the local steady clock times the observed
-// rate of the vehicle clock (1 on a real vehicle, the --speedup of an emulator), so a command
-// can be sent at a given vehicle time and runs at any speedup compare with `staygo simulate`.
+// Between telemetry frames it is extrapolated with the local clock times the observed rate of
+// the vehicle clock (1 on a real vehicle, the --speedup of an emulator), so a command can be
+// sent at a given vehicle time and runs at any speedup compare with `staygo simulate`. The
+// local clock is injected (core/clock.hpp): the steady clock for a real link, the emulator's
+// simulated clock for an EmulatedLink (vehicle/emulated_link.hpp), where every wait and
+// timeout then passes in simulated time.
 #include <Eigen/Core>
 
 #include <array>
@@ -17,14 +20,12 @@
 #include <string>
 #include <vector>
 
+#include "core/clock.hpp"
 #include "core/expected.hpp"
 #include "mavlink/messages.hpp"
 #include "mavlink/transport.hpp"
 
 namespace staygo::executor {
-
-// Local steady time in seconds (one origin for the whole process).
-double local_now_s();
 
 // The vehicle's clock as seen through its telemetry.
 class VehicleClock {
@@ -47,9 +48,9 @@ struct PositionSample {
 };
 
 struct LinkOptions {
-  double heartbeat_timeout_s = 5.0;  // real seconds without the vehicle's HEARTBEAT: link lost
-  double connect_timeout_s = 30.0;   // real seconds to wait for the first HEARTBEAT
-  double ack_timeout_s = 1.5;        // real seconds to wait for a COMMAND_ACK
+  double heartbeat_timeout_s = 5.0;  // local seconds without the vehicle's HEARTBEAT: link lost
+  double connect_timeout_s = 30.0;   // local seconds to wait for the first HEARTBEAT
+  double ack_timeout_s = 1.5;        // local seconds to wait for a COMMAND_ACK
   double retry_delay_s = 1.0;        // before the one retry of a refused command
 };
 
@@ -64,7 +65,9 @@ using Logger = std::function<void(const std::string&)>;
 
 class VehicleLink {
  public:
-  VehicleLink(mavlink::Connection& connection, LinkOptions options, Logger log);
+  // `local_clock` times the waits and timeouts (and must outlive the link).
+  VehicleLink(mavlink::Connection& connection, LinkOptions options, Logger log,
+              const Clock& local_clock = steady_clock());
 
   // Waits for a HEARTBEAT from an autopilot (not a GCS) and targets it from then on.
   Status wait_heartbeat();
@@ -73,6 +76,7 @@ class VehicleLink {
   Status pump(int timeout_ms);
 
   double now_s() const;  // the vehicle clock now
+  double local_now_s() const { return local_clock_.now_s(); }
   // Pumps until the vehicle clock reaches t_s (or `stop` holds); precise to the link's latency.
   Status wait_until(double t_s, const std::function<bool()>& stop = {});
 
@@ -95,6 +99,9 @@ class VehicleLink {
   // Vehicle time at which the vehicle last said it was on the ground (EXTENDED_SYS_STATE
   // ON_GROUND, or a disarmed HEARTBEAT after having been armed); -inf if never.
   double on_ground_seen_s() const { return on_ground_seen_s_; }
+  // Whether the vehicle is on the ground now: its last EXTENDED_SYS_STATE says ON_GROUND (or,
+  // without that message, it is disarmed). A climb after an accepted takeoff is not.
+  bool on_ground() const;
   double clock_rate() const { return clock_.rate(); }
   uint8_t target_system() const { return target_system_; }
 
@@ -106,6 +113,7 @@ class VehicleLink {
   mavlink::Connection& connection_;
   LinkOptions options_;
   Logger log_;
+  const Clock& local_clock_;
   VehicleClock clock_;
   uint8_t target_system_ = 1, target_component_ = 1;
   bool have_target_ = false;
@@ -117,6 +125,7 @@ class VehicleLink {
   bool was_armed_ = false;
   uint32_t mode_ = 0;
   double on_ground_seen_s_ = -1e300;
+  std::optional<uint8_t> landed_state_;  // MAV_LANDED_STATE of the last EXTENDED_SYS_STATE
   std::deque<mavlink::CommandAck> acks_;
 };
 

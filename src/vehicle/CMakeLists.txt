@@ -1,3 +1,5 @@
-# The emulated ArduCopter: the flight model's motion behind a MAVLink link.
-staygo_module(vehicle SOURCES emulator.cpp DEPS staygo_mavlink staygo_flight
+# The emulated ArduCopter: the flight model's motion behind a MAVLink link (a socket served by
+# VehicleServer, or an in-memory EmulatedLink in simulated time).
+staygo_module(vehicle SOURCES emulator.cpp emulated_link.cpp
+              DEPS staygo_mavlink staygo_flight staygo_core
               LIBS fmt::fmt Eigen3::Eigen)

@@ -22,14 +22,6 @@ bool known_mode(uint32_t m) { return !copter_mode_name(m).empty(); }
 
 }  // namespace
 
-ScaledClock::ScaledClock(double speedup)
-    : start_(std::chrono::steady_clock::now()), speedup_(speedup) {}
-
-double ScaledClock::now_s() const {
-  const std::chrono::duration<double> d = std::chrono::steady_clock::now() - start_;
-  return d.count() * speedup_;
-}
-
 Vehicle::Vehicle(const VehicleConfig& config, const Clock& clock)
     : config_(config), clock_(clock), motion_(config.params, Eigen::Vector3d::Zero()) {
   sim_time_s_ = clock_.now_s();

@@ -18,52 +18,23 @@
 //    POSITION_TARGET_LOCAL_NED, POSITION_TARGET_GLOBAL_INT, HOME_POSITION,
 //    EXTENDED_SYS_STATE (all off until asked for); REQUEST_MESSAGE sends one at once.
 //  - STATUSTEXT on arming, disarming and mode changes.
-// Motion is flight::GuidedMotion stepped at ArduCopter's 400 Hz; time comes from a Clock, so
-// tests run on a manual clock and `--speedup` scales real time.
+// Motion is flight::GuidedMotion stepped at ArduCopter's 400 Hz; time comes from a Clock
+// (core/clock.hpp), so tests run on a ManualClock and `--speedup` scales real time.
 #include <Eigen/Core>
 
-#include <chrono>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/clock.hpp"
 #include "flight/motion.hpp"
 #include "flight/params.hpp"
 #include "mavlink/messages.hpp"
 #include "mavlink/transport.hpp"
 
 namespace staygo::mavlink {
-
-// Simulated time in seconds since boot.
-class Clock {
- public:
-  virtual ~Clock() = default;
-  virtual double now_s() const = 0;
-};
-
-// Real time since construction, times `speedup`.
-class ScaledClock final : public Clock {
- public:
-  explicit ScaledClock(double speedup = 1.0);
-  double now_s() const override;
-  double speedup() const { return speedup_; }
-
- private:
-  std::chrono::steady_clock::time_point start_;
-  double speedup_;
-};
-
-// Time that moves only when told (tests).
-class ManualClock final : public Clock {
- public:
-  double now_s() const override { return t_s_; }
-  void advance(double dt_s) { t_s_ += dt_s; }
-
- private:
-  double t_s_ = 0.0;
-};
 
 struct VehicleConfig {
   flight::FlightParams params;

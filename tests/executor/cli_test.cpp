@@ -1,6 +1,7 @@
-// staygo fly / calibrate against `staygo vehicle` run as a subprocess: the flown timeline
-// equals `staygo simulate`'s for the same plan, policy and trace day; a learned mission lands
-// in the store; bad input exits 2.
+// staygo fly / calibrate: against the built-in emulator in simulated time (--connect emulator)
+// the flown timeline equals `staygo simulate`'s for the same plan, policy and trace day, and a
+// learned mission lands in the store; against `staygo vehicle` run as a subprocess (real time
+// over TCP) the same mission flies with the same decisions; bad input exits 2.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -118,16 +119,35 @@ void expect_same(const nlohmann::json& sim, const nlohmann::json& fly) {
 }
 
 TEST_F(FlyCli, GoPolicyOnATraceDayMatchesSimulate) {
+  const std::string common =
+      " --plan " + plan_ + " --world " + world_ + " --policy go --start 12:30 --json";
+  auto sim = run("simulate --trace 3 --day 5" + common);
+  ASSERT_EQ(sim.status, 0);
+  auto fly = run("fly --connect emulator --events trace:3:5" + common + " --timeline " +
+                 (dir_ / "t.csv").string());
+  ASSERT_EQ(fly.status, 0) << fly.out;
+  expect_same(nlohmann::json::parse(sim.out), nlohmann::json::parse(fly.out));
+  EXPECT_TRUE(fs::exists(dir_ / "t.csv"));
+}
+
+// The same mission over TCP against `staygo vehicle` in real time (speeded up): the same
+// decisions and events and the same sequence of timeline events (their times depend on how
+// promptly this loaded machine schedules both processes, so they are not compared).
+TEST_F(FlyCli, GoPolicyOverTcpAgainstTheVehicleCommand) {
   VehicleProcess vehicle(20);
   const std::string common =
       " --plan " + plan_ + " --world " + world_ + " --policy go --start 12:30 --json";
   auto sim = run("simulate --trace 3 --day 5" + common);
   ASSERT_EQ(sim.status, 0);
-  auto fly = run("fly --connect " + vehicle.url() + " --events trace:3:5" + common +
-                 " --timeline " + (dir_ / "t.csv").string());
+  auto fly = run("fly --connect " + vehicle.url() + " --events trace:3:5" + common);
   ASSERT_EQ(fly.status, 0) << fly.out;
-  expect_same(nlohmann::json::parse(sim.out), nlohmann::json::parse(fly.out));
-  EXPECT_TRUE(fs::exists(dir_ / "t.csv"));
+  const auto a = nlohmann::json::parse(sim.out), b = nlohmann::json::parse(fly.out);
+  ASSERT_EQ(a["decisions"].size(), b["decisions"].size());
+  for (std::size_t i = 0; i < a["decisions"].size(); ++i) {
+    EXPECT_EQ(a["decisions"][i]["decision"], b["decisions"][i]["decision"]);
+    EXPECT_EQ(a["decisions"][i]["event"], b["decisions"][i]["event"]);
+  }
+  EXPECT_EQ(b["events"].back()["kind"], "landed");
 }
 
 TEST_F(FlyCli, LearnedWithAStoreMatchesSimulateAndIsRecorded) {
@@ -136,13 +156,12 @@ TEST_F(FlyCli, LearnedWithAStoreMatchesSimulateAndIsRecorded) {
   auto warm = run("run --policy learned --db " + db + " --plan " + plan_ + " --world " + world_ +
                   " --start 12:30 --traces 2-2 --days 0-3 --csv -");
   ASSERT_EQ(warm.status, 0);
-  VehicleProcess vehicle(20);
   const std::string common =
       " --plan " + plan_ + " --world " + world_ + " --policy learned --start 12:30 --json";
   auto sim = run("simulate --trace 2 --day 4" + common);
   ASSERT_EQ(sim.status, 0);
-  auto fly = run("fly --connect " + vehicle.url() + " --db " + db + " --events trace:2:4" + common +
-                 " --log " + (dir_ / "log.csv").string());
+  auto fly = run("fly --connect emulator --db " + db + " --events trace:2:4" + common + " --log " +
+                 (dir_ / "log.csv").string());
   ASSERT_EQ(fly.status, 0) << fly.out;
   expect_same(nlohmann::json::parse(sim.out), nlohmann::json::parse(fly.out));
   auto store = staygo::storage::Store::open(db);
@@ -160,12 +179,11 @@ TEST_F(FlyCli, AdaptiveWithAStoreMatchesSimulateAndIsRecorded) {
   auto warm = run("run --policy adaptive --db " + db + " --plan " + plan_ + " --world " + world_ +
                   " --start 12:30 --traces 2-2 --days 0-5 --csv -");
   ASSERT_EQ(warm.status, 0);
-  VehicleProcess vehicle(20);
   const std::string common =
       " --plan " + plan_ + " --world " + world_ + " --policy adaptive --start 12:30 --json";
   auto sim = run("simulate --trace 2 --day 6" + common);
   ASSERT_EQ(sim.status, 0);
-  auto fly = run("fly --connect " + vehicle.url() + " --db " + db + " --events trace:2:6" + common);
+  auto fly = run("fly --connect emulator --db " + db + " --events trace:2:6" + common);
   ASSERT_EQ(fly.status, 0) << fly.out;
   expect_same(nlohmann::json::parse(sim.out), nlohmann::json::parse(fly.out));
   auto store = staygo::storage::Store::open(db);
@@ -175,8 +193,8 @@ TEST_F(FlyCli, AdaptiveWithAStoreMatchesSimulateAndIsRecorded) {
   ASSERT_TRUE(missions.has_value());
   ASSERT_EQ(missions->size(), 7u);
   // The store keeps its policy: another one is refused with exit status 2.
-  EXPECT_EQ(run("fly --connect " + vehicle.url() + " --db " + db + " --events trace:2:7 --plan " +
-                plan_ + " --world " + world_ + " --policy learned --start 12:30 2>/dev/null")
+  EXPECT_EQ(run("fly --connect emulator --db " + db + " --events trace:2:7 --plan " + plan_ +
+                " --world " + world_ + " --policy learned --start 12:30 2>/dev/null")
                 .status,
             2);
 }
@@ -222,6 +240,36 @@ TEST_F(FlyCli, DeniedTakeoffLeavesTheStoreUnchanged) {
   auto store = staygo::storage::Store::open(db);
   ASSERT_TRUE(store.has_value());
   EXPECT_EQ(store->missions()->size(), 2u);
+}
+
+// calibrate against the built-in emulator: the table gives back the flight model's GUIDED
+// times (the emulator flies that model), within 2 %.
+TEST_F(FlyCli, CalibrateAgainstTheEmulatorGivesBackTheModel) {
+  auto cal = run("calibrate --connect emulator --legs 50,200 --proc-times 6 --out - 2>/dev/null");
+  ASSERT_EQ(cal.status, 0) << cal.out;
+  auto timings = run("timings --json");
+  ASSERT_EQ(timings.status, 0);
+  const auto model = nlohmann::json::parse(timings.out);
+  std::istringstream rows(cal.out);
+  std::string line;
+  std::getline(rows, line);
+  EXPECT_EQ(line, "kind,leg_m,proc_s,time_s");
+  std::vector<std::string> kinds;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 4u) << line;
+    const double time_s = std::stod(f[3]);
+    double expected = 0;
+    if (f[0] == "takeoff") expected = model["takeoff_s"].get<double>();
+    if (f[0] == "land") expected = model["land_s"].get<double>();
+    if (f[0] == "leg") expected = model["leg_s"][f[1]].get<double>();
+    if (f[0] == "penalty") expected = model["penalty_s"][f[2]].get<double>();
+    EXPECT_NEAR(time_s, expected, 0.02 * expected) << line;
+    kinds.push_back(f[0]);
+  }
+  EXPECT_EQ(kinds, (std::vector<std::string>{"takeoff", "leg", "leg", "penalty", "land"}));
 }
 
 }  // namespace

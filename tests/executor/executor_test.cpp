@@ -1,5 +1,6 @@
-// The executor against an in-process emulated ArduCopter: its timeline equals the simulator's
-// for the same plan, policy and events; failures end in the safe action.
+// The executor against an in-process emulated ArduCopter in simulated time: its timeline equals
+// the simulator's for the same plan, policy and events; failures end in the safe action. The
+// clock is simulated (SimulatedVehicle), so none of this depends on the machine's load.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,12 +17,11 @@ namespace staygo::executor {
 namespace {
 
 using policies::Decision;
-using testing::FakeVehicle;
+using testing::SimulatedVehicle;
 
-constexpr double kSpeedup = 25.0;
-// Per-interval tolerance here: a late send of a few real ms (the host's scheduling under load,
-// times the speedup) shows as 0.1-0.2 s of vehicle time; the CLI tests hold 0.1 s.
-constexpr double kIntervalTolerance_s = 0.25;
+// Per-interval tolerance: the emulator's position controller against the flight model's
+// closed-form legs, telemetry at 50 Hz and the vehicle clock's millisecond steps.
+constexpr double kIntervalTolerance_s = 0.1;
 
 mission::Plan small_plan() {
   mission::Plan p;
@@ -36,17 +36,11 @@ struct Flown {
   std::vector<std::string> errors;
 };
 
-Flown fly_on(FakeVehicle& vehicle, const sim::MissionSetup& setup, policies::Policy& policy,
-             Processing& processing) {
+Flown fly_on(SimulatedVehicle& vehicle, const sim::MissionSetup& setup, policies::Policy& policy,
+             Processing& processing, LinkOptions link_options = {}) {
   Flown out;
-  auto link = mavlink::open_link(vehicle.url(), mavlink::LinkMode::connect);
-  if (!link) {
-    out.result = link.error();
-    return out;
-  }
-  mavlink::Connection connection(std::move(*link), 255, 190);
   const Logger log = [&](const std::string& line) { out.errors.push_back(line); };
-  VehicleLink vl(connection, {}, log);
+  VehicleLink vl(vehicle.connection(), link_options, log, vehicle.clock());
   if (auto s = vl.wait_heartbeat(); !s) {
     out.result = s.error();
     return out;
@@ -93,7 +87,7 @@ TEST_P(ExecutorVsSimulator, TimelineMatches) {
   sim::MissionResult expected;
   sim::fly_mission(setup, sim_policy, events, {8 * 3600.0, 0, 0, true}, expected);
 
-  FakeVehicle vehicle(kSpeedup);
+  SimulatedVehicle vehicle;
   policies::ScriptedPolicy policy(GetParam());
   ReplayedProcessing processing(events, setup.tasks().proc_s);
   auto flown = fly_on(vehicle, setup, policy, processing);
@@ -112,7 +106,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Executor, DeniedTakeoffDisarmsOnTheGround) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::guided);
   const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
-  FakeVehicle vehicle(kSpeedup, [](uint16_t c, float) { return c == mavlink::cmd::nav_takeoff; });
+  SimulatedVehicle vehicle([](uint16_t c, float) { return c == mavlink::cmd::nav_takeoff; });
   policies::ScriptedPolicy policy({Decision::wait});
   const sim::FixedEvents events({false, false, false, false});
   ReplayedProcessing processing(events, 10.0);
@@ -122,10 +116,10 @@ TEST(Executor, DeniedTakeoffDisarmsOnTheGround) {
             std::string::npos)
       << flown.result.error().message;
   const auto log = vehicle.log();
-  // Two takeoff attempts (the retry), then the disarm.
+  // Two takeoff attempts (the retry), then the disarm: on the ground, not BRAKE and RTL.
   EXPECT_EQ(std::count(log.begin(), log.end(), "22:0"), 2);
-  // Disarmed: by our safe action, or already by the vehicle's DISARM_DELAY during the retry.
   EXPECT_FALSE(vehicle.armed());
+  EXPECT_EQ(log.back(), "400:0");  // our disarm (MAV_CMD_COMPONENT_ARM_DISARM 0), not BRAKE/RTL
 }
 
 TEST(Executor, DeniedLandingBrakesThenReturnsToLaunch) {
@@ -133,7 +127,7 @@ TEST(Executor, DeniedLandingBrakesThenReturnsToLaunch) {
   mission::Plan plan = small_plan();
   plan.pois.resize(1);
   const sim::MissionSetup setup(plan, *model, {1.0, 2.0, 5.0});
-  FakeVehicle vehicle(kSpeedup, [](uint16_t c, float p) {
+  SimulatedVehicle vehicle([](uint16_t c, float p) {
     return c == mavlink::cmd::do_set_mode && p == float(mavlink::copter_mode::land);
   });
   policies::ScriptedPolicy policy({Decision::wait});
@@ -154,38 +148,25 @@ TEST(Executor, LinkLossIsDetectedAndReported) {
   mission::Plan plan = small_plan();
   plan.pois.resize(1);
   const sim::MissionSetup setup(plan, *model, {1.0, 2.0, 5.0});
-  FakeVehicle vehicle(kSpeedup);
+  SimulatedVehicle vehicle;
   policies::ScriptedPolicy policy({Decision::wait});
   const sim::FixedEvents events({false});
   ReplayedProcessing processing(events, 2.0);
-  std::thread silence([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(600));
-    vehicle.set_silent(true);
-  });
-  auto link = mavlink::open_link(vehicle.url(), mavlink::LinkMode::connect);
-  ASSERT_TRUE(link.has_value());
-  mavlink::Connection connection(std::move(*link), 255, 190);
-  std::vector<std::string> lines;
+  vehicle.silent_from(15.0);  // in the air, on the way to the POI
   LinkOptions lo;
   lo.heartbeat_timeout_s = 0.5;
-  VehicleLink vl(connection, lo, [&](const std::string& l) { lines.push_back(l); });
-  ASSERT_TRUE(vl.wait_heartbeat().has_value());
-  MissionExecutor ex(vl, setup, ExecutorOptions{},
-                     [&](const std::string& l) { lines.push_back(l); });
-  auto r = ex.fly(policy, processing, {8 * 3600.0, 0, 0});
-  silence.join();
-  ASSERT_FALSE(r.has_value());
-  EXPECT_NE(r.error().message.find("link lost"), std::string::npos) << r.error().message;
+  auto flown = fly_on(vehicle, setup, policy, processing, lo);
+  ASSERT_FALSE(flown.result.has_value());
+  EXPECT_NE(flown.result.error().message.find("link lost: no HEARTBEAT from the vehicle for 0.5 s"),
+            std::string::npos)
+      << flown.result.error().message;
 }
 
 TEST(Calibrate, EmulatorGivesBackTheFlightModel) {
-  FakeVehicle vehicle(25.0);
-  auto link = mavlink::open_link(vehicle.url(), mavlink::LinkMode::connect);
-  ASSERT_TRUE(link.has_value());
-  mavlink::Connection connection(std::move(*link), 255, 190);
+  SimulatedVehicle vehicle;
   std::vector<std::string> lines;
   const Logger log = [&](const std::string& l) { lines.push_back(l); };
-  VehicleLink vl(connection, {}, log);
+  VehicleLink vl(vehicle.connection(), {}, log, vehicle.clock());
   ASSERT_TRUE(vl.wait_heartbeat().has_value());
   CalibrationPlan plan;
   plan.procs_s = {2, 6, 10, 14};

@@ -1,11 +1,16 @@
 #pragma once
-// An emulated ArduCopter served from a thread of the test, on 127.0.0.1 with an ephemeral
-// port. It polls the link far more often than `staygo vehicle` does, so telemetry is dense
-// even at a high speedup. `deny` makes it refuse chosen commands (COMMAND_ACK DENIED) without
-// passing them to the vehicle: the denied-command tests.
+// Emulated ArduCopters for the executor's tests. `deny` makes one refuse chosen commands
+// (COMMAND_ACK DENIED) without passing them to the vehicle: the denied-command tests.
+//  - SimulatedVehicle: the emulator behind an in-memory link in simulated time
+//    (mavlink::EmulatedLink); the executor reads the same clock, so a flight's timeline is
+//    the same however loaded the machine is. The timeline and calibration tests use it.
+//  - FakeVehicle: served from a thread on 127.0.0.1 (an ephemeral port) in real time times a
+//    speedup, for what needs a socket (a CLI run against it, link limits). It polls the link
+//    far more often than `staygo vehicle` does, so telemetry is dense even at a high speedup.
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -13,15 +18,67 @@
 #include <vector>
 
 #include "mavlink/transport.hpp"
+#include "vehicle/emulated_link.hpp"
 #include "vehicle/emulator.hpp"
 
 namespace staygo::testing {
 
+// deny(command, param) -> true refuses a COMMAND_LONG (param: param1 / custom mode).
+using Deny = std::function<bool(uint16_t command, float param)>;
+
+// Logs a COMMAND_LONG ("command:param") and answers DENIED if `deny` says so; true when the
+// message is to be handed to the vehicle.
+inline bool screen(const mavlink::Message& m, const Deny& deny, std::vector<std::string>& log,
+                   std::vector<mavlink::Message>& out) {
+  const auto* c = std::get_if<mavlink::CommandLong>(&m);
+  if (!c) return true;
+  const float param = c->command == mavlink::cmd::do_set_mode ? c->param2 : c->param1;
+  log.push_back(std::to_string(c->command) + ":" + std::to_string(int(param)));
+  if (!deny || !deny(c->command, param)) return true;
+  mavlink::CommandAck a;
+  a.command = c->command;
+  a.result = static_cast<uint8_t>(mavlink::MavResult::denied);
+  out.emplace_back(a);
+  return false;
+}
+
+class SimulatedVehicle {
+ public:
+  explicit SimulatedVehicle(Deny deny = {}) {
+    auto link = std::make_unique<Link>(std::move(deny));
+    link_ = link.get();
+    connection_ = std::make_unique<mavlink::Connection>(std::move(link), 255, 190);
+  }
+  // The GCS side of the link, and the clock its VehicleLink must read.
+  mavlink::Connection& connection() { return *connection_; }
+  const Clock& clock() const { return link_->clock(); }
+  std::vector<std::string> log() const { return link_->log; }
+  uint32_t mode() const { return link_->vehicle().mode(); }
+  bool armed() const { return link_->vehicle().armed(); }
+  // From simulated time t_s on, nothing the vehicle sends arrives (a lost link).
+  void silent_from(double t_s) { link_->silent_from_s = t_s; }
+
+ private:
+  class Link final : public mavlink::EmulatedLink {
+   public:
+    explicit Link(Deny deny) : EmulatedLink(mavlink::VehicleConfig{}), deny(std::move(deny)) {}
+    Deny deny;
+    std::vector<std::string> log;
+    double silent_from_s = std::numeric_limits<double>::infinity();
+
+   protected:
+    void from_gcs(const mavlink::Message& m, uint8_t sysid,
+                  std::vector<mavlink::Message>& replies) override {
+      if (screen(m, deny, log, replies)) EmulatedLink::from_gcs(m, sysid, replies);
+    }
+    bool reaches_gcs(const mavlink::Message&) override { return clock().now_s() < silent_from_s; }
+  };
+  Link* link_ = nullptr;
+  std::unique_ptr<mavlink::Connection> connection_;
+};
+
 class FakeVehicle {
  public:
-  // deny(command, param) -> true refuses a COMMAND_LONG (param: param1 / custom mode).
-  using Deny = std::function<bool(uint16_t command, float param)>;
-
   explicit FakeVehicle(double speedup, Deny deny = {}) : clock_(speedup), deny_(std::move(deny)) {
     auto link = mavlink::open_link("tcp:127.0.0.1:0", mavlink::LinkMode::listen);
     if (!link) throw std::runtime_error(link.error().message);
@@ -62,18 +119,7 @@ class FakeVehicle {
           if (!f || !*f) break;
           auto m = mavlink::decode(**f);
           if (!m) continue;
-          if (const auto* c = std::get_if<mavlink::CommandLong>(&*m)) {
-            const float param = c->command == mavlink::cmd::do_set_mode ? c->param2 : c->param1;
-            log_.push_back(std::to_string(c->command) + ":" + std::to_string(int(param)));
-            if (deny_ && deny_(c->command, param)) {
-              mavlink::CommandAck a;
-              a.command = c->command;
-              a.result = static_cast<uint8_t>(mavlink::MavResult::denied);
-              out.emplace_back(a);
-              continue;
-            }
-          }
-          vehicle_->handle(*m, (*f)->sysid, out);
+          if (screen(*m, deny_, log_, out)) vehicle_->handle(*m, (*f)->sysid, out);
         }
         vehicle_->update(out);
       }
@@ -83,7 +129,7 @@ class FakeVehicle {
     }
   }
 
-  mavlink::ScaledClock clock_;
+  SteadyClock clock_;
   Deny deny_;
   uint16_t port_ = 0;
   std::unique_ptr<mavlink::Connection> connection_;
