@@ -7,11 +7,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
-#include "storage/advisor.hpp"
 
 namespace staygo::cli {
 namespace {

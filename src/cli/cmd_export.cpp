@@ -6,10 +6,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "learning/experience_csv.hpp"
 #include "learning/experience_memory.hpp"
-#include "storage/advisor.hpp"
 
 namespace staygo::cli {
 namespace {

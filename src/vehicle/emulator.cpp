@@ -1,4 +1,4 @@
-#include "mavlink/vehicle.hpp"
+#include "vehicle/emulator.hpp"
 
 #include <fmt/format.h>
 
@@ -21,14 +21,6 @@ Eigen::Vector3d enu_to_ned(const Eigen::Vector3d& enu) { return {enu.y(), enu.x(
 bool known_mode(uint32_t m) { return !copter_mode_name(m).empty(); }
 
 }  // namespace
-
-ScaledClock::ScaledClock(double speedup)
-    : start_(std::chrono::steady_clock::now()), speedup_(speedup) {}
-
-double ScaledClock::now_s() const {
-  const std::chrono::duration<double> d = std::chrono::steady_clock::now() - start_;
-  return d.count() * speedup_;
-}
 
 Vehicle::Vehicle(const VehicleConfig& config, const Clock& clock)
     : config_(config), clock_(clock), motion_(config.params, Eigen::Vector3d::Zero()) {

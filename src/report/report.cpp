@@ -1,4 +1,4 @@
-#include "experiments/report.hpp"
+#include "report/report.hpp"
 
 #include <fmt/format.h>
 #include <sys/wait.h>
@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "core/output_file.hpp"
-#include "experiments/report_rows.hpp"
+#include "report/report_rows.hpp"
 
 namespace staygo::experiments {
 
