@@ -12,21 +12,28 @@ tidy_path=$(command -v "$tidy") || fail "$tidy not found (scripts/install-deps.s
 command -v run-clang-tidy >/dev/null || fail "run-clang-tidy not found (package clang-tidy)"
 [ -f "$build_dir/compile_commands.json" ] || fail "no $build_dir/compile_commands.json (build first)"
 
-# The tool must find a planted finding, or a clang-tidy that checks nothing would pass.
-canary=$(mktemp --suffix=.cpp)
-trap 'rm -f "$canary"' EXIT
-printf 'int* canary() { return 0; }\n' >"$canary"
+# run-clang-tidy (LLVM 14) always passes --use-color, so diagnostics begin with escape codes:
+# strip them before looking for "/path/file.cpp:L:C: warning:" lines.
+diagnostics_in() { sed -E 's/\x1b\[[0-9;]*[A-Za-z]//g' | awk '/^\/.*: (warning|error):/'; }
+
+# The same pipeline (run-clang-tidy, its output, the filter) must find a planted finding, or a
+# clang-tidy that checks nothing, or a filter that matches nothing, would pass.
+canary_dir=$(mktemp -d)
+trap 'rm -rf "$canary_dir"' EXIT
+printf 'int* canary() { return 0; }\n' >"$canary_dir/canary.cpp"
+printf '[{"directory": "%s", "command": "clang++ -std=c++20 -c canary.cpp", "file": "canary.cpp"}]\n' \
+  "$canary_dir" >"$canary_dir/compile_commands.json"
 canary_status=0
-canary_out=$("$tidy_path" --quiet --checks='-*,modernize-use-nullptr' "$canary" -- -std=c++20 2>&1) ||
-  canary_status=$?
-grep -q 'modernize-use-nullptr' <<<"$canary_out" ||
+canary_out=$(cd "$canary_dir" && run-clang-tidy -quiet -clang-tidy-binary "$tidy_path" -p . \
+  -checks='-*,modernize-use-nullptr' canary.cpp 2>&1) || canary_status=$?
+diagnostics_in <<<"$canary_out" | grep -q 'modernize-use-nullptr' ||
   fail "$tidy_path finds nothing in a file with a known finding (status $canary_status): $canary_out"
 
 files=$(git ls-files 'src/*.cpp')
 status=0
 out=$(run-clang-tidy -quiet -clang-tidy-binary "$tidy_path" -p "$build_dir" -j "$(nproc)" $files 2>&1) ||
   status=$?
-diagnostics=$(printf '%s\n' "$out" | awk '/^\/.*: (warning|error):/')
+diagnostics=$(diagnostics_in <<<"$out")
 if [ -n "$diagnostics" ]; then
   printf '%s\n' "$diagnostics"
   fail "$(printf '%s\n' "$diagnostics" | wc -l) diagnostics"

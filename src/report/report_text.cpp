@@ -195,6 +195,7 @@ std::vector<Block> document(const Reproduction& r, const nlohmann::json& s,
 
   heading(2, "Data");
   std::vector<std::string> files;
+  files.reserve(ids.size());
   for (const auto& id : ids) files.push_back(fmt::format("`{}.csv`", id));
   std::vector<std::string> data_items = {
       fmt::format(

@@ -35,6 +35,18 @@ for a in "$@"; do
 done
 exit 0
 STUB
+# The same finding as clang-tidy prints it under run-clang-tidy's --use-color (LLVM 14 always
+# passes it): each line begins with an escape code, not with the path.
+mkdir -p "$work/colour"
+cat >"$work/colour/clang-tidy" <<'STUB'
+#!/bin/sh
+for a in "$@"; do
+  case "$a" in
+    *.cpp) printf '\033[1m%s:1:14: \033[0m\033[0;1;35mwarning: \033[0m\033[1muse nullptr [modernize-use-nullptr]\033[0m\n' "$a" ;;
+  esac
+done
+exit 0
+STUB
 chmod +x "$work"/*/clang-tidy
 
 check "check-tidy, clang-tidy missing" "not found" \
@@ -45,6 +57,8 @@ check "check-tidy, clang-tidy checks nothing" "finds nothing" \
   env PATH="$work/silent:$PATH" "$root/scripts/check-tidy.sh" "$build_dir"
 check "check-tidy, findings" "diagnostics" \
   env PATH="$work/findings:$PATH" "$root/scripts/check-tidy.sh" "$build_dir"
+check "check-tidy, coloured findings" "diagnostics" \
+  env PATH="$work/colour:$PATH" "$root/scripts/check-tidy.sh" "$build_dir"
 check "check-tidy, no compile database" "compile_commands.json" \
   "$root/scripts/check-tidy.sh" "$work/empty-build"
 
