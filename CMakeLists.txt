@@ -13,11 +13,20 @@ option(STAYGO_BUILD_TESTS "Build the unit tests" ON)
 option(STAYGO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STAYGO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STAYGO_WERROR "Treat warnings as errors" OFF)
+option(STAYGO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz-all.sh)" OFF)
 
 if(STAYGO_SANITIZE)
   # For every target, helper executables in tests/ included, so no object is linked without
   # the sanitizer runtimes.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(STAYGO_FUZZ)
+  # Every library instrumented for coverage and checked by ASan and UBSan; the fuzz targets
+  # link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -48,6 +57,9 @@ if(STAYGO_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(rapidcheck REQUIRED)
   add_subdirectory(tests)
+endif()
+if(STAYGO_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(STAYGO_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   find_package(benchmark REQUIRED)

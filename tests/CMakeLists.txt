@@ -28,3 +28,11 @@ foreach(dir ${module_dirs})
   add_dependencies(test_${module} staygo)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The adversarial sweep: several hundred malformed files and options, each refused with exit
+# status 2 and one line naming the file or option (tests/cli/adversarial_inputs.py).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME cli.adversarial_inputs
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/adversarial_inputs.py
+                 $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.adversarial_inputs PROPERTIES TIMEOUT 3000)

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "core/text.hpp"
 #include "executor/calibrate.hpp"
@@ -29,8 +30,11 @@ Expected<std::vector<double>> parse_list(const std::string& text, const std::str
   std::vector<double> out;
   for (auto field : split_csv(text)) {
     const auto v = parse_double(trim(field));
-    if (!v || !(*v > 0))
-      return Error{fmt::format("{} {}: '{}' is not a positive number", option, text, field)};
+    // Bounds: a leg within the mission radius, a procT under a day.
+    if (!v || !(*v > 0) || *v > 1e5)
+      return Error{
+          fmt::format("{}: '{}' is not a number in (0, 100000]", option, quote_value(field))};
+    if (out.size() >= 100) return Error{fmt::format("{}: more than 100 values", option)};
     out.push_back(*v);
   }
   if (out.empty()) return Error{fmt::format("{}: empty list", option)};
@@ -47,9 +51,7 @@ int run_calibrate(const CalibrateOptions& o) {
   plan.procs_s = *procs;
   flight::FlightParams params;
   if (!o.params_file.empty()) {
-    std::ifstream in(o.params_file);
-    if (!in) return input_error(fmt::format("--params {}: cannot open", o.params_file));
-    auto parsed = flight::parse_param_file(in, o.params_file);
+    auto parsed = flight::load_param_file(o.params_file);
     if (!parsed) return input_error(parsed.error().message);
     params = parsed->params;
   }
@@ -100,9 +102,11 @@ const Registration registration{
       app.add_option("--params", o->params_file,
                      "ArduPilot parameter file: mission altitude and arrival rule (STAYGO_*)");
       app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(whole_number(1, 255));
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(finite_number(0.1, 400.0));
       return [o] { return run_calibrate(*o); };
     },
     86};

@@ -9,10 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
 #include "core/text.hpp"
 #include "learning/experience_csv.hpp"
 #include "learning/experience_memory.hpp"
@@ -38,21 +42,19 @@ int run(const Options& o) {
   if (!memory_limit) return cli::input_error("--memory: " + memory_limit.error().message);
   std::optional<IntRange> poi_range, hour_range;
   if (!o.pois.empty()) {
-    auto r = parse_int_range(o.pois);
+    auto r = parse_int_range(o.pois, 1, limits::kMaxPois);
     if (!r) return cli::input_error("--pois: " + r.error().message);
-    if (r->first < 1) return cli::input_error(fmt::format("--pois: POI {} is not >= 1", r->first));
     poi_range = *r;
   }
   if (!o.hours.empty()) {
-    auto r = parse_int_range(o.hours);
+    auto r = parse_int_range(o.hours, 0, 23);
     if (!r) return cli::input_error("--hours: " + r.error().message);
-    if (r->first < 0 || r->last > 23)
-      return cli::input_error(fmt::format("--hours: '{}' is outside 0-23", o.hours));
     hour_range = *r;
   }
 
-  std::ifstream file(o.experience);
-  if (!file) return cli::input_error(fmt::format("{}: cannot open the file", o.experience));
+  const auto text = read_input_file(o.experience, "experience");
+  if (!text) return cli::input_error(text.error().message);
+  std::istringstream file(*text);
   const auto entries = learning::parse_experience_csv(file, o.experience);
   if (!entries) return cli::input_error(entries.error().message);
   if (entries->empty()) return cli::input_error(fmt::format("{}: no entries", o.experience));
@@ -117,8 +119,10 @@ staygo::cli::Runner setup(CLI::App& app) {
                  "H: keep only the H most recent entries per (poi, hour), or inf")
       ->default_val("inf");
   app.add_option("--pois", o->pois,
-                 "Predict for POIs A-B (with --hours: the grid; default: the pairs in the file)");
-  app.add_option("--hours", o->hours, "Predict for hours A-B (0-23)");
+                 "Predict for POIs A-B (with --hours: the grid; default: the pairs in the file)")
+      ->check(staygo::cli::int_range(1, staygo::limits::kMaxPois));
+  app.add_option("--hours", o->hours, "Predict for hours A-B (0-23)")
+      ->check(staygo::cli::int_range(0, 23));
   app.add_flag("--json", o->json, "Print a JSON array of {poi, hour, p} instead of a table");
   return [o] { return run(*o); };
 }

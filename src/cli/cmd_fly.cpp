@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/policy_options.hpp"
@@ -44,14 +45,14 @@ struct EventsSpec {
 };
 
 Expected<EventsSpec> parse_events(const std::string& text) {
-  const auto bad = Error{fmt::format("--events {}: expected trace:K:DAY", text)};
+  const auto bad = Error{fmt::format("--events {}: expected trace:K:DAY", quote_value(text))};
   if (!text.starts_with("trace:")) return bad;
   const std::string rest = text.substr(6);
   const auto colon = rest.find(':');
   if (colon == std::string::npos) return bad;
   const auto k = parse_int(rest.substr(0, colon));
   const auto d = parse_int(rest.substr(colon + 1));
-  if (!k || !d || *k < 0 || *d < 0) return bad;
+  if (!k || !d || *k < 0 || *d < 0 || *k > kIntMax || *d > kIntMax) return bad;
   return EventsSpec{static_cast<int>(*k), static_cast<int>(*d)};
 }
 
@@ -163,8 +164,7 @@ int run_fly(const FlyOptions& o) {
   }
   flight::FlightParams params;
   if (!o.setup.params_file.empty()) {
-    std::ifstream in(o.setup.params_file);
-    if (auto p = flight::parse_param_file(in, o.setup.params_file)) params = p->params;
+    if (auto p = flight::load_param_file(o.setup.params_file)) params = p->params;
   }
   auto options = executor::ExecutorOptions::from(params);
   options.telemetry_hz = o.telemetry_hz;
@@ -253,9 +253,11 @@ const Registration registration{
                      "Write the mission log (for 'staygo record') to this CSV");
       app.add_flag("--json", o->json, "Print JSON (as 'staygo simulate --json') instead of text");
       app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(whole_number(1, 255));
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(finite_number(0.1, 400.0));
       app.add_option("--link-timeout", o->link_timeout_s,
                      "Seconds without a vehicle HEARTBEAT before the link counts as lost")
           ->capture_default_str();

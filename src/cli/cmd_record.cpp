@@ -5,8 +5,10 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli/command.hpp"
+#include "core/input_file.hpp"
 #include "mission/plan_io.hpp"
 #include "sim/mission_log.hpp"
 #include "storage/advisor.hpp"
@@ -25,8 +27,9 @@ int run_record(const RecordOptions& o) {
   // Everything about the input is checked before the store is opened (or created).
   auto plan = mission::load_plan(o.plan);
   if (!plan) return input_error(plan.error().message);
-  std::ifstream in(o.log);
-  if (!in) return input_error(fmt::format("{}: cannot open the mission log", o.log));
+  auto text = read_input_file(o.log, "mission log");
+  if (!text) return input_error(text.error().message);
+  std::istringstream in(*text);
   auto log = sim::parse_mission_log(in, o.log, static_cast<int>(plan->poi_count()));
   if (!log) return input_error(log.error().message);
   if (log->fingerprint != plan->fingerprint()) {

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <thread>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "experiments/config.hpp"
 #include "experiments/report.hpp"
@@ -122,9 +123,9 @@ const Registration registration{
       auto o = std::make_shared<ReproduceOptions>();
       app.add_option("--out", o->out_dir, "Output folder")->capture_default_str();
       app.add_option("--traces", o->traces, "Number of traces (default: the setup's, 20)")
-          ->check(CLI::PositiveNumber);
+          ->check(whole_number(1, 100000));
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
-          ->check(CLI::PositiveNumber);
+          ->check(whole_number(1, 1024));
       app.add_option("--only", o->only, "Only these experiments, e.g. E1,E3")->delimiter(',');
       app.add_flag("--quiet", o->quiet, "Print nothing (no progress bar, no summary)");
       app.add_flag("--no-figures", o->no_figures, "CSV and JSON only: skip gnuplot and the report");

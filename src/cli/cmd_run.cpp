@@ -6,9 +6,11 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
+#include "core/limits.hpp"
 #include "core/text.hpp"
 #include "sim/campaign.hpp"
 #include "storage/advisor.hpp"
@@ -110,8 +112,10 @@ const Registration registration{
       o->policy.add_to(app);
       o->setup.add_to(app);
       app.add_option("--traces", o->traces, "Trace indices A-B (trace k from seed k)")
-          ->capture_default_str();
-      app.add_option("--days", o->days, "Days A-B to print (default: all days of the world)");
+          ->capture_default_str()
+          ->check(int_range(0, kIntMax));
+      app.add_option("--days", o->days, "Days A-B to print (default: all days of the world)")
+          ->check(int_range(0, limits::kMaxDays - 1));
       app.add_option("--csv", o->csv_file, "Output CSV file ('-' for standard output)")
           ->capture_default_str();
       app.add_option(

@@ -3,11 +3,15 @@
 
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
 #include "core/text.hpp"
 #include "sim/campaign.hpp"
 #include "sim/mission_log.hpp"
@@ -30,8 +34,9 @@ struct SimulateOptions {
 Expected<world::Trace> load_or_generate_trace(const std::string& file, const world::World& world,
                                               int seed) {
   if (file.empty()) return world::generate_trace(world, static_cast<std::uint64_t>(seed));
-  std::ifstream in(file);
-  if (!in) return Error{fmt::format("{}: cannot open the trace file", file)};
+  auto text = read_input_file(file, "trace");
+  if (!text) return text.error();
+  std::istringstream in(*text);
   return world::parse_trace_csv(in, file);
 }
 
@@ -104,12 +109,13 @@ const Registration registration{
       o->setup.add_to(app);
       app.add_option("--trace", o->trace, "Trace index K: the trace generated from seed K")
           ->capture_default_str()
-          ->check(CLI::NonNegativeNumber);
+          ->check(whole_number(0, kIntMax));
       app.add_option("--trace-file", o->trace_file,
                      "Replay this trace CSV instead (day,poi,hour,event)");
       app.add_option("--day", o->day,
                      "Day of the campaign to fly (a learner flies days 0..D-1 first)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(whole_number(0, limits::kMaxDays - 1));
       app.add_option("--timeline", o->timeline_file, "Write the event timeline to this CSV");
       app.add_option("--log", o->log_file,
                      "Write the mission log (for 'staygo record') to this CSV");

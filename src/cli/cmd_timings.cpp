@@ -57,9 +57,7 @@ struct Options {
 int run(const Options& opt) {
   flight::FlightParams params;
   if (!opt.params_file.empty()) {
-    std::ifstream in(opt.params_file);
-    if (!in) return cli::input_error(fmt::format("--params: cannot open {}", opt.params_file));
-    auto parsed = flight::parse_param_file(in, opt.params_file);
+    auto parsed = flight::load_param_file(opt.params_file);
     if (!parsed) return cli::input_error(parsed.error().message);
     params = parsed->params;
     for (const auto& name : parsed->unknown_names) {
@@ -71,11 +69,7 @@ int run(const Options& opt) {
   if (!profile) return cli::input_error("--profile: " + profile.error().message);
   std::unique_ptr<flight::FlightModel> model;
   if (!opt.calibration_file.empty()) {
-    std::ifstream in(opt.calibration_file);
-    if (!in) {
-      return cli::input_error(fmt::format("--calibration: cannot open {}", opt.calibration_file));
-    }
-    auto table = flight::parse_calibration_table(in, opt.calibration_file);
+    auto table = flight::load_calibration_table(opt.calibration_file);
     if (!table) return cli::input_error(table.error().message);
     model = std::move(*table);
   } else {

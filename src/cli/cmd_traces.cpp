@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "mission/plan_io.hpp"
 #include "world/trace.hpp"
@@ -62,11 +63,7 @@ staygo::cli::Runner setup(CLI::App& app) {
       ->default_val("paper");
   app.add_option("--seed", o->seed, "Trace seed k (SplitMix64 seeded with k, paper-setup §4)")
       ->required()
-      ->check([](const std::string& text) {
-        // CLI11 would wrap "-1" to 2^64 - 1 silently.
-        return text.find('-') == std::string::npos ? std::string()
-                                                   : std::string("a seed is a whole number >= 0");
-      });
+      ->check(staygo::cli::unsigned_64());  // CLI11 alone would wrap -1 and clamp 2^64
   app.add_option("--out", o->out, "Output CSV day,poi,hour,event ('-' for stdout)")->required();
   app.add_flag("--quiet", o->quiet, "Do not print the summary line to stderr");
   return [o] { return run(*o); };

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "core/text.hpp"
 #include "flight/params.hpp"
@@ -33,9 +34,7 @@ struct Options {
 int run(const Options& o) {
   mavlink::VehicleConfig config;
   if (!o.params_file.empty()) {
-    std::ifstream in(o.params_file);
-    if (!in) return input_error(fmt::format("--params {}: cannot open", o.params_file));
-    auto parsed = flight::parse_param_file(in, o.params_file);
+    auto parsed = flight::load_param_file(o.params_file);
     if (!parsed) return input_error(parsed.error().message);
     config.params = parsed->params;
   }
@@ -85,16 +84,22 @@ Runner setup(CLI::App& app) {
                  "Link to serve: tcp:HOST:PORT (TCP server) or udp:HOST:PORT (UDP, replies to "
                  "the last sender); PORT 0 picks a free port, printed on start")
       ->required();
-  app.add_option("--speedup", o->speedup, "Simulated seconds per real second")->default_val(1.0);
+  app.add_option("--speedup", o->speedup, "Simulated seconds per real second")
+      ->default_val(1.0)
+      ->check(finite_number(0.001, 10000.0));
   app.add_option("--params", o->params_file,
                  "ArduPilot parameter file (NAME,VALUE or NAME VALUE) for the flight model");
   app.add_option("--home", o->home, "Home position LAT,LON in degrees")->default_val(o->home);
   app.add_option("--home-alt", o->home_alt_m, "Home altitude above mean sea level, m")
-      ->default_val(o->home_alt_m);
-  app.add_option("--sysid", o->sysid, "MAVLink system id of the vehicle")->default_val(1);
+      ->default_val(o->home_alt_m)
+      ->check(finite_number(-500.0, 9000.0));
+  app.add_option("--sysid", o->sysid, "MAVLink system id of the vehicle")
+      ->default_val(1)
+      ->check(whole_number(1, 255));
   app.add_option("--duration", o->duration_s,
                  "Stop after this many real seconds (0: run until interrupted)")
-      ->default_val(0.0);
+      ->default_val(0.0)
+      ->check(finite_number(0.0, 1e7));
   return [o] { return run(*o); };
 }
 

@@ -1,1 +1,1 @@
-staygo_module(core SOURCES text.cpp LIBS fmt::fmt)
+staygo_module(core SOURCES text.cpp input_file.cpp LIBS fmt::fmt)

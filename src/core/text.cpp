@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 
 namespace staygo {
 
@@ -29,31 +32,139 @@ std::vector<std::string_view> split_csv(std::string_view line) {
 std::optional<double> parse_double(std::string_view s) {
   s = trim(s);
   if (s.empty()) return std::nullopt;
-  if (s.front() == '+') s.remove_prefix(1);
+  if (s.front() == '+') {
+    s.remove_prefix(1);
+    if (s.empty() || s.front() == '-') return std::nullopt;  // "+-3"
+  }
   double value = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value)) return std::nullopt;
   return value;
 }
 
-std::optional<long long> parse_int(std::string_view s) {
+namespace {
+
+// Digits with an optional sign: a whole number, however large.
+bool looks_whole(std::string_view s) {
+  s = trim(s);
+  if (!s.empty() && (s.front() == '+' || s.front() == '-')) s.remove_prefix(1);
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+template <typename Int>
+std::optional<Int> parse_integer(std::string_view s) {
   s = trim(s);
   if (s.empty()) return std::nullopt;
-  if (s.front() == '+') s.remove_prefix(1);
-  long long value = 0;
+  if (s.front() == '+') {
+    s.remove_prefix(1);
+    if (s.empty() || s.front() == '-' || s.front() == '+') return std::nullopt;  // "+-3"
+  }
+  Int value = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
   return value;
 }
 
-Expected<IntRange> parse_int_range(std::string_view text) {
+}  // namespace
+
+std::optional<long long> parse_int(std::string_view s) { return parse_integer<long long>(s); }
+
+std::optional<unsigned long long> parse_uint(std::string_view s) {
+  if (!trim(s).empty() && trim(s).front() == '-') return std::nullopt;
+  return parse_integer<unsigned long long>(s);
+}
+
+Expected<long long> parse_int_in(std::string_view s, long long lo, long long hi) {
+  const auto v = parse_int(s);
+  if (!v) {
+    if (looks_whole(s))
+      return Error{fmt::format("{} is outside {}..{}", quote_value(trim(s)), lo, hi)};
+    return Error{fmt::format("'{}' is not a whole number", quote_value(trim(s)))};
+  }
+  if (*v < lo || *v > hi) return Error{fmt::format("{} is outside {}..{}", *v, lo, hi)};
+  return *v;
+}
+
+Expected<double> parse_double_in(std::string_view s, double lo, double hi) {
+  const auto v = parse_double(s);
+  if (!v) return Error{fmt::format("'{}' is not a finite number", quote_value(trim(s)))};
+  if (!(*v >= lo && *v <= hi))
+    return Error{fmt::format("{:g} is outside [{:g}, {:g}]", *v, lo, hi)};
+  return *v;
+}
+
+std::string_view skip_bom(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
+}
+
+namespace {
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+template <typename Range>
+std::optional<std::string> closest_in(std::string_view name, const Range& candidates) {
+  if (name.size() > 64) return std::nullopt;  // not a typo of a key; and bounded work
+  std::optional<std::string> best;
+  std::size_t best_distance = std::max<std::size_t>(2, name.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(name, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = std::string(c);
+    }
+  }
+  return best;
+}
+}  // namespace
+
+std::optional<std::string> closest_name(std::string_view name,
+                                        std::initializer_list<std::string_view> candidates) {
+  return closest_in(name, candidates);
+}
+std::optional<std::string> closest_name(std::string_view name,
+                                        const std::vector<std::string>& candidates) {
+  return closest_in(name, candidates);
+}
+
+std::string quote_value(std::string_view text, std::size_t n) {
+  std::string out;
+  for (const char c : text.substr(0, n)) {
+    const auto u = static_cast<unsigned char>(c);
+    out += u >= 0x20 && u < 0x7f ? c : '?';
+  }
+  if (text.size() > n) out += "...";
+  return out;
+}
+
+Expected<IntRange> parse_int_range(std::string_view text, int lo, int hi) {
   const auto t = trim(text);
   // A leading '-' would be a negative number, so look for the separator after the first char.
   const auto dash = t.size() > 1 ? t.find('-', 1) : std::string_view::npos;
-  const auto a = parse_int(t.substr(0, dash));
-  const auto b = dash == std::string_view::npos ? a : parse_int(t.substr(dash + 1));
-  if (!a || !b) return Error{fmt::format("'{}' is not a range A-B of whole numbers", text)};
-  if (*a > *b) return Error{fmt::format("range '{}' is empty: {} > {}", text, *a, *b)};
+  const auto a_text = t.substr(0, dash);
+  const auto b_text = dash == std::string_view::npos ? a_text : t.substr(dash + 1);
+  if (!looks_whole(a_text) || !looks_whole(b_text))
+    return Error{fmt::format("'{}' is not a range A-B of whole numbers", quote_value(text))};
+  // Checked on the full value (long long, or more digits than that: outside too).
+  auto a = parse_int_in(a_text, lo, hi);
+  if (!a) return Error{fmt::format("range '{}': {}", quote_value(text), a.error().message)};
+  auto b = parse_int_in(b_text, lo, hi);
+  if (!b) return Error{fmt::format("range '{}': {}", quote_value(text), b.error().message)};
+  if (*a > *b) return Error{fmt::format("range '{}' is empty: {} > {}", quote_value(text), *a, *b)};
   return IntRange{static_cast<int>(*a), static_cast<int>(*b)};
 }
 
@@ -77,6 +188,8 @@ Expected<double> parse_clock(std::string_view text) {
 }
 
 std::string format_clock(double clock_s, int decimals) {
+  // Beyond ~3e5 years a clock is not a time of day (and the tick count would overflow).
+  if (!std::isfinite(clock_s) || std::fabs(clock_s) > 1e13) return fmt::format("{:g}s", clock_s);
   const double scale = std::pow(10.0, decimals);
   const auto ticks = static_cast<long long>(std::llround(clock_s * scale));
   const long long whole = ticks / static_cast<long long>(scale);
@@ -89,7 +202,10 @@ std::string format_clock(double clock_s, int decimals) {
 }
 
 int hour_of(double clock_s) {
-  return static_cast<int>(static_cast<long long>(std::floor(clock_s / 3600.0)) % 24);
+  // In doubles, so a huge clock cannot overflow a conversion; exact for whole hours.
+  if (!std::isfinite(clock_s)) return 0;
+  const double h = std::fmod(std::floor(clock_s / 3600.0), 24.0);
+  return static_cast<int>(h < 0 ? h + 24.0 : h);
 }
 
 }  // namespace staygo

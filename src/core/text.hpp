@@ -1,5 +1,6 @@
 #pragma once
 // Small text helpers shared by every file reader: ranges, clock times, CSV fields, numbers.
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -9,6 +10,9 @@
 
 namespace staygo {
 
+inline constexpr int kIntMin = -2147483647 - 1;
+inline constexpr int kIntMax = 2147483647;
+
 struct IntRange {
   int first = 0;
   int last = 0;  // inclusive
@@ -16,8 +20,9 @@ struct IntRange {
   int size() const { return last - first + 1; }
 };
 
-// "A-B" or "A" (then A-A). Both ends inclusive, first <= last.
-Expected<IntRange> parse_int_range(std::string_view text);
+// "A-B" or "A" (then A-A). Both ends inclusive, first <= last, and both within [lo, hi]:
+// checked on the text's full value before any conversion, so nothing wraps or clamps.
+Expected<IntRange> parse_int_range(std::string_view text, int lo = kIntMin, int hi = kIntMax);
 
 // "HH:MM" or "HH:MM:SS" -> seconds since midnight.
 Expected<double> parse_clock(std::string_view text);
@@ -29,7 +34,27 @@ int hour_of(double clock_s);
 std::string_view trim(std::string_view s);
 // Splits one CSV line on commas (no quoting: staygo's CSV files never need it).
 std::vector<std::string_view> split_csv(std::string_view line);
+// A finite number (no nan, no inf, no trailing text), or nothing.
 std::optional<double> parse_double(std::string_view s);
+// A whole number that fits a long long (no wrapping: too large is nothing), or nothing.
 std::optional<long long> parse_int(std::string_view s);
+std::optional<unsigned long long> parse_uint(std::string_view s);
+
+// A whole number in [lo, hi]; the error says "'x' is not a whole number" or "x is outside
+// lo..hi" (the caller prefixes the option or the file and line).
+Expected<long long> parse_int_in(std::string_view s, long long lo, long long hi);
+// A finite number in [lo, hi]; bounds print with {:g}, never as a 309-digit number.
+Expected<double> parse_double_in(std::string_view s, double lo, double hi);
+
+// Text without a leading UTF-8 byte order mark (editors on Windows write one).
+std::string_view skip_bom(std::string_view text);
+// The candidate nearest to `name` (edit distance at most 2, or a third of its length), for an
+// "unknown key 'x' (did you mean 'y'?)"; nothing when none is close.
+std::optional<std::string> closest_name(std::string_view name,
+                                        std::initializer_list<std::string_view> candidates);
+std::optional<std::string> closest_name(std::string_view name,
+                                        const std::vector<std::string>& candidates);
+// The first n characters of a user's value for an error message, printable ASCII only.
+std::string quote_value(std::string_view text, std::size_t n = 40);
 
 }  // namespace staygo

@@ -157,9 +157,7 @@ Expected<std::unique_ptr<flight::FlightModel>> make_flight_model(
     const SetupConfig& setup, const std::string& params_file, const std::string& calibration_file) {
   const std::string table = calibration_file.empty() ? setup.calibration_file : calibration_file;
   if (!table.empty()) {
-    std::ifstream in(table);
-    if (!in) return Error{fmt::format("{}: cannot open the calibration table", table)};
-    return flight::parse_calibration_table(in, table);
+    return flight::load_calibration_table(table);
   }
   auto profile = flight::parse_profile(setup.profile);
   if (!profile) return Error{"--profile: " + profile.error().message};
@@ -168,9 +166,7 @@ Expected<std::unique_ptr<flight::FlightModel>> make_flight_model(
   if (!params) return params.error();
   flight::FlightParams resolved = params->params;
   if (!params_file.empty()) {
-    std::ifstream in(params_file);
-    if (!in) return Error{fmt::format("{}: cannot open the parameter file", params_file)};
-    auto user = flight::parse_param_file(in, params_file, resolved);
+    auto user = flight::load_param_file(params_file, resolved);
     if (!user) return user.error();
     for (const auto& name : user->unknown_names) {
       fmt::print(stderr, "staygo: warning: {}: unknown parameter {} ignored\n", params_file, name);

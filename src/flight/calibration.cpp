@@ -5,8 +5,11 @@
 #include <istream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
 #include "core/text.hpp"
 #include "flight/flight_model.hpp"
 
@@ -14,6 +17,8 @@ namespace staygo::flight {
 namespace {
 
 using Curve = std::map<double, double>;  // x -> time_s, sorted
+
+constexpr double kMaxTime_s = 1e6;  // 11.6 days: no flight manoeuvre takes longer
 
 double interpolate(const Curve& curve, double x, const std::string& what) {
   if (curve.empty()) throw std::out_of_range(what + ": the table has no such rows");
@@ -95,7 +100,7 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
   bool header_seen = false;
   while (std::getline(in, line)) {
     ++line_no;
-    const auto text = trim(line);
+    const auto text = trim(line_no == 1 ? skip_bom(line) : std::string_view(line));
     if (text.empty() || text.front() == '#') continue;
     const auto where = fmt::format("{}:{}", source, line_no);
     const auto fields = split_csv(text);
@@ -111,8 +116,9 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
       return Error{fmt::format("{}: expected 4 fields, got {}", where, fields.size())};
     }
     const auto kind = trim(fields[0]);
-    const auto number = [&](std::size_t i, const char* name,
-                            bool required) -> Expected<std::optional<double>> {
+    // Bounds far above any flight, so a table cannot make a leg or a mission absurd.
+    const auto number = [&](std::size_t i, const char* name, bool required,
+                            double max) -> Expected<std::optional<double>> {
       const auto field = trim(fields[i]);
       if (field.empty()) {
         if (required) return Error{fmt::format("{}: {} is required for {}", where, name, kind)};
@@ -120,20 +126,24 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
       }
       const auto v = parse_double(field);
       if (!v || *v < 0.0) {
-        return Error{fmt::format("{}: {} '{}' is not a non-negative number", where, name, field)};
+        return Error{fmt::format("{}: {} '{}' is not a non-negative number", where, name,
+                                 quote_value(field))};
       }
+      if (*v > max)
+        return Error{fmt::format("{}: {} {:g} is outside [0, {:g}]", where, name, *v, max)};
       return std::optional<double>{*v};
     };
     const bool is_leg = kind == "leg";
     const bool is_penalty = kind == "penalty";
     if (!is_leg && !is_penalty && kind != "takeoff" && kind != "land") {
-      return Error{fmt::format("{}: kind '{}' is not takeoff, land, leg or penalty", where, kind)};
+      return Error{fmt::format("{}: kind '{}' is not takeoff, land, leg or penalty", where,
+                               quote_value(kind))};
     }
-    auto leg = number(1, "leg_m", is_leg || is_penalty);
+    auto leg = number(1, "leg_m", is_leg || is_penalty, 2.0 * limits::kMaxMissionRadius_m);
     if (!leg) return leg.error();
-    auto proc = number(2, "proc_s", is_penalty);
+    auto proc = number(2, "proc_s", is_penalty, kMaxTime_s);
     if (!proc) return proc.error();
-    auto time = number(3, "time_s", true);
+    auto time = number(3, "time_s", true, kMaxTime_s);
     if (!time) return time.error();
     const double t = **time;
     const auto duplicate = [&]() {
@@ -154,6 +164,13 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
   if (!header_seen)
     return Error{source + ": empty file, expected the header kind,leg_m,proc_s,time_s"};
   return std::unique_ptr<FlightModel>(std::move(table));
+}
+
+Expected<std::unique_ptr<FlightModel>> load_calibration_table(const std::string& path) {
+  auto text = read_input_file(path, "calibration");
+  if (!text) return text.error();
+  std::istringstream in(*text);
+  return parse_calibration_table(in, path);
 }
 
 }  // namespace staygo::flight

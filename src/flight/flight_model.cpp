@@ -86,9 +86,13 @@ double guided_penalty_time_s(const FlightParams& p, double leg_m, double proc_s)
   motion.set_position_target(next);
   const double guard_s = time_guard_s(leg_m, p.wpnav_speed_mps);
   // Half a step of tolerance so that proc_s = k * dt lands on step k.
-  while (motion.time_s() < proc_s - 0.5 * kLoopDt_s) {
+  for (long long n = 1; motion.time_s() < proc_s - 0.5 * kLoopDt_s; ++n) {
     if (motion.arrived() || motion.time_s() > guard_s) return guided_leg_time_s(p, leg_m);
     motion.step(kLoopDt_s);
+    // A long procT on a long leg: skip the cruise, but never past the return order.
+    const double steps_left = std::floor((proc_s - motion.time_s()) / kLoopDt_s) - 2.0;
+    if (n % kCruiseCheckSteps == 0 && steps_left >= 1.0)
+      motion.skip_steady_cruise(kCruiseMargin_s, static_cast<long long>(steps_left));
   }
   if (motion.arrived()) return guided_leg_time_s(p, leg_m);
   return fly_until_arrived(motion, home, guard_s);

@@ -53,5 +53,7 @@ std::unique_ptr<FlightModel> make_kinematic_model(const FlightParams& params, Pr
 // that names the table and the range. `source` names the file in error messages.
 Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
                                                                const std::string& source);
+// The same from a file (a directory, a missing or unreadable file: an error naming it).
+Expected<std::unique_ptr<FlightModel>> load_calibration_table(const std::string& path);
 
 }  // namespace staygo::flight

@@ -98,6 +98,38 @@ void integrate(KinematicState& s, double dt) {
 
 }  // namespace
 
+double add_repeatedly(double x, double dt, long long n) {
+  // Within one binade [2^(e-1), 2^e) the doubles are a grid of spacing u, and x + dt rounds to
+  // x + c with c = dt rounded to a multiple of u (dt = 1/400 is never halfway between two,
+  // so the rounding does not depend on x). Whole runs of additions that stay inside the
+  // binade are therefore one exact multiplication; the additions that cross into the next
+  // binade are done one by one.
+  while (n > 0) {
+    if (!(x > 0.0) || !(dt > 0.0)) {
+      x += dt;
+      --n;
+      continue;
+    }
+    int e = 0;
+    std::frexp(x, &e);  // x in [2^(e-1), 2^e)
+    const double next = std::ldexp(1.0, e);
+    const double u = std::ldexp(1.0, e - 53);
+    const double c = std::nearbyint(dt / u) * u;
+    const double room = std::floor((next - x) / c) - 2.0;  // additions that stay below next
+    const long long run =
+        room >= 1.0 ? static_cast<long long>(std::min(room, static_cast<double>(n))) : 0;
+    if (run > 0) {
+      x += static_cast<double>(run) * c;  // exact: a multiple of u inside the binade
+      n -= run;
+    }
+    if (n > 0) {
+      x += dt;
+      --n;
+    }
+  }
+  return x;
+}
+
 double sqrt_controller(double error, double p, double second_ord_lim, double dt) {
   double rate = 0.0;
   if (!(second_ord_lim > 0.0)) {
@@ -178,6 +210,50 @@ void GuidedMotion::step(double dt_s) {
   time_s_ += dt_s;
 }
 
+long long GuidedMotion::skip_steady_cruise(double margin_s, long long max_steps) {
+  // Steady to within these: far below what moves the arrival by a loop step.
+  constexpr double kTolerance = 1e-9;
+  const Vector3d to_dest = destination_m_ - target_.pos_m;
+  const double remaining_m = to_dest.norm();
+  if (!(remaining_m > 0.0)) return 0;
+  const Vector3d unit = to_dest / remaining_m;
+  const double vel_max = kinematic_limit(unit, params_.wpnav_speed_mps, params_.wpnav_speed_dn_mps,
+                                         params_.wpnav_speed_up_mps);
+  if (!(vel_max > 0.0)) return 0;
+  const Vector3d cruise = unit * vel_max;
+  if ((target_.vel_mps - cruise).norm() > kTolerance || target_.accel_mps2.norm() > kTolerance ||
+      (vehicle_.vel_mps - target_.vel_mps).norm() > kTolerance ||
+      vehicle_.accel_mps2.norm() > kTolerance ||
+      // The vehicle tracks the target after the target has moved on, so in steady cruise
+      // it leads the target by exactly one step's travel (and the integrator is empty).
+      (vehicle_.pos_m - target_.pos_m - target_.vel_mps * kLoopDt_s).norm() > kTolerance ||
+      vel_integrator_mps2_.norm() > kTolerance)
+    return 0;
+  // Braking starts where the shaper's square-root controller asks less than the cruise speed:
+  // e < v^2 / a + linear_dist / 2 (sqrt_controller with limit a / 2, gain j / (2 a)), on
+  // each axis that moves; the larger, plus the margin, stays ahead.
+  const auto brake_m = [&](double accel, double jerk) {
+    const double kp = 0.5 * jerk / accel;
+    const double linear_dist = 0.5 * accel / (kp * kp);
+    return vel_max * vel_max / accel + linear_dist;
+  };
+  const double brake_xy_m = unit.head<2>().squaredNorm() > 0.0
+                                ? brake_m(params_.wpnav_accel_mps2, params_.psc_jerk_xy_mps3)
+                                : 0.0;
+  const double brake_z_m =
+      unit.z() != 0.0 ? brake_m(params_.wpnav_accel_z_mps2, params_.psc_jerk_z_mps3) : 0.0;
+  const double keep_m = std::max(brake_xy_m, brake_z_m) + vel_max * margin_s;
+  const double step_m = vel_max * kLoopDt_s;
+  const double steps =
+      std::min(std::floor((remaining_m - keep_m) / step_m), static_cast<double>(max_steps));
+  if (!(steps >= 1.0)) return 0;
+  const Vector3d shift = target_.vel_mps * (steps * kLoopDt_s);
+  target_.pos_m += shift;
+  vehicle_.pos_m += shift;
+  time_s_ = add_repeatedly(time_s_, kLoopDt_s, static_cast<long long>(steps));
+  return static_cast<long long>(steps);
+}
+
 bool GuidedMotion::arrived(double radius_m, double speed_mps) const {
   return (vehicle_.pos_m - destination_m_).norm() <= radius_m &&
          vehicle_.vel_mps.norm() < speed_mps;
@@ -186,9 +262,12 @@ bool GuidedMotion::arrived(double radius_m, double speed_mps) const {
 double fly_until_arrived(GuidedMotion& motion, const Eigen::Vector3d& target_m, double max_time_s) {
   motion.set_position_target(target_m);
   const double start_s = motion.time_s();
-  while (!motion.arrived()) {
+  // A long leg's steady cruise is skipped in closed form (checked once a simulated second),
+  // so a leg costs the same whatever its length; ordinary legs never cruise that long.
+  for (long long n = 1; !motion.arrived(); ++n) {
     if (motion.time_s() - start_s >= max_time_s) return max_time_s;
     motion.step(kLoopDt_s);
+    if (n % kCruiseCheckSteps == 0) motion.skip_steady_cruise(kCruiseMargin_s);
   }
   return motion.time_s() - start_s;
 }

@@ -26,6 +26,10 @@ inline constexpr double kLoopDt_s = 1.0 / kLoopRateHz;
 // never overshooting the error within one step of dt (dt <= 0 disables that clamp).
 double sqrt_controller(double error, double p, double second_ord_lim, double dt);
 
+// x + dt + dt + ... (n times) exactly as that loop of additions rounds, in O(log) steps: the
+// loop's clock, for skipping the cruise without changing a single bit of the time.
+double add_repeatedly(double x, double dt, long long n);
+
 // One shaped kinematic axis set (position, velocity, acceleration) in 3D.
 struct KinematicState {
   Eigen::Vector3d pos_m = Eigen::Vector3d::Zero();
@@ -49,6 +53,16 @@ class GuidedMotion {
   // paper-setup §2 arrival rule at the destination: within radius and slower than speed.
   bool arrived(double radius_m, double speed_mps) const;
   bool arrived() const { return arrived(params_.arrival_radius_m, params_.arrival_speed_mps); }
+
+  // The cruise of a long leg in closed form: once target and vehicle fly a steady straight
+  // cruise (speed at the limit, no acceleration, no tracking error), every loop step only
+  // moves both on by the same v·dt. Skips whole steps of it, keeping the braking distance
+  // plus margin_s of cruise ahead, so braking and arrival are integrated as ever. Returns the
+  // steps skipped (0 when not cruising steadily or too close), at most max_steps. The clock
+  // advances as the skipped steps' additions would (add_repeatedly), so a leg's time is the
+  // same to the bit as when integrated step by step.
+  long long skip_steady_cruise(double margin_s, long long max_steps = kNoStepLimit);
+  static constexpr long long kNoStepLimit = 1LL << 62;
 
  private:
   void shape_target(double dt_s);
@@ -85,6 +99,11 @@ class LandDescent {
   double accel_mps2_ = 0.0;
   double on_ground_s_ = 0.0;
 };
+
+// How fly_until_arrived skips a steady cruise: checked once a simulated second, keeping 5 s of
+// cruise ahead of the braking point.
+inline constexpr long long kCruiseCheckSteps = 400;
+inline constexpr double kCruiseMargin_s = 5.0;
 
 // Runs a GuidedMotion from `start` to `target` until it has arrived (or max_time_s passed:
 // a guard against a runaway loop); returns the time taken, or max_time_s.

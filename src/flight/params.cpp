@@ -4,7 +4,9 @@
 
 #include <array>
 #include <istream>
+#include <sstream>
 
+#include "core/input_file.hpp"
 #include "core/text.hpp"
 
 namespace staygo::flight {
@@ -57,7 +59,7 @@ Expected<ParamFileResult> parse_param_file(std::istream& in, const std::string& 
   while (std::getline(in, line)) {
     ++line_no;
     const auto where = fmt::format("{}:{}", source, line_no);
-    std::string_view text = line;
+    std::string_view text = line_no == 1 ? skip_bom(line) : std::string_view(line);
     if (const auto hash = text.find('#'); hash != std::string_view::npos)
       text = text.substr(0, hash);
     text = trim(text);
@@ -65,29 +67,38 @@ Expected<ParamFileResult> parse_param_file(std::istream& in, const std::string& 
     // Mission Planner writes NAME,VALUE; MAVProxy writes NAME VALUE (any run of blanks).
     const auto sep = text.find_first_of(", \t");
     if (sep == std::string_view::npos) {
-      return Error{fmt::format("{}: expected NAME,VALUE or NAME VALUE, got '{}'", where, text)};
+      return Error{
+          fmt::format("{}: expected NAME,VALUE or NAME VALUE, got '{}'", where, quote_value(text))};
     }
     const auto name = std::string(trim(text.substr(0, sep)));
     auto rest = trim(text.substr(sep + 1));
     if (!rest.empty() && rest.front() == ',') rest = trim(rest.substr(1));
     const auto value = parse_double(rest);
     if (name.empty() || !value) {
-      return Error{fmt::format("{}: {}: '{}' is not a number", where,
-                               name.empty() ? "parameter name missing" : name, rest)};
+      return Error{fmt::format("{}: {}: '{}' is not a finite number", where,
+                               name.empty() ? "parameter name missing" : quote_value(name),
+                               quote_value(rest))};
     }
     bool known = false;
     for (const auto& spec : kSpecs) {
       if (name != spec.name) continue;
       known = true;
       if (!(*value >= spec.min && *value <= spec.max)) {
-        return Error{fmt::format("{}: {} = {} is out of range [{}, {}] {}", where, name, *value,
-                                 spec.min, spec.max, spec.unit)};
+        return Error{fmt::format("{}: {} = {:g} is out of range [{:g}, {:g}] {}", where, name,
+                                 *value, spec.min, spec.max, spec.unit)};
       }
       result.params.*spec.field = *value * spec.to_si;
     }
-    if (!known) result.unknown_names.push_back(name);
+    if (!known) result.unknown_names.push_back(quote_value(name));
   }
   return result;
+}
+
+Expected<ParamFileResult> load_param_file(const std::string& path, const FlightParams& defaults) {
+  auto text = read_input_file(path, "parameter");
+  if (!text) return text.error();
+  std::istringstream in(*text);
+  return parse_param_file(in, path, defaults);
 }
 
 }  // namespace staygo::flight

@@ -51,5 +51,8 @@ struct ParamFileResult {
 // naming source:line and the parameter.
 Expected<ParamFileResult> parse_param_file(std::istream& in, const std::string& source,
                                            const FlightParams& defaults = {});
+// The same from a file (a directory, a missing or unreadable file: an error naming it).
+Expected<ParamFileResult> load_param_file(const std::string& path,
+                                          const FlightParams& defaults = {});
 
 }  // namespace staygo::flight

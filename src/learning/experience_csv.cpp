@@ -6,6 +6,7 @@
 #include <istream>
 #include <ostream>
 
+#include "core/limits.hpp"
 #include "core/text.hpp"
 
 namespace staygo::learning {
@@ -18,7 +19,7 @@ Expected<std::vector<Entry>> parse_experience_csv(std::istream& in, const std::s
   std::vector<Entry> entries;
   while (std::getline(in, line)) {
     ++line_number;
-    const std::string_view text = trim(line);
+    const std::string_view text = trim(line_number == 1 ? skip_bom(line) : std::string_view(line));
     if (text.empty()) continue;
     const auto fields = split_csv(text);
     const auto where = [&] { return fmt::format("{}:{}", source, line_number); };
@@ -30,8 +31,9 @@ Expected<std::vector<Entry>> parse_experience_csv(std::istream& in, const std::s
       const bool four = names.size() == 4 && names[0] == "poi" && names[1] == "hour" &&
                         names[2] == "event" && names[3] == "mission";
       if (!three && !four)
-        return Error{fmt::format(
-            "{}: header must be 'poi,hour,event' (or with ',mission'), got '{}'", where(), text)};
+        return Error{
+            fmt::format("{}: header must be 'poi,hour,event' (or with ',mission'), got '{}'",
+                        where(), quote_value(text))};
       with_mission = four;
       header_seen = true;
       continue;
@@ -41,23 +43,25 @@ Expected<std::vector<Entry>> parse_experience_csv(std::istream& in, const std::s
       return Error{fmt::format("{}: {} fields, expected {}", where(), fields.size(), expected)};
     const auto poi = parse_int(fields[0]);
     if (!poi)
-      return Error{fmt::format("{}: poi '{}' is not a whole number", where(), trim(fields[0]))};
-    if (*poi < 1 || *poi > 1000000)
-      return Error{fmt::format("{}: poi {} is not >= 1", where(), *poi)};
+      return Error{
+          fmt::format("{}: poi '{}' is not a whole number", where(), quote_value(fields[0]))};
+    if (*poi < 1 || *poi > limits::kMaxPois)
+      return Error{fmt::format("{}: poi {} is outside 1..{}", where(), *poi, limits::kMaxPois)};
     const auto hour = parse_int(fields[1]);
     if (!hour)
-      return Error{fmt::format("{}: hour '{}' is not a whole number", where(), trim(fields[1]))};
+      return Error{
+          fmt::format("{}: hour '{}' is not a whole number", where(), quote_value(fields[1]))};
     if (*hour < 0 || *hour > 23)
       return Error{fmt::format("{}: hour {} is outside 0-23", where(), *hour)};
     const auto event = parse_int(fields[2]);
     if (!event || (*event != 0 && *event != 1))
-      return Error{fmt::format("{}: event '{}' is not 0 or 1", where(), trim(fields[2]))};
+      return Error{fmt::format("{}: event '{}' is not 0 or 1", where(), quote_value(fields[2]))};
     std::int64_t mission = 0;
     if (with_mission) {
       const auto m = parse_int(fields[3]);
       if (!m || *m < 0)
-        return Error{
-            fmt::format("{}: mission '{}' is not a whole number >= 0", where(), trim(fields[3]))};
+        return Error{fmt::format("{}: mission '{}' is not a whole number >= 0", where(),
+                                 quote_value(fields[3]))};
       if (!entries.empty() && *m < entries.back().mission)
         return Error{fmt::format("{}: mission {} comes after mission {} (oldest first)", where(),
                                  *m, entries.back().mission)};

@@ -45,7 +45,8 @@ Expected<MissionLog> parse_mission_log(std::istream& in, const std::string& sour
     return fail("empty file: expected the header '" + std::string(kHeader) + "'");
   }
   line_no = 1;
-  if (trim(line) != kHeader) return fail("expected the header '" + std::string(kHeader) + "'");
+  if (trim(skip_bom(line)) != kHeader)
+    return fail("expected the header '" + std::string(kHeader) + "'");
 
   MissionLog log;
   double last_clock_s = -1e300;
@@ -65,18 +66,24 @@ Expected<MissionLog> parse_mission_log(std::istream& in, const std::string& sour
     const auto event = parse_int(f[9]);
     const auto gain = parse_double(f[10]);
     const auto penalty = parse_double(f[11]);
-    if (!day || *day < 0) return fail("day is not a whole number >= 0");
-    if (!start || !end || *end < *start)
-      return fail("start_clock_s/end_clock_s are not times with end >= start");
+    if (!day || *day < 0 || *day > kIntMax)
+      return fail(fmt::format("day is not a whole number in 0..{}", kIntMax));
+    // Clocks past a few years would lose the hour of day (and any mission ends within one).
+    constexpr double kMaxClock_s = 1e9;
+    if (!start || !end || *start < 0 || *end < *start || *end > kMaxClock_s)
+      return fail(fmt::format(
+          "start_clock_s/end_clock_s are not times in [0, {:g}] s with end >= start", kMaxClock_s));
     if (!poi || *poi < 1) return fail("poi is not a whole number >= 1");
     if (!clock) return fail("clock_s is not a number");
     if (!hour || *hour < 0 || *hour > 23) return fail("hour is not 0..23");
     if (*hour != hour_of(*clock))
       return fail(fmt::format("hour {} is not the hour of clock_s {}", *hour, *clock));
     if (f[8] != "wait" && f[8] != "go") return fail("decision is not 'wait' or 'go'");
+    if (f[0].size() > 200 || f[1].size() > 64) return fail("plan or fingerprint is too long");
     if (!event || (*event != 0 && *event != 1)) return fail("event is not 0 or 1");
-    if (!gain || *gain < 0 || !penalty || *penalty < 0)
-      return fail("gain_s/penalty_s are not times >= 0");
+    if (!gain || *gain < 0 || !penalty || *penalty < 0 || *gain > kMaxClock_s ||
+        *penalty > kMaxClock_s)
+      return fail(fmt::format("gain_s/penalty_s are not times in [0, {:g}] s", kMaxClock_s));
     if (log.visits.empty()) {
       log.plan_name = std::string(f[0]);
       log.fingerprint = std::string(f[1]);

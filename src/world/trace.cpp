@@ -67,7 +67,7 @@ Expected<Trace> parse_trace_csv(std::istream& in, const std::string& source) {
   static constexpr const char* kNames[4] = {"day", "poi", "hour", "event"};
   while (std::getline(in, line)) {
     ++line_no;
-    const auto t = trim(line);
+    const auto t = trim(line_no == 1 ? skip_bom(line) : std::string_view(line));
     if (t.empty()) continue;
     const auto fields = split_csv(t);
     if (!header_seen) {
@@ -86,7 +86,7 @@ Expected<Trace> parse_trace_csv(std::istream& in, const std::string& source) {
       const auto x = parse_int(fields[static_cast<std::size_t>(f)]);
       if (!x)
         return Error{fmt::format("{}:{}: {} is not a whole number: '{}'", source, line_no,
-                                 kNames[f], fields[static_cast<std::size_t>(f)])};
+                                 kNames[f], quote_value(fields[static_cast<std::size_t>(f)]))};
       v[f] = *x;
     }
     if (v[0] < 0 || v[0] >= kMaxDays)

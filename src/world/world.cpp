@@ -1,6 +1,11 @@
 #include "world/world.hpp"
 
+#include "core/input_file.hpp"
+
 #include <fmt/format.h>
+
+#include <filesystem>
+#include <system_error>
 
 #include <algorithm>
 #include <fstream>
@@ -47,11 +52,14 @@ Expected<World> load_world(const std::string& name_or_path, const mission::Plan&
     std::istringstream in{std::string(builtin->toml)};
     return parse_world_toml(in, std::string(builtin->source), plan);
   }
-  std::ifstream file(name_or_path, std::ios::binary);
-  if (!file)
+  std::error_code ec;
+  if (!std::filesystem::exists(name_or_path, ec))
     return Error{fmt::format("{}: cannot open the world file (built-in worlds: stable, changing)",
                              name_or_path)};
-  return parse_world_toml(file, name_or_path, plan);
+  auto text = read_input_file(name_or_path, "world");
+  if (!text) return text.error();
+  std::istringstream in(*text);
+  return parse_world_toml(in, name_or_path, plan);
 }
 
 }  // namespace staygo::world

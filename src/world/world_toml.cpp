@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/limits.hpp"
 #include "core/text.hpp"
 #include "mission/plan.hpp"
 #include "world/world.hpp"
@@ -36,9 +37,11 @@ class Reader {
       if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
       std::string list;
       for (auto a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
+      const auto close = closest_name(key.str(), allowed);
       return error(key.source(),
                    path.empty() ? std::string(key.str()) : path + "." + std::string(key.str()),
-                   fmt::format("unknown key (expected one of: {})", list));
+                   close ? fmt::format("unknown key (did you mean '{}'?)", *close)
+                         : fmt::format("unknown key (expected one of: {})", list));
     }
     return Ok{};
   }
@@ -83,7 +86,7 @@ class Reader {
       }
       if (n.is_string()) {
         for (auto part : split_csv(n.as_string()->get())) {
-          const auto range = parse_int_range(part);
+          const auto range = parse_int_range(part, lo, hi);
           if (!range) return error(n.source(), key, range.error().message);
           if (auto s = add_range(n, range->first, range->last); !s) return s;
         }
@@ -159,12 +162,14 @@ class Reader {
 
 Expected<World> parse_world_toml(std::istream& in, const std::string& source,
                                  const mission::Plan& plan) {
-  const std::string text(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>{});
+  const std::string text_read(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>{});
+  const std::string_view text = skip_bom(text_read);
   toml::table root;
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    return Error{fmt::format("{}:{}: {}", source, e.source().begin.line, e.description())};
+    return Error{fmt::format("{}:{}: invalid TOML: {}", source, e.source().begin.line,
+                             quote_value(e.description(), 120))};
   }
   const Reader r(source, plan);
   if (auto s = r.check_keys(root, "", {"name", "days", "default_probability", "regions", "rules"});
@@ -180,9 +185,15 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
   const auto* days_node = root.get("days");
   if (!days_node) return Error{fmt::format("{}: days: missing (the number of days)", source)};
   if (!days_node->is_integer() || days_node->as_integer()->get() < 1 ||
-      days_node->as_integer()->get() > 100000)
-    return r.error(days_node->source(), "days", "expected a whole number of days, 1..100000");
+      days_node->as_integer()->get() > limits::kMaxDays)
+    return r.error(days_node->source(), "days",
+                   fmt::format("expected a whole number of days, 1..{}", limits::kMaxDays));
   const int day_count = static_cast<int>(days_node->as_integer()->get());
+  if (static_cast<std::int64_t>(day_count) * r.poi_count() * 24 > limits::kMaxWorldCells)
+    return r.error(days_node->source(), "days",
+                   fmt::format("{} days x {} POIs x 24 hours is more than the {} probabilities a "
+                               "world may have",
+                               day_count, r.poi_count(), limits::kMaxWorldCells));
 
   double initial = 0.0;
   if (const auto* node = root.get("default_probability")) {
@@ -236,9 +247,15 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
         if (!region_node->is_string())
           return r.error(region_node->source(), path + ".region", "expected a region name");
         const auto it = regions.find(region_node->as_string()->get());
-        if (it == regions.end())
-          return r.error(region_node->source(), path + ".region",
-                         fmt::format("unknown region '{}'", region_node->as_string()->get()));
+        if (it == regions.end()) {
+          std::vector<std::string> names;
+          for (const auto& [region_name, unused] : regions) names.push_back(region_name);
+          const auto close = closest_name(region_node->as_string()->get(), names);
+          return r.error(
+              region_node->source(), path + ".region",
+              fmt::format("unknown region '{}'{}", quote_value(region_node->as_string()->get()),
+                          close ? fmt::format(" (did you mean '{}'?)", *close) : ""));
+        }
         pois = it->second;
       }
       std::vector<int> hours, days;

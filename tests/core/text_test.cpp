@@ -48,5 +48,54 @@ TEST(Text, SplitsCsvAndParsesNumbers) {
   EXPECT_FALSE(parse_int("1.5"));
 }
 
+TEST(Text, RangesAreCheckedBeforeConversionNeverWrapped) {
+  // 4294967296 would wrap to 0 in 32 bits.
+  auto wrap = parse_int_range("0-4294967296");
+  ASSERT_FALSE(wrap);
+  EXPECT_EQ(wrap.error().message,
+            "range '0-4294967296': 4294967296 is outside -2147483648..2147483647");
+  auto bounded = parse_int_range("1-2147483647", 1, 10000);
+  ASSERT_FALSE(bounded);
+  EXPECT_EQ(bounded.error().message, "range '1-2147483647': 2147483647 is outside 1..10000");
+  EXPECT_FALSE(parse_int_range("1-99999999999999999999999", 0, 5));
+  EXPECT_FALSE(parse_int_range("-3-2", 0, 5));
+  EXPECT_FALSE(parse_int_range("1.5-2"));
+  EXPECT_EQ(parse_int_range("0-23", 0, 23)->last, 23);
+}
+
+TEST(Text, WholeAndFiniteNumbersWithBounds) {
+  EXPECT_EQ(*parse_int_in("255", 1, 255), 255);
+  EXPECT_EQ(parse_int_in("256", 1, 255).error().message, "256 is outside 1..255");
+  EXPECT_EQ(parse_int_in("99999999999999999999", 1, 255).error().message,
+            "99999999999999999999 is outside 1..255");
+  EXPECT_EQ(parse_int_in("2.5", 1, 255).error().message, "'2.5' is not a whole number");
+  EXPECT_EQ(*parse_uint("18446744073709551615"), 18446744073709551615ULL);
+  EXPECT_FALSE(parse_uint("18446744073709551616"));
+  EXPECT_FALSE(parse_uint("-1"));
+  for (const char* bad : {"nan", "inf", "-inf", "1e999", "", "1e", "0x10"})
+    EXPECT_FALSE(parse_double_in(bad, 0, 10)) << bad;
+  // Bounds print short, not as 309 digits.
+  EXPECT_EQ(parse_double_in("-1", 0, 1.7976931348623157e308).error().message,
+            "-1 is outside [0, 1.79769e+308]");
+}
+
+TEST(Text, ByteOrderMarkAndDidYouMean) {
+  EXPECT_EQ(skip_bom("\xEF\xBB\xBFdays = 3"), "days = 3");
+  EXPECT_EQ(skip_bom("days"), "days");
+  EXPECT_EQ(closest_name("mision", {"mission", "flight", "learner"}).value_or(""), "mission");
+  EXPECT_EQ(closest_name("default_probabilty", {"days", "default_probability"}).value_or(""),
+            "default_probability");
+  EXPECT_FALSE(closest_name("zzzzzz", {"mission", "flight"}));
+  EXPECT_EQ(quote_value(std::string("a\x01b")), "a?b");
+}
+
+TEST(Text, HourOfAHugeClockIsStillAnHour) {
+  // The old integer conversion turned 1e300 s into LLONG_MIN % 24 = -8.
+  EXPECT_GE(hour_of(1e300), 0);
+  EXPECT_LE(hour_of(1e300), 23);
+  EXPECT_EQ(hour_of(-3600.0), 23);
+  for (int h = 0; h < 48; ++h) EXPECT_EQ(hour_of(h * 3600.0 + 1.0), h % 24);
+}
+
 }  // namespace
 }  // namespace staygo

@@ -202,4 +202,32 @@ TEST(TimingsCommand, BadInputExitsTwo) {
   EXPECT_EQ(status, 2);
 }
 
+TEST(ParamFile, AByteOrderMarkDoesNotHideTheFirstParameter) {
+  // A BOM made "\xEF\xBB\xBFWPNAV_SPEED" an unknown name, silently ignored.
+  std::istringstream in("\xEF\xBB\xBFWPNAV_SPEED,800\n");
+  auto r = parse_param_file(in, "v.parm");
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->unknown_names.empty());
+  EXPECT_DOUBLE_EQ(r->params.wpnav_speed_mps, 8.0);
+}
+
+TEST(ParamFile, ADirectoryIsOneClearError) {
+  auto r = load_param_file(STAYGO_CALIBRATION_DIR);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message,
+            std::string(STAYGO_CALIBRATION_DIR) + ": is a directory, not a parameter file");
+  auto c = load_calibration_table(STAYGO_CALIBRATION_DIR);
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().message.find("is a directory"), std::string::npos);
+}
+
+TEST(CalibrationTable, ValuesAreBoundedWhenParsed) {
+  for (const char* row : {"leg,1e300,,5", "leg,50,,1e300", "penalty,50,1e300,5", "leg,50,,nan"}) {
+    std::istringstream in(std::string("kind,leg_m,proc_s,time_s\n") + row + "\n");
+    auto r = parse_calibration_table(in, "c.csv");
+    ASSERT_FALSE(r) << row;
+    EXPECT_EQ(r.error().message.rfind("c.csv:2: ", 0), 0u) << r.error().message;
+  }
+}
+
 }  // namespace

@@ -212,4 +212,82 @@ TEST(AutoProfile, LegMonotoneAndPenaltyRules) {
   }
 }
 
+// The cruise skipped in closed form (fly_until_arrived) against the same motion stepped at
+// 400 Hz all the way: within one loop step, for long legs and slow, fast and sluggish vehicles.
+double fully_integrated_leg_s(const FlightParams& p, double distance_m) {
+  GuidedMotion m(p, {0, 0, p.mission_alt_m});
+  m.set_position_target({distance_m, 0, p.mission_alt_m});
+  while (!m.arrived()) m.step(kLoopDt_s);
+  return m.time_s();
+}
+
+TEST(GuidedMotion, SkippedCruiseMatchesTheFullIntegration) {
+  std::vector<FlightParams> vehicles(4);
+  vehicles[1].wpnav_speed_mps = 20.0;  // WPNAV_SPEED's maximum
+  vehicles[2].wpnav_speed_mps = 1.0;
+  vehicles[3].psc_velxy_i = 0.02;  // a slowly settling integrator (PSC_VELXY_I's minimum)
+  vehicles[3].wpnav_accel_mps2 = 0.5;
+  for (std::size_t v = 0; v < vehicles.size(); ++v) {
+    for (double d : {600.0, 1500.0, 4000.0, 12345.6}) {
+      SCOPED_TRACE(testing::Message() << "vehicle " << v << ", " << d << " m");
+      const double full_s = fully_integrated_leg_s(vehicles[v], d);
+      // The same loop step, and the clock advanced as the additions would: equal to the bit.
+      EXPECT_EQ(guided_leg_time_s(vehicles[v], d), full_s);
+    }
+  }
+}
+
+TEST(GuidedMotion, RepeatedAdditionInClosedFormRoundsLikeTheLoop) {
+  for (double x0 : {0.0, 0.0025, 1.0, 13.0, 1000.3, 65535.9})
+    for (long long n : {1LL, 7LL, 1000LL, 123457LL, 3000000LL}) {
+      double loop = x0;
+      for (long long i = 0; i < n; ++i) loop += kLoopDt_s;
+      EXPECT_EQ(add_repeatedly(x0, kLoopDt_s, n), loop) << x0 << " + " << n << " steps";
+    }
+}
+
+TEST(GuidedPenalty, SkippedCruiseMatchesTheFullIntegration) {
+  // Told to return after proc_s on a long leg: out, brake, back; against the same motion
+  // stepped at 400 Hz all the way.
+  const FlightParams p;
+  for (double proc_s : {30.0, 200.0, 900.0}) {
+    GuidedMotion m(p, {0, 0, 10});
+    m.set_position_target({20000, 0, 10});
+    while (m.time_s() < proc_s - 0.5 * kLoopDt_s) m.step(kLoopDt_s);
+    const double turn_s = m.time_s();
+    m.set_position_target({0, 0, 10});
+    while (!m.arrived()) m.step(kLoopDt_s);
+    EXPECT_EQ(guided_penalty_time_s(p, 20000, proc_s), m.time_s() - turn_s) << proc_s;
+  }
+}
+
+TEST(GuidedMotion, SkipHappensOnlyInSteadyCruiseAndKeepsTheBrakingAhead) {
+  const FlightParams p;
+  GuidedMotion m(p, {0, 0, 10});
+  m.set_position_target({20000, 0, 10});
+  m.step(kLoopDt_s);
+  EXPECT_EQ(m.skip_steady_cruise(60.0), 0);  // still accelerating
+  for (int i = 0; i < 400 * 60; ++i) m.step(kLoopDt_s);
+  const double before_m = m.vehicle().pos_m.x();
+  const long long skipped = m.skip_steady_cruise(60.0);
+  ASSERT_GT(skipped, 0);
+  // Moved on by exactly the skipped steps at the cruise speed, and 60 s of cruise plus the
+  // braking distance are left: v^2 / a = 6.4 m, plus the shaper's linear zone
+  // 0.5 a / (j / 2a)^2 = 1.25 m, plus less than one step.
+  EXPECT_NEAR(m.vehicle().pos_m.x() - before_m, skipped * kLoopDt_s * p.wpnav_speed_mps, 1e-6);
+  const double left_m = 20000 - m.target().pos_m.x();
+  EXPECT_GE(left_m, 60.0 * 4.0 + 6.4 + 1.25);
+  EXPECT_LT(left_m, 60.0 * 4.0 + 6.4 + 1.25 + 4.0 * kLoopDt_s);
+  EXPECT_EQ(m.skip_steady_cruise(60.0), 0);  // nothing more to skip
+}
+
+TEST(GuidedMotion, LegCostDoesNotGrowWithLength) {
+  // 10 000 km: 2.5e6 s of flight, a billion loop steps if integrated; the closed form gives
+  // distance / speed plus the same acceleration and braking as a 10 km leg.
+  const FlightParams p;
+  const double a = guided_leg_time_s(p, 10000.0);
+  const double b = guided_leg_time_s(p, 1e7);
+  EXPECT_NEAR(b - a, (1e7 - 10000.0) / p.wpnav_speed_mps, 2 * kLoopDt_s);
+}
+
 }  // namespace

@@ -143,6 +143,10 @@ TEST(ExperienceCsv, ErrorsNameFileAndLine) {
       {"poi,hour,event\n1.5,8,0\n", "x.csv:2: poi '1.5'"},
       {"poi,hour,event\n1,8\n", "x.csv:2: 2 fields"},
       {"", "x.csv: empty"},
+      {"poi,hour,event\n10001,8,0\n", "x.csv:2: poi 10001 is outside 1..10000"},
+      {"poi,hour,event\n4294967298,8,0\n", "x.csv:2: poi 4294967298 is outside"},
+      {"poi,hour,event\n2,4294967304,0\n", "x.csv:2: hour 4294967304 is outside 0-23"},
+      {"\xEF\xBB\xBFpoi,hours,event\n", "x.csv:1: header must be"},
   };
   for (const auto& [text, message] : cases) {
     std::istringstream in(text);

@@ -220,5 +220,88 @@ TEST(LoadPlan, DetectsTheFormatFromContent) {
               HasSubstr("/nonexistent/x.plan: cannot open"));
 }
 
+TEST(PlanLimits, CoordinatesBeyondTheMissionRadiusAreRefused) {
+  auto far = csv("x_m,y_m\n0,0\n50,0\n1e12,0\n");
+  ASSERT_FALSE(far);
+  EXPECT_THAT(far.error().message, HasSubstr("plan.csv:4:"));
+  EXPECT_THAT(far.error().message, HasSubstr("mission radius"));
+  EXPECT_FALSE(csv("x_m,y_m\n1e308,0\n1e308,1\n"));
+  EXPECT_FALSE(csv("x_m,y_m\n0,0\nnan,0\n"));
+  EXPECT_FALSE(csv("x_m,y_m\n0,0\ninf,0\n"));
+  EXPECT_TRUE(csv("x_m,y_m\n0,0\n99999,0\n"));
+  // 90 degrees of longitude away at the equator (10 000 km), and the antipode, which the
+  // tangent plane would put near home.
+  auto wpl_far =
+      wpl("QGC WPL 110\n0\t0\t0\t16\t0\t0\t0\t0\t0\t0\t0\t1\n"
+          "1\t0\t3\t16\t0\t0\t0\t0\t0\t90\t10\t1\n");
+  ASSERT_FALSE(wpl_far);
+  EXPECT_THAT(wpl_far.error().message, HasSubstr("m.waypoints:3:"));
+  EXPECT_FALSE(
+      wpl("QGC WPL 110\n0\t0\t0\t16\t0\t0\t0\t0\t10\t10\t0\t1\n"
+          "1\t0\t3\t16\t0\t0\t0\t0\t-10\t-170\t10\t1\n"));
+  auto plan_far = qgc(R"({"fileType":"Plan","mission":{"plannedHomePosition":[0,0,0],"items":[
+      {"type":"SimpleItem","command":16,"params":[0,0,0,0,0,90,10]}]}})");
+  ASSERT_FALSE(plan_far);
+  EXPECT_THAT(plan_far.error().message, HasSubstr("mission.items[0].params"));
+}
+
+TEST(PlanLimits, AtMostTenThousandPois) {
+  std::string text = "x_m,y_m\n0,0\n";
+  for (int i = 0; i < 10000; ++i)
+    text += std::to_string(i % 100) + "," + std::to_string(i / 100) + "\n";
+  auto ok = csv(text);
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_EQ(ok->poi_count(), 10000u);
+  auto over = csv(text + "1,1\n");
+  ASSERT_FALSE(over);
+  EXPECT_THAT(over.error().message, HasSubstr("plan.csv:10003:"));
+}
+
+TEST(PlanLimits, DeepJsonIsRefusedBeforeParsing) {
+  // 5000 levels overflowed the stack of the JSON reader.
+  const std::string deep = std::string(R"({"fileType":"Plan","mission":{"items":)") +
+                           std::string(5000, '[') + std::string(5000, ']') + "}}";
+  auto r = qgc(deep);
+  ASSERT_FALSE(r);
+  EXPECT_THAT(r.error().message, HasSubstr("m.plan:1: JSON nested deeper than 64 levels"));
+  // Brackets inside strings do not count.
+  auto in_string = qgc(
+      R"({"fileType":"Plan","note":"[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[",
+      "mission":{"plannedHomePosition":[1,1,0],"items":[
+      {"type":"SimpleItem","command":16,"params":[0,0,0,0,1,1.0001,10]}]}})");
+  EXPECT_TRUE(in_string) << in_string.error().message;
+}
+
+TEST(PlanLimits, LibraryMessagesDoNotReachTheUser) {
+  for (const char* text : {R"({"fileType":"Plan","x":1e99999,"mission":{}})", "{nope}",
+                           R"({"fileType":"Plan","mission":{)"}) {
+    auto r = qgc(text);
+    ASSERT_FALSE(r);
+    EXPECT_THAT(r.error().message, HasSubstr("m.plan"));
+    EXPECT_THAT(r.error().message, ::testing::Not(HasSubstr("json.exception")));
+  }
+  // A command that wraps to 16 in 32 bits is not a waypoint.
+  auto wrapped = qgc(R"({"fileType":"Plan","mission":{"plannedHomePosition":[1,1,0],"items":[
+      {"type":"SimpleItem","command":4294967312,"params":[0,0,0,0,1,1.0001,10]}]}})");
+  ASSERT_FALSE(wrapped);
+  EXPECT_THAT(wrapped.error().message, HasSubstr("no NAV_WAYPOINT"));
+}
+
+TEST(PlanLimits, AByteOrderMarkIsSkipped) {
+  EXPECT_TRUE(csv("\xEF\xBB\xBFx_m,y_m\n0,0\n5,5\n"));
+  EXPECT_TRUE(
+      wpl("\xEF\xBB\xBFQGC WPL 110\n0\t0\t0\t16\t0\t0\t0\t0\t1\t1\t0\t1\n"
+          "1\t0\t3\t16\t0\t0\t0\t0\t1\t1.0001\t10\t1\n"));
+}
+
+TEST(LoadPlan, ADirectoryOrAMissingFileIsOneClearError) {
+  auto dir = load_plan(kExamples);
+  ASSERT_FALSE(dir);
+  EXPECT_THAT(dir.error().message, HasSubstr("is a directory"));
+  auto missing = load_plan(kExamples + "no-such-plan.csv");
+  ASSERT_FALSE(missing);
+  EXPECT_THAT(missing.error().message, HasSubstr("no-such-plan.csv: cannot open the plan file"));
+}
+
 }  // namespace
 }  // namespace staygo::mission

@@ -65,5 +65,26 @@ TEST(MissionLog, RejectsBadInputNamingTheLine) {
   EXPECT_FALSE(parse(""));
 }
 
+TEST(MissionLog, DayAndClocksAreBoundedNotWrapped) {
+  const std::string good = text_of(sample());
+  const auto with_day = [&](const std::string& day) {
+    std::string text = good;
+    std::size_t at = 0;
+    while ((at = text.find(",abc123,4,", at)) != std::string::npos) {
+      text.replace(at, 10, ",abc123," + day + ",");
+      at += 8 + day.size();
+    }
+    return text;
+  };
+  ASSERT_TRUE(parse(with_day("7")));
+  for (const char* bad : {"4294967296", "2147483648", "99999999999999999999", "-1"}) {
+    auto r = parse(with_day(bad));
+    ASSERT_FALSE(r) << bad;
+    EXPECT_NE(r.error().message.find("m.csv:2: day"), std::string::npos) << r.error().message;
+  }
+  auto bom = parse("\xEF\xBB\xBF" + good);
+  EXPECT_TRUE(bom) << bom.error().message;
+}
+
 }  // namespace
 }  // namespace staygo::sim

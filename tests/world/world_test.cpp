@@ -171,5 +171,44 @@ TEST(World, SetPChecksItsArguments) {
   EXPECT_THROW(w.set_p(0, 1, 0, 1.1), std::logic_error);
 }
 
+TEST(WorldToml, RangesThatWouldWrapAt32BitsAreRefused) {
+  // "4294967297-4294967298" wrapped to POIs 1-2 before; hours 4294967296 to 0.
+  for (const char* rule : {"pois = \"4294967297-4294967298\"", "pois = 4294967297",
+                           "hours = \"4294967296-4294967297\"", "hours = 4294967296",
+                           "pois = \"1-99999999999999999999\""}) {
+    auto w = parse(std::string("days = 2\n[[rules]]\n") + rule + "\nprobability = 0.5\n");
+    ASSERT_FALSE(w) << rule;
+    EXPECT_THAT(w.error().message, ::testing::HasSubstr("w.toml:3:")) << rule;
+    EXPECT_THAT(w.error().message, ::testing::HasSubstr("is outside")) << rule;
+  }
+}
+
+TEST(WorldToml, UnknownKeysSayDidYouMean) {
+  auto key = parse("days = 2\ndefault_probabilty = 0.1\n");
+  ASSERT_FALSE(key);
+  EXPECT_EQ(key.error().message,
+            "w.toml:2: default_probabilty: unknown key (did you mean 'default_probability'?)");
+  auto region = parse(
+      "days = 2\n[regions]\nred = { pois = \"1-3\" }\n[[rules]]\nregion = \"rde\"\n"
+      "probability = 0.5\n");
+  ASSERT_FALSE(region);
+  EXPECT_THAT(region.error().message, ::testing::HasSubstr("(did you mean 'red'?)"));
+  auto far = parse("days = 2\nzzzzzzzz = 1\n");
+  ASSERT_FALSE(far);
+  EXPECT_THAT(far.error().message, ::testing::HasSubstr("expected one of: name, days"));
+}
+
+TEST(WorldToml, SizeLimitAndByteOrderMark) {
+  auto huge = parse("days = 100000\n", [] {
+    mission::Plan p;
+    p.pois.resize(10000);
+    return p;
+  }());
+  ASSERT_FALSE(huge);
+  EXPECT_THAT(huge.error().message,
+              ::testing::HasSubstr("w.toml:1: days: 100000 days x 10000 POIs"));
+  EXPECT_TRUE(parse("\xEF\xBB\xBFdays = 2\n"));
+}
+
 }  // namespace
 }  // namespace staygo::world

@@ -1,0 +1,21 @@
+# libFuzzer targets (clang only; configured by scripts/fuzz-all.sh with -DSTAYGO_FUZZ=ON, which
+# also builds every staygo library with -fsanitize=fuzzer-no-link,address,undefined).
+function(staygo_fuzzer name source)
+  cmake_parse_arguments(F "" "" "LIBS;DEFINES" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${F_LIBS})
+  target_compile_definitions(${name} PRIVATE ${F_DEFINES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+staygo_fuzzer(mavlink_parser_fuzz mavlink_parser_fuzz.cpp LIBS staygo_mavlink)
+staygo_fuzzer(plan_csv_fuzz plan_readers_fuzz.cpp LIBS staygo_mission DEFINES FUZZ_PLAN_FORMAT=0)
+staygo_fuzzer(plan_qgc_fuzz plan_readers_fuzz.cpp LIBS staygo_mission DEFINES FUZZ_PLAN_FORMAT=1)
+staygo_fuzzer(plan_wpl_fuzz plan_readers_fuzz.cpp LIBS staygo_mission DEFINES FUZZ_PLAN_FORMAT=2)
+staygo_fuzzer(world_toml_fuzz world_toml_fuzz.cpp LIBS staygo_world)
+staygo_fuzzer(setup_toml_fuzz setup_toml_fuzz.cpp LIBS staygo_experiments)
+staygo_fuzzer(param_file_fuzz param_file_fuzz.cpp LIBS staygo_flight)
+staygo_fuzzer(calibration_fuzz calibration_fuzz.cpp LIBS staygo_flight)
+staygo_fuzzer(experience_csv_fuzz experience_csv_fuzz.cpp LIBS staygo_learning)
+staygo_fuzzer(mission_log_fuzz mission_log_fuzz.cpp LIBS staygo_sim)
