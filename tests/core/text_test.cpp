@@ -80,7 +80,9 @@ TEST(Text, WholeAndFiniteNumbersWithBounds) {
 }
 
 TEST(Text, ByteOrderMarkAndDidYouMean) {
-  EXPECT_EQ(skip_bom("\xEF\xBB\xBFdays = 3"), "days = 3");
+  EXPECT_EQ(skip_bom("\xEF\xBB\xBF"
+                     "days = 3"),
+            "days = 3");
   EXPECT_EQ(skip_bom("days"), "days");
   EXPECT_EQ(closest_name("mision", {"mission", "flight", "learner"}).value_or(""), "mission");
   EXPECT_EQ(closest_name("default_probabilty", {"days", "default_probability"}).value_or(""),

@@ -207,7 +207,9 @@ TEST(WorldToml, SizeLimitAndByteOrderMark) {
   ASSERT_FALSE(huge);
   EXPECT_THAT(huge.error().message,
               ::testing::HasSubstr("w.toml:1: days: 100000 days x 10000 POIs"));
-  EXPECT_TRUE(parse("\xEF\xBB\xBFdays = 2\n"));
+  EXPECT_TRUE(
+      parse("\xEF\xBB\xBF"
+            "days = 2\n"));
 }
 
 }  // namespace
