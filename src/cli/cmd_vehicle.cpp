@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
+#include "cli/option_checks.hpp"
 #include "core/text.hpp"
 #include "flight/params.hpp"
 #include "mavlink/transport.hpp"
@@ -28,7 +30,7 @@ struct Options {
   std::string home = "-35.363262,149.165237";  // ArduPilot SITL's default location (CMAC)
   double home_alt_m = 584.0;
   int sysid = 1;
-  double duration_s = 0.0;
+  std::optional<double> duration_s;  // real seconds; none: until interrupted
 };
 
 int run(const Options& o) {
@@ -43,7 +45,6 @@ int run(const Options& o) {
   const auto lon = fields.size() == 2 ? parse_double(trim(fields[1])) : std::nullopt;
   if (!lat || !lon || *lat < -90 || *lat > 90 || *lon < -180 || *lon > 180)
     return input_error(fmt::format("--home {}: expected LAT,LON in degrees", o.home));
-  if (!(o.speedup > 0)) return input_error("--speedup must be positive");
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
   config.home_lat_deg = *lat;
   config.home_lon_deg = *lon;
@@ -68,7 +69,7 @@ int run(const Options& o) {
   mavlink::Vehicle vehicle(config, clock);
   mavlink::Connection connection(std::move(*link), config.sysid, config.compid);
   mavlink::VehicleServer server(vehicle, connection);
-  while (!g_stop && (o.duration_s <= 0 || clock.now_s() / o.speedup < o.duration_s)) {
+  while (!g_stop && (!o.duration_s || clock.now_s() / o.speedup < *o.duration_s)) {
     Status s = server.poll(2);
     if (!s) {
       fmt::print(stderr, "staygo: {}\n", s.error().message);
@@ -86,7 +87,7 @@ Runner setup(CLI::App& app) {
       ->required();
   app.add_option("--speedup", o->speedup, "Simulated seconds per real second")
       ->default_val(1.0)
-      ->check(finite_number(0.001, 10000.0));
+      ->check(finite_positive(1000, "simulated seconds per second"));
   app.add_option("--params", o->params_file,
                  "ArduPilot parameter file (NAME,VALUE or NAME VALUE) for the flight model");
   app.add_option("--home", o->home, "Home position LAT,LON in degrees")->default_val(o->home);
@@ -97,9 +98,8 @@ Runner setup(CLI::App& app) {
       ->default_val(1)
       ->check(whole_number(1, 255));
   app.add_option("--duration", o->duration_s,
-                 "Stop after this many real seconds (0: run until interrupted)")
-      ->default_val(0.0)
-      ->check(finite_number(0.0, 1e7));
+                 "Stop after this many real seconds (default: run until interrupted)")
+      ->check(finite_positive());
   return [o] { return run(*o); };
 }
 
