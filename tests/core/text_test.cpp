@@ -88,7 +88,9 @@ TEST(Text, ByteOrderMarkAndDidYouMean) {
   EXPECT_EQ(closest_name("default_probabilty", {"days", "default_probability"}).value_or(""),
             "default_probability");
   EXPECT_FALSE(closest_name("zzzzzz", {"mission", "flight"}));
-  EXPECT_EQ(quote_value(std::string("a\x01b")), "a?b");
+  EXPECT_EQ(quote_value(std::string("a\x01"
+                                    "b")),
+            "a?b");
 }
 
 TEST(Text, HourOfAHugeClockIsStillAnHour) {

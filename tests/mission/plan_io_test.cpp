@@ -56,7 +56,8 @@ TEST(PlanCsv, ReadsHomeThenPois) {
 }
 
 TEST(PlanCsv, ErrorsNameTheFileAndLine) {
-  EXPECT_EQ(csv("x_m,y_m\n0,0\nabc,1\n").error().message, "plan.csv:3: x_m is not a number: 'abc'");
+  EXPECT_EQ(csv("x_m,y_m\n0,0\nabc,1\n").error().message,
+            "plan.csv:3: x_m is not a finite number: 'abc'");
   EXPECT_THAT(csv("x_m,y_m\n0,0\n1,\n").error().message, HasSubstr("plan.csv:3: y_m"));
   EXPECT_THAT(csv("x_m,y_m\n0,0\n1,2,3\n").error().message, HasSubstr("plan.csv:3: expected 2"));
   EXPECT_THAT(csv("x,y\n0,0\n1,2\n").error().message, HasSubstr("plan.csv:1: expected the header"));
@@ -183,7 +184,7 @@ TEST(QgcWpl, ErrorsNameTheLine) {
   EXPECT_THAT(wpl(home + "1\t0\t3\t16\t0\t0\t0\t0\t40.001\t20.0\t10\n").error().message,
               HasSubstr("m.waypoints:3: expected 12 fields"));
   EXPECT_THAT(wpl(home + "1\t0\t3\t16\t0\t0\t0\t0\tNaNx\t20.0\t10\t1\n").error().message,
-              HasSubstr("m.waypoints:3: LAT is not a number"));
+              HasSubstr("m.waypoints:3: LAT is not a finite number"));
   EXPECT_THAT(wpl(home + "2\t0\t3\t16\t0\t0\t0\t0\t40.001\t20.0\t10\t1\n").error().message,
               HasSubstr("m.waypoints:3: INDEX 2 out of sequence"));
   EXPECT_THAT(wpl(home + "1\t0\t1\t16\t0\t0\t0\t0\t10\t20\t10\t1\n").error().message,
