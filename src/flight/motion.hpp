@@ -30,6 +30,11 @@ double sqrt_controller(double error, double p, double second_ord_lim, double dt)
 // loop's clock, for skipping the cruise without changing a single bit of the time.
 double add_repeatedly(double x, double dt, long long n);
 
+// Largest speed (or acceleration) along `direction` within the horizontal limit max_xy and the
+// vertical ones (AP_Math kinematic_limit); 0 for a zero direction.
+double kinematic_limit(const Eigen::Vector3d& direction, double max_xy, double max_down,
+                       double max_up);
+
 // One shaped kinematic axis set (position, velocity, acceleration) in 3D.
 struct KinematicState {
   Eigen::Vector3d pos_m = Eigen::Vector3d::Zero();

@@ -3,6 +3,7 @@
 #include "core/input_file.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <system_error>
@@ -43,6 +44,18 @@ int World::change_day() const {
   return -1;
 }
 
+World World::extended(int day_count) const {
+  if (day_count <= day_count_) return *this;
+  World out(name_, day_count, poi_count_);
+  const auto per_day = static_cast<std::size_t>(poi_count_) * 24;
+  std::copy(table_.begin(), table_.end(), out.table_.begin());
+  for (int day = day_count_; day < day_count; ++day)
+    std::copy(
+        table_.end() - static_cast<std::ptrdiff_t>(per_day), table_.end(),
+        out.table_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(day) * per_day));
+  return out;
+}
+
 Expected<World> builtin_world(const std::string& name) {
   return load_world(name, mission::paper_plan());
 }
@@ -54,8 +67,8 @@ Expected<World> load_world(const std::string& name_or_path, const mission::Plan&
   }
   std::error_code ec;
   if (!std::filesystem::exists(name_or_path, ec))
-    return Error{fmt::format("{}: cannot open the world file (built-in worlds: stable, changing)",
-                             name_or_path)};
+    return Error{fmt::format("{}: cannot open the world file (built-in worlds: {})", name_or_path,
+                             fmt::join(builtin_world_names(), ", "))};
   auto text = read_input_file(name_or_path, "world");
   if (!text) return text.error();
   std::istringstream in(*text);

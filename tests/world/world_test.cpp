@@ -148,6 +148,9 @@ TEST(WorldToml, ErrorsNameTheLineAndKey) {
   EXPECT_THAT(msg("days = 2\n[regions]\nr = { x_min_m = 900, x_max_m = 901, y_min_m = 0, "
                   "y_max_m = 1 }\n"),
               HasSubstr("w.toml:3: regions.r: the rectangle contains no POI"));
+  EXPECT_THAT(msg("days = 2\n[regions]\nr = { x_min_m = 0, x_max_m = inf, y_min_m = 0, "
+                  "y_max_m = 1 }\n"),
+              HasSubstr("w.toml:3: regions.r.x_max_m: inf is not a finite number of metres"));
   EXPECT_THAT(msg("days = 2\n[[rules]]\nhours = 3\n"), HasSubstr("probability: missing"));
   EXPECT_THAT(msg("[[rules]]\nprobability = 0.1\n"), HasSubstr("w.toml: days: missing"));
   EXPECT_THAT(msg("days = 2\n\n[[rules]\n"), HasSubstr("w.toml:3:"));  // TOML syntax error
