@@ -4,8 +4,11 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "cli/command.hpp"
+#include "core/text.hpp"
 
 namespace staygo::cli {
 
@@ -41,6 +44,17 @@ int main(int argc, char** argv) {
     auto* sub = app.add_subcommand(command.name, command.description);
     runners[sub] = command.setup(*sub);
   }
+  // A misspelt command: CLI11 would only say "A subcommand is required".
+  if (argc >= 2 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const auto& command : table) names.push_back(command.name);
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const auto close = staygo::closest_name(argv[1], names);
+      return input_error(fmt::format("unknown command '{}'{} (staygo --help lists them)",
+                                     staygo::quote_value(argv[1]),
+                                     close ? fmt::format(" (did you mean '{}'?)", *close) : ""));
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -57,6 +71,14 @@ int main(int argc, char** argv) {
   }
   for (auto& [sub, run] : runners) {
     if (sub->parsed()) {
+      // An empty value ("--params ''", "--worlds a,,b") is never meant: CLI11 takes it, and an
+      // empty file name would read as "not given".
+      for (const CLI::Option* option : sub->get_options()) {
+        if (option->count() == 0 || option->get_type_size() == 0) continue;
+        for (const auto& value : option->results())
+          if (staygo::trim(value).empty())
+            return input_error(fmt::format("{}: an empty value", option->get_name()));
+      }
       try {
         return run();
       } catch (const std::exception& e) {

@@ -144,4 +144,21 @@ TEST(Cli, BadInputIsOneLineAndStatusTwo) {
   }
 }
 
+// Found by tests/cli/adversarial_heldout.py: each was accepted, or refused without naming what.
+TEST(Cli, HeldOutSweepFindsAreRefusedNamingTheOptionOrCommand) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"simulat", "unknown command 'simulat' (did you mean 'simulate'?)"},
+      {"simulate --policy go --start ''", "--start: an empty value"},
+      {"simulate --policy go --params ''", "--params: an empty value"},
+      {"simulate --policy go --timeline ''", "--timeline: an empty value"},
+  };
+  for (const auto& [args, names] : cases) {
+    const auto out = run(args);
+    EXPECT_EQ(out.status, 2) << args;
+    const auto err = last_stderr();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+    EXPECT_NE(err.find(names), std::string::npos) << args << ": " << err;
+  }
+}
+
 }  // namespace
