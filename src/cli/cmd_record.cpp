@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "core/input_file.hpp"
 #include "mission/plan_io.hpp"
 #include "sim/mission_log.hpp"
-#include "storage/advisor.hpp"
 
 namespace staygo::cli {
 namespace {

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <optional>
 
+#include "advisor/advisor.hpp"
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/policy_options.hpp"
@@ -13,7 +14,6 @@
 #include "core/limits.hpp"
 #include "core/text.hpp"
 #include "sim/campaign.hpp"
-#include "storage/advisor.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::cli {

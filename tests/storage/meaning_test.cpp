@@ -19,8 +19,8 @@
 #include <set>
 #include <sstream>
 
+#include "advisor/advisor.hpp"
 #include "learning/experience_memory.hpp"
-#include "storage/advisor.hpp"
 #include "storage/schema.hpp"
 #include "storage/store.hpp"
 #include "store_fixtures.hpp"
