@@ -40,3 +40,11 @@ set_tests_properties(readme_commands PROPERTIES TIMEOUT 900 LABELS no_sanitizer)
 add_test(NAME ci_checks_can_fail
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ci_checks_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(ci_checks_can_fail PROPERTIES TIMEOUT 300 LABELS no_sanitizer)
+
+# The adversarial sweep: several hundred malformed files and options, each refused with exit
+# status 2 and one line naming the file or option (tests/cli/adversarial_inputs.py).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME cli.adversarial_inputs
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/adversarial_inputs.py
+                 $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.adversarial_inputs PROPERTIES TIMEOUT 3000)

@@ -8,9 +8,11 @@
 #include <sstream>
 
 #include "advisor/advisor.hpp"
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
+#include "core/limits.hpp"
 #include "core/output_file.hpp"
 #include "core/text.hpp"
 #include "sim/campaign.hpp"
@@ -107,8 +109,10 @@ const Registration registration{
       o->policy.add_to(app);
       o->setup.add_to(app);
       app.add_option("--traces", o->traces, "Trace indices A-B (trace k from seed k)")
-          ->capture_default_str();
-      app.add_option("--days", o->days, "Days A-B to print (default: all days of the world)");
+          ->capture_default_str()
+          ->check(int_range(0, kIntMax));
+      app.add_option("--days", o->days, "Days A-B to print (default: all days of the world)")
+          ->check(int_range(0, limits::kMaxDays - 1));
       app.add_option("--csv", o->csv_file, "Output CSV file ('-' for standard output)")
           ->capture_default_str();
       app.add_option(

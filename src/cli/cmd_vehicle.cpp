@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/option_checks.hpp"
 #include "core/text.hpp"
@@ -35,9 +36,7 @@ struct Options {
 int run(const Options& o) {
   mavlink::VehicleConfig config;
   if (!o.params_file.empty()) {
-    std::ifstream in(o.params_file);
-    if (!in) return input_error(fmt::format("--params {}: cannot open", o.params_file));
-    auto parsed = flight::parse_param_file(in, o.params_file);
+    auto parsed = flight::load_param_file(o.params_file);
     if (!parsed) return input_error(parsed.error().message);
     config.params = parsed->params;
   }
@@ -93,8 +92,11 @@ Runner setup(CLI::App& app) {
                  "ArduPilot parameter file (NAME,VALUE or NAME VALUE) for the flight model");
   app.add_option("--home", o->home, "Home position LAT,LON in degrees")->default_val(o->home);
   app.add_option("--home-alt", o->home_alt_m, "Home altitude above mean sea level, m")
-      ->default_val(o->home_alt_m);
-  app.add_option("--sysid", o->sysid, "MAVLink system id of the vehicle")->default_val(1);
+      ->default_val(o->home_alt_m)
+      ->check(finite_number(-500.0, 9000.0));
+  app.add_option("--sysid", o->sysid, "MAVLink system id of the vehicle")
+      ->default_val(1)
+      ->check(whole_number(1, 255));
   app.add_option("--duration", o->duration_s,
                  "Stop after this many real seconds (default: run until interrupted)")
       ->check(finite_positive());
