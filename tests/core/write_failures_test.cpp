@@ -185,13 +185,17 @@ TEST_F(WriteFailures, ReproduceIntoAFullDiskOrAReadOnlyFolderFails) {
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
   }
-  // Cut short halfway through a CSV: an error, and the file is not there half-written.
+  // Cut short halfway through a file (E5.csv or a figure's, whichever is written first past
+  // 4 KiB): an error naming that file, and the file is not there half-written.
   const fs::path cut = dir_ / "cut_results";
   r = sh("trap '' XFSZ; ulimit -f 4; " + bin() + " reproduce --only E5 --traces 2 --quiet --out " +
          cut.string());
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find((cut / "E5.csv").string()), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(cut / "E5.csv"));
+  const std::string prefix = "staygo: " + cut.string() + "/";
+  const auto end = r.err.find(": cannot write");
+  ASSERT_TRUE(r.err.starts_with(prefix) && end != std::string::npos) << r.err;
+  const fs::path named = r.err.substr(std::string("staygo: ").size(), end - 8);
+  EXPECT_FALSE(fs::exists(named)) << named;
 }
 
 }  // namespace
