@@ -15,9 +15,14 @@ all=(plan_csv_fuzz plan_qgc_fuzz plan_wpl_fuzz world_toml_fuzz setup_toml_fuzz p
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 
+# -O1 -gline-tables-only: OSS-Fuzz's flags (fast to build, line numbers in reports); only the
+# libraries the targets link are built (no tests, no benchmarks).
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S "$root" -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DCMAKE_CXX_COMPILER=clang++ -DSTAYGO_FUZZ=ON -DSTAYGO_BUILD_TESTS=OFF \
-  -DSTAYGO_BUILD_BENCHMARKS=OFF >/dev/null
+  -DSTAYGO_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 cmake --build "$out" -j "${FUZZ_JOBS:-2}" --target "${targets[@]}"
 
 # Seed directories per target: the project's own files of that kind (libFuzzer reads them
