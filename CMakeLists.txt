@@ -13,6 +13,7 @@ option(STAYGO_BUILD_TESTS "Build the unit tests" ON)
 option(STAYGO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STAYGO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STAYGO_WERROR "Treat warnings as errors" OFF)
+option(STAYGO_PYTHON "Build the Python module (when Python's headers and pybind11 are found)" ON)
 
 if(STAYGO_SANITIZE)
   # For every target, helper executables in tests/ included, so no object is linked without
@@ -36,6 +37,24 @@ find_package(SQLiteCpp REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
+# The Python module (src/python): Debian's python3 (/usr/bin/python3, where python3-numpy and
+# python3-pandas are), pybind11-dev. Off in the sanitizer build: a Python interpreter does not
+# load ASan-instrumented extensions without LD_PRELOAD.
+set(STAYGO_WITH_PYTHON OFF)
+if(STAYGO_PYTHON AND NOT STAYGO_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    set(STAYGO_WITH_PYTHON ON)
+  else()
+    message(STATUS "staygo: the Python module is off (Python's headers or pybind11 not found)")
+  endif()
+endif()
+
 # Modules, in dependency order: each folder declares its library with staygo_module().
 foreach(module core flight mission world learning policies sim experiments benchmark storage mavlink executor)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
@@ -43,6 +62,9 @@ foreach(module core flight mission world learning policies sim experiments bench
   endif()
 endforeach()
 add_subdirectory(src/cli)
+if(STAYGO_WITH_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(STAYGO_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,11 @@ function(staygo_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;LIBS" ${ARGN})
   if(M_SOURCES)
     add_library(staygo_${name} STATIC ${M_SOURCES})
+    # Linked into the Python extension (src/python) too: position-independent. Only the
+    # libraries: the executables' flags (and their cached objects) stay as they are.
+    if(STAYGO_WITH_PYTHON)
+      set_target_properties(staygo_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    endif()
     target_include_directories(staygo_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(staygo_${name} PUBLIC ${M_DEPS} ${M_LIBS})
     staygo_warnings(staygo_${name})

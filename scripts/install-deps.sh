@@ -8,6 +8,7 @@ packages=(
   libgeographiclib-dev libsqlite3-dev libsqlitecpp-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   gnuplot-nox python3 python3-sklearn python3-numpy
+  python3-dev pybind11-dev python3-pandas python3-pytest python3-torch
   clang clang-format clang-tidy libclang-rt-14-dev
   nodejs
 )

@@ -35,3 +35,8 @@ foreach(dir ${module_dirs})
   endif()
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${serial})
 endforeach()
+
+# The Python module's pytest suites (tests/python), when the module is built.
+if(STAYGO_WITH_PYTHON)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/python/tests.cmake)
+endif()

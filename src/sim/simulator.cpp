@@ -1,6 +1,7 @@
 #include "sim/simulator.hpp"
 
 #include "core/text.hpp"
+#include "sim/mission_stepper.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::sim {
@@ -55,95 +56,124 @@ struct Recorder {
 
 }  // namespace
 
-void fly_mission(const MissionSetup& setup, policies::Policy& policy, const EventSource& events,
-                 const MissionRequest& request, MissionResult& result) {
-  const auto& tasks = setup.tasks();
-  const int poi_count = static_cast<int>(setup.plan().poi_count());
+MissionStepper::MissionStepper(const MissionSetup& setup, const EventSource& events,
+                               const MissionRequest& request, MissionResult& result)
+    : setup_(&setup),
+      events_(&events),
+      result_(&result),
+      timeline_(request.with_timeline ? &result.timeline : nullptr),
+      poi_count_(static_cast<int>(setup.plan().poi_count())) {
   result.visits.clear();
   result.timeline.clear();
-  const Recorder record{request.with_timeline ? &result.timeline : nullptr};
-
-  policies::MissionContext context;
-  context.plan = &setup.plan();
-  context.day = request.day;
-  context.stream = request.stream;
-  context.start_clock_s = request.start_clock_s;
-  context.proc_s = tasks.proc_s;
-  policy.begin_mission(context);
-
+  result.start_clock_s = request.start_clock_s;
+  const Recorder record{timeline_};
   double t = request.start_clock_s;
   record(EventKind::takeoff, 0, t);
   t += setup.takeoff_s();
   record(EventKind::at_altitude, 0, t);
   t += setup.first_leg_s();
+  t_ = t;
   // When the drone may start sensing at the next POI: on arrival, or later if it hovers there
   // waiting for the previous result (procT >= flightT).
-  double ready_at = t;
-  bool arrival_logged = false;  // already logged while the previous result was pending
-  for (int poi = 1; poi <= poi_count; ++poi) {
-    const LegCost& leg = setup.leg_after(poi);
-    if (!arrival_logged) record(EventKind::arrive, poi, t);
-    const double sense_start = ready_at > t ? ready_at : t;
-    record(EventKind::sense_start, poi, sense_start);
-    const double sense_end = sense_start + tasks.sense_s;
-    record(EventKind::sense_end, poi, sense_end);
-
-    policies::VisitContext visit{poi, sense_start, hour_of(sense_start), leg.gain_s, leg.penalty_s};
-    const Decision decision = policy.decide(visit);
-    const bool event = events.event(poi, visit.hour);
-    record(EventKind::decision, poi, sense_end, policies::to_string(decision));
-    result.visits.push_back(
-        {poi, visit.hour, sense_start, decision, event, leg.gain_s, leg.penalty_s});
-    policy.observe(result.visits.back());
-
-    const double result_at = sense_end + tasks.proc_s;
-    const std::string_view result_text = event ? "event" : "none";
-    if (decision == Decision::wait) {
-      record(EventKind::result, poi, result_at, result_text);
-      double depart_at = result_at;
-      if (event) {
-        record(EventKind::action_start, poi, result_at);
-        depart_at += tasks.action_s;
-        record(EventKind::action_end, poi, depart_at);
-      }
-      record(EventKind::depart, poi, depart_at);
-      t = depart_at + leg.flight_s;
-      ready_at = t;
-    } else {
-      record(EventKind::depart, poi, sense_end);
-      const double arrive_next = sense_end + leg.flight_s;
-      if (leg.result_after_arrival) {
-        record(EventKind::arrive, poi < poi_count ? poi + 1 : 0, arrive_next);
-      }
-      record(EventKind::result, poi, result_at, result_text);
-      if (event) {
-        record(EventKind::abort, poi, result_at);
-        const double back_at = result_at + leg.penalty_s;
-        record(EventKind::back, poi, back_at);
-        record(EventKind::action_start, poi, back_at);
-        const double action_end = back_at + tasks.action_s;
-        record(EventKind::action_end, poi, action_end);
-        record(EventKind::depart, poi, action_end);
-        t = action_end + leg.flight_s;
-        ready_at = t;
-      } else {
-        t = arrive_next;
-        ready_at = leg.result_after_arrival ? result_at : t;
-      }
-    }
-    arrival_logged = decision == Decision::go && leg.result_after_arrival && !event;
+  ready_at_ = t;
+  if (done()) {
+    land();
+  } else {
+    arrive();
   }
-  if (!arrival_logged) record(EventKind::arrive, 0, t);
-  // The drone may still be waiting for the last result when it reaches home.
-  const double land_start = ready_at > t ? ready_at : t;
-  record(EventKind::land_start, 0, land_start);
-  const double landed = land_start + setup.land_s();
-  record(EventKind::landed, 0, landed);
+}
 
-  result.start_clock_s = request.start_clock_s;
-  result.end_clock_s = landed;
-  result.mission_time_s = landed - request.start_clock_s;
-  result.daily_penalty_s = policies::daily_penalty_s(result.visits);
+void MissionStepper::arrive() {
+  const Recorder record{timeline_};
+  if (!arrival_logged_) record(EventKind::arrive, poi_, t_);
+  const double sense_start = ready_at_ > t_ ? ready_at_ : t_;
+  record(EventKind::sense_start, poi_, sense_start);
+  sense_end_ = sense_start + setup_->tasks().sense_s;
+  record(EventKind::sense_end, poi_, sense_end_);
+  const LegCost& leg = setup_->leg_after(poi_);
+  visit_ = {poi_, sense_start, hour_of(sense_start), leg.gain_s, leg.penalty_s};
+}
+
+const policies::VisitOutcome& MissionStepper::apply(Decision decision) {
+  const Recorder record{timeline_};
+  const auto& tasks = setup_->tasks();
+  const int poi = poi_;
+  const LegCost& leg = setup_->leg_after(poi);
+  const bool event = events_->event(poi, visit_.hour);
+  const double sense_end = sense_end_;
+  record(EventKind::decision, poi, sense_end, policies::to_string(decision));
+  result_->visits.push_back(
+      {poi, visit_.hour, visit_.clock_s, decision, event, leg.gain_s, leg.penalty_s});
+
+  const double result_at = sense_end + tasks.proc_s;
+  const std::string_view result_text = event ? "event" : "none";
+  if (decision == Decision::wait) {
+    record(EventKind::result, poi, result_at, result_text);
+    double depart_at = result_at;
+    if (event) {
+      record(EventKind::action_start, poi, result_at);
+      depart_at += tasks.action_s;
+      record(EventKind::action_end, poi, depart_at);
+    }
+    record(EventKind::depart, poi, depart_at);
+    t_ = depart_at + leg.flight_s;
+    ready_at_ = t_;
+  } else {
+    record(EventKind::depart, poi, sense_end);
+    const double arrive_next = sense_end + leg.flight_s;
+    if (leg.result_after_arrival) {
+      record(EventKind::arrive, poi < poi_count_ ? poi + 1 : 0, arrive_next);
+    }
+    record(EventKind::result, poi, result_at, result_text);
+    if (event) {
+      record(EventKind::abort, poi, result_at);
+      const double back_at = result_at + leg.penalty_s;
+      record(EventKind::back, poi, back_at);
+      record(EventKind::action_start, poi, back_at);
+      const double action_end = back_at + tasks.action_s;
+      record(EventKind::action_end, poi, action_end);
+      record(EventKind::depart, poi, action_end);
+      t_ = action_end + leg.flight_s;
+      ready_at_ = t_;
+    } else {
+      t_ = arrive_next;
+      ready_at_ = leg.result_after_arrival ? result_at : t_;
+    }
+  }
+  arrival_logged_ = decision == Decision::go && leg.result_after_arrival && !event;
+  ++poi_;
+  if (done()) {
+    land();
+  } else {
+    arrive();
+  }
+  return result_->visits.back();
+}
+
+void MissionStepper::land() {
+  const Recorder record{timeline_};
+  if (!arrival_logged_) record(EventKind::arrive, 0, t_);
+  // The drone may still be waiting for the last result when it reaches home.
+  const double land_start = ready_at_ > t_ ? ready_at_ : t_;
+  record(EventKind::land_start, 0, land_start);
+  const double landed = land_start + setup_->land_s();
+  record(EventKind::landed, 0, landed);
+  result_->end_clock_s = landed;
+  result_->mission_time_s = landed - result_->start_clock_s;
+  result_->daily_penalty_s = policies::daily_penalty_s(result_->visits);
+}
+
+void fly_mission(const MissionSetup& setup, policies::Policy& policy, const EventSource& events,
+                 const MissionRequest& request, MissionResult& result) {
+  policies::MissionContext context;
+  context.plan = &setup.plan();
+  context.day = request.day;
+  context.stream = request.stream;
+  context.start_clock_s = request.start_clock_s;
+  context.proc_s = setup.tasks().proc_s;
+  policy.begin_mission(context);
+  MissionStepper mission(setup, events, request, result);
+  while (!mission.done()) policy.observe(mission.apply(policy.decide(mission.visit())));
 }
 
 double mission_time_from_equations(const MissionSetup& setup,

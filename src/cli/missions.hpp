@@ -1,0 +1,70 @@
+#pragma once
+// What `staygo simulate` and `staygo run` fly, as values: the options they take (declared once
+// here, for the command line and for the Python module, which sets the same options by name),
+// their checks and the missions they fly. The commands only format and write the results.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/policy_options.hpp"
+#include "cli/setup_options.hpp"
+#include "core/expected.hpp"
+#include "policies/policy.hpp"
+#include "sim/campaign.hpp"
+#include "sim/simulator.hpp"
+
+namespace staygo::cli {
+
+// A policy flown instead of --policy's (the Python module's policies written in Python); made
+// once per trace, as --policy's is.
+using PolicyFactory = std::function<Expected<std::unique_ptr<policies::Policy>>(int trace)>;
+
+struct RunOptions {
+  SetupOptions setup;
+  PolicyOptions policy;
+  std::string traces = "0-19";
+  std::string days;
+  std::string db_file;
+  // --policy, the setup, --traces, --days, --db.
+  void add_to(CLI::App& app);
+};
+
+struct CampaignRows {
+  std::string policy;  // the policy's name, as the CSV's column
+  std::string world;
+  std::string scenario;
+  double proc_time_s = 0;
+  std::vector<sim::DayRow> rows;  // per trace, then day; only the asked days
+};
+
+// Checks every input, calls `ready` (the command opens its CSV there, so an unwritable CSV
+// stops before a store is written), then flies the campaigns of --traces.
+Expected<CampaignRows> run_campaigns(const RunOptions& options,
+                                     const std::function<Status()>& ready = {},
+                                     const PolicyFactory& custom = {});
+
+struct SimulateOptions {
+  SetupOptions setup;
+  PolicyOptions policy;
+  int trace = 0;
+  std::string trace_file;
+  int day = 0;
+  // --policy, the setup, --trace, --trace-file, --day.
+  void add_to(CLI::App& app);
+};
+
+struct SimulatedMission {
+  std::string policy;
+  mission::Plan plan;
+  std::string world;
+  sim::MissionResult result;  // with its timeline
+};
+
+// A learner flies the days before --day silently, then the asked day with its timeline.
+Expected<SimulatedMission> simulate_mission(const SimulateOptions& options,
+                                            const PolicyFactory& custom = {});
+
+}  // namespace staygo::cli

@@ -1,0 +1,670 @@
+// The staygo Python module (_staygo; the package staygo wraps it, python/staygo): the
+// simulator, the policies, the experience store's advisor, the reproduction and the benchmark
+// of the C++ library, called through the same functions the staygo command calls. Long calls
+// release the GIL; a policy written in Python takes it back for each of its calls.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "benchmark/benchmark.hpp"
+#include "benchmark/output.hpp"
+#include "cli/missions.hpp"
+#include "core/text.hpp"
+#include "experiments/config.hpp"
+#include "experiments/report.hpp"
+#include "experiments/reproduce.hpp"
+#include "experiments/summary.hpp"
+#include "mission/plan_io.hpp"
+#include "policies/registry.hpp"
+#include "policies/static_policies.hpp"
+#include "python/options.hpp"
+#include "python/python_policy.hpp"
+#include "storage/advisor.hpp"
+#include "world/trace.hpp"
+#include "world/world.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace staygo::python {
+namespace {
+
+// nlohmann::json -> Python, through the json module (summaries are small).
+py::object to_python(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+py::array_t<double> doubles(const std::vector<double>& v) {
+  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+template <typename T>
+py::array_t<T> array_of(const std::vector<T>& v) {
+  return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+cli::PolicyFactory policy_factory(const py::object& policy) {
+  if (policy.is_none()) return {};
+  const bool is_class = py::isinstance<py::type>(policy);
+  // Made per trace as --policy's is: a class gets a new instance for every trace; an instance
+  // or a function is the same object for every trace.
+  return [policy, is_class](int) -> Expected<std::unique_ptr<policies::Policy>> {
+    py::gil_scoped_acquire gil;
+    py::object object = is_class ? policy() : policy;
+    return std::unique_ptr<policies::Policy>(std::make_unique<PythonPolicy>(object));
+  };
+}
+
+// ---- setups, plans, worlds, traces ----------------------------------------------------------
+
+struct Setup {
+  experiments::SetupConfig config;
+  // simulate / run / Advisor options this setup stands for (the CLI's --plan, --profile, ...).
+  py::dict options() const {
+    py::dict d;
+    d["plan"] = config.plan;
+    d["profile"] = config.profile;
+    if (!config.calibration_file.empty()) d["calibration"] = config.calibration_file;
+    d["proc_time"] = config.tasks.proc_s;
+    d["sense_time"] = config.tasks.sense_s;
+    d["action_time"] = config.tasks.action_s;
+    return d;
+  }
+};
+
+Setup setup_from_toml(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) raise_error(Error{fmt::format("{}: cannot open the setup file", path)});
+  return {value_or_raise(experiments::parse_setup_toml(in, path))};
+}
+
+py::dict plan_dict(const mission::Plan& plan) {
+  py::array_t<double> xy({static_cast<py::ssize_t>(plan.poi_count()), py::ssize_t{2}});
+  auto a = xy.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < plan.poi_count(); ++i) {
+    a(static_cast<py::ssize_t>(i), 0) = plan.pois[i].x_m;
+    a(static_cast<py::ssize_t>(i), 1) = plan.pois[i].y_m;
+  }
+  return py::dict("name"_a = plan.name, "home_m"_a = py::make_tuple(plan.home.x_m, plan.home.y_m),
+                  "pois_m"_a = xy, "fingerprint"_a = plan.fingerprint());
+}
+
+py::array_t<bool> trace_array(const world::Trace& trace) {
+  py::array_t<bool> out({static_cast<py::ssize_t>(trace.day_count()),
+                         static_cast<py::ssize_t>(trace.poi_count()), py::ssize_t{24}});
+  auto a = out.mutable_unchecked<3>();
+  for (int d = 0; d < trace.day_count(); ++d)
+    for (int p = 1; p <= trace.poi_count(); ++p)
+      for (int h = 0; h < 24; ++h) a(d, p - 1, h) = trace.event(d, p, h);
+  return out;
+}
+
+// The setup (CLI options) resolved as simulate resolves it, without the world and scenario.
+cli::ResolvedSetup resolve_setup(const py::dict& options, bool with_world, bool with_scenario,
+                                 const std::string& what) {
+  CLI::App app;
+  cli::SetupOptions setup;
+  setup.add_to(app, with_world, with_scenario);
+  apply_options(app, options, what);
+  return value_or_raise(cli::resolve(setup, with_world, with_scenario));
+}
+
+py::dict timings(const py::dict& options) {
+  auto setup = resolve_setup(options, false, false, "timings");
+  const auto& m = *setup.mission;
+  std::vector<double> leg_m, flight_s, gain_s, penalty_s;
+  std::vector<bool> after;
+  for (const auto& leg : m.legs()) {
+    leg_m.push_back(leg.leg_m);
+    flight_s.push_back(leg.flight_s);
+    gain_s.push_back(leg.gain_s);
+    penalty_s.push_back(leg.penalty_s);
+  }
+  return py::dict("model"_a = setup.flight->describe(), "takeoff_s"_a = m.takeoff_s(),
+                  "land_s"_a = m.land_s(), "first_leg_s"_a = m.first_leg_s(),
+                  "sense_s"_a = m.tasks().sense_s, "proc_s"_a = m.tasks().proc_s,
+                  "action_s"_a = m.tasks().action_s, "leg_m"_a = doubles(leg_m),
+                  "flight_s"_a = doubles(flight_s), "gain_s"_a = doubles(gain_s),
+                  "penalty_s"_a = doubles(penalty_s));
+}
+
+// ---- simulate and run -----------------------------------------------------------------------
+
+py::dict simulate(const py::dict& options, const py::object& policy) {
+  CLI::App app;
+  cli::SimulateOptions o;
+  o.add_to(app);
+  apply_options(app, options, "simulate");
+  const auto factory = policy_factory(policy);
+  Expected<cli::SimulatedMission> flown = Error{""};
+  {
+    py::gil_scoped_release release;
+    flown = cli::simulate_mission(o, factory);
+  }
+  const auto m = value_or_raise(std::move(flown));
+  const auto& r = m.result;
+  std::vector<int> poi, hour, event;
+  std::vector<double> clock_s, gain_s, penalty_s;
+  py::list decision;
+  for (const auto& v : r.visits) {
+    poi.push_back(v.poi);
+    hour.push_back(v.hour);
+    clock_s.push_back(v.clock_s);
+    decision.append(std::string(policies::to_string(v.decision)));
+    event.push_back(v.event ? 1 : 0);
+    gain_s.push_back(v.gain_s);
+    penalty_s.push_back(v.penalty_s);
+  }
+  std::vector<double> t_s, at_s;
+  std::vector<int> at_poi;
+  py::list kind, clock, detail;
+  for (const auto& e : r.timeline) {
+    t_s.push_back(e.clock_s - r.start_clock_s);
+    at_s.push_back(e.clock_s);
+    clock.append(format_clock(e.clock_s));
+    kind.append(std::string(sim::to_string(e.kind)));
+    at_poi.push_back(e.poi);
+    detail.append(std::string(e.detail));
+  }
+  return py::dict(
+      "policy"_a = m.policy, "plan"_a = m.plan.name, "world"_a = m.world,
+      "scenario"_a = o.setup.scenario, "trace"_a = o.trace, "day"_a = o.day,
+      "proc_time_s"_a = o.setup.proc_s, "start_clock_s"_a = r.start_clock_s,
+      "end_clock_s"_a = r.end_clock_s, "mission_time_s"_a = r.mission_time_s,
+      "daily_penalty_s"_a = r.daily_penalty_s,
+      "decisions"_a = py::dict("poi"_a = array_of(poi), "hour"_a = array_of(hour),
+                               "clock_s"_a = doubles(clock_s), "decision"_a = decision,
+                               "event"_a = array_of(event), "gain_s"_a = doubles(gain_s),
+                               "penalty_s"_a = doubles(penalty_s)),
+      "timeline"_a = py::dict("t_s"_a = doubles(t_s), "clock_s"_a = doubles(at_s),
+                              "clock"_a = clock, "kind"_a = kind, "poi"_a = array_of(at_poi),
+                              "detail"_a = detail));
+}
+
+py::dict run(const py::dict& options, const py::object& policy) {
+  CLI::App app;
+  cli::RunOptions o;
+  o.add_to(app);
+  apply_options(app, options, "run");
+  const auto factory = policy_factory(policy);
+  Expected<cli::CampaignRows> ran = Error{""};
+  {
+    py::gil_scoped_release release;
+    ran = cli::run_campaigns(o, {}, factory);
+  }
+  const auto c = value_or_raise(std::move(ran));
+  const std::size_t n = c.rows.size();
+  std::vector<int> trace, day, reset, go_count, event_count;
+  std::vector<double> start, time, oracle, ri, penalty;
+  for (const auto& row : c.rows) {
+    trace.push_back(row.trace);
+    day.push_back(row.day);
+    start.push_back(row.start_clock_s);
+    time.push_back(row.mission_time_s);
+    oracle.push_back(row.oracle_time_s);
+    ri.push_back(row.ri_percent);
+    penalty.push_back(row.daily_penalty_s);
+    reset.push_back(row.reset ? 1 : 0);
+    go_count.push_back(row.go_count);
+    event_count.push_back(row.event_count);
+  }
+  // The columns of `staygo run`'s CSV, in its order.
+  py::dict d;
+  d["policy"] = py::list(py::cast(std::vector<std::string>(n, c.policy)));
+  d["world"] = py::list(py::cast(std::vector<std::string>(n, c.world)));
+  d["scenario"] = py::list(py::cast(std::vector<std::string>(n, c.scenario)));
+  d["proc_time_s"] = doubles(std::vector<double>(n, c.proc_time_s));
+  d["trace"] = array_of(trace);
+  d["day"] = array_of(day);
+  d["start_clock_s"] = doubles(start);
+  d["mission_time_s"] = doubles(time);
+  d["oracle_time_s"] = doubles(oracle);
+  d["ri"] = doubles(ri);
+  d["daily_penalty_s"] = doubles(penalty);
+  d["reset"] = array_of(reset);
+  d["go_count"] = array_of(go_count);
+  d["event_count"] = array_of(event_count);
+  return d;
+}
+
+// ---- a simulator kept between missions (no setup to resolve per call) ------------------------
+
+class Simulator {
+ public:
+  explicit Simulator(const py::dict& options) {
+    CLI::App app;
+    cli::SetupOptions o;
+    o.add_to(app);
+    apply_options(app, options, "Simulator");
+    setup_ = value_or_raise(cli::resolve(o));
+  }
+
+  // One mission of (trace, day) by `policy`: a name (a new policy each call) or a Python
+  // policy (kept: it learns across calls). Returns (mission_time_s, decisions 0 wait / 1 go).
+  py::tuple fly(const py::object& policy, int trace, int day) {
+    if (trace < 0) throw py::value_error("trace: trace indices start at 0");
+    if (day < 0 || day >= setup_.world->day_count())
+      throw py::value_error(fmt::format("day {} is outside the world's days 0..{}", day,
+                                        setup_.world->day_count() - 1));
+    const auto& events = trace_of(trace);
+    std::unique_ptr<policies::Policy> owned;
+    if (py::isinstance<py::str>(policy)) {
+      cli::PolicyOptions o;
+      CLI::App app;
+      o.add_to(app);
+      py::dict options;
+      options["policy"] = policy;
+      apply_options(app, options, "Simulator.fly");
+      owned = value_or_raise(cli::make_policy(o, *setup_.world));
+    } else {
+      owned = std::make_unique<PythonPolicy>(policy);
+    }
+    const sim::TraceDay today(events, day);
+    {
+      py::gil_scoped_release release;
+      sim::fly_mission(*setup_.mission, *owned, today,
+                       {setup_.start_clock_s, day, static_cast<std::uint64_t>(trace), false},
+                       result_);
+      owned->end_mission({day, result_.start_clock_s, result_.mission_time_s,
+                          result_.daily_penalty_s, result_.visits});
+    }
+    py::array_t<std::uint8_t> decisions(static_cast<py::ssize_t>(result_.visits.size()));
+    auto d = decisions.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < result_.visits.size(); ++i)
+      d(static_cast<py::ssize_t>(i)) = result_.visits[i].decision == policies::Decision::go;
+    return py::make_tuple(result_.mission_time_s, decisions);
+  }
+
+  // The same mission flown n times in C++ alone (the wait policy): seconds per mission, for
+  // the Python-vs-C++ speed ratio measured in one process (python/examples/speed.py).
+  double time_cpp_mission(int trace, int day, int n) {
+    const auto& events = trace_of(trace);
+    const sim::TraceDay today(events, day);
+    policies::WaitPolicy wait;
+    py::gil_scoped_release release;
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) {
+      sim::fly_mission(*setup_.mission, wait, today,
+                       {setup_.start_clock_s, day, static_cast<std::uint64_t>(trace), false},
+                       result_);
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / n;
+  }
+
+ private:
+  const world::Trace& trace_of(int trace) {
+    auto it = traces_.find(trace);
+    if (it == traces_.end())
+      it = traces_.emplace(trace, world::generate_trace(*setup_.world,
+                                                        static_cast<std::uint64_t>(trace)))
+               .first;
+    return it->second;
+  }
+
+  cli::ResolvedSetup setup_;
+  std::map<int, world::Trace> traces_;
+  sim::MissionResult result_;
+};
+
+// ---- reproduce and the benchmark ------------------------------------------------------------
+
+int default_jobs() { return static_cast<int>(std::max(1U, std::thread::hardware_concurrency())); }
+
+py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
+                   const std::vector<std::string>& only, const std::string& plan,
+                   const std::string& world, const std::string& changing_world,
+                   const std::string& params, const std::string& calibration,
+                   const std::string& out, bool figures) {
+  experiments::ReproduceRequest request;
+  request.setup = setup ? setup->config : experiments::paper_setup();
+  if (traces < 0) throw py::value_error("--traces: a number of traces is at least 1");
+  request.traces = traces > 0 ? traces : request.setup.traces;
+  request.jobs = jobs > 0 ? jobs : default_jobs();
+  for (const auto& id : only) request.only.insert(id);
+  request.plan_override = plan;
+  request.world_override = world;
+  request.changing_override = changing_world;
+  request.params_file = params;
+  request.calibration_file = calibration;
+  Expected<experiments::Reproduction> result = Error{""};
+  nlohmann::json summary;
+  Expected<std::vector<std::string>> written = std::vector<std::string>{};
+  {
+    py::gil_scoped_release release;
+    result = experiments::reproduce(request);
+    if (result) {
+      summary = experiments::summarize(*result);
+      if (!out.empty()) written = experiments::write_report(*result, summary, {out, figures});
+    }
+  }
+  if (!result) raise_error(result.error());
+  if (!written) {
+    PyErr_SetString(PyExc_OSError, written.error().message.c_str());
+    throw py::error_already_set();
+  }
+  auto d = to_python(summary).cast<py::dict>();
+  d["missions_flown"] = result->missions_flown;
+  if (!out.empty()) d["written"] = *written;
+  return d;
+}
+
+py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>& worlds,
+               const std::vector<std::string>& policies, int traces, int days, int jobs,
+               const std::string& plan, const std::string& params, const std::string& calibration,
+               const std::string& out, bool figures) {
+  benchmark::BenchRequest request;
+  request.setup = setup ? setup->config : experiments::paper_setup();
+  if (!plan.empty()) request.setup.plan = plan;
+  if (!params.empty()) request.setup.params_file = params;
+  if (!calibration.empty()) request.setup.calibration_file = calibration;
+  request.worlds = worlds;
+  request.policies = policies;
+  if (traces < 1) throw py::value_error("--traces: a number of traces is at least 1");
+  if (days < 2) throw py::value_error("--days: at least 2 days");
+  request.traces = traces;
+  request.days = days;
+  request.jobs = jobs > 0 ? jobs : default_jobs();
+  Expected<benchmark::BenchResult> result = Error{""};
+  nlohmann::json metrics;
+  Expected<std::vector<std::string>> written = std::vector<std::string>{};
+  {
+    py::gil_scoped_release release;
+    result = benchmark::run_benchmark(request);
+    if (result) {
+      metrics = benchmark::bench_json(*result);
+      if (!out.empty())
+        written = benchmark::write_bench(*result, {out, figures, "staygo.bench()", request.jobs});
+    }
+  }
+  if (!result) raise_error(result.error());
+  if (!written) {
+    PyErr_SetString(PyExc_OSError, written.error().message.c_str());
+    throw py::error_already_set();
+  }
+  auto d = to_python(metrics).cast<py::dict>();
+  if (!out.empty()) d["written"] = *written;
+  return d;
+}
+
+// ---- the onboard advisor ---------------------------------------------------------------------
+
+struct PyAdvisor {
+  std::optional<storage::Advisor> advisor;
+  std::optional<cli::ResolvedSetup> setup;  // of the mission begun
+
+  storage::Advisor& get() {
+    if (!advisor) throw py::value_error("the advisor is closed");
+    return *advisor;
+  }
+};
+
+py::dict settings_dict(const storage::Settings& s) {
+  return py::dict("policy"_a = s.policy, "regressor"_a = s.regressor,
+                  "memory"_a = s.memory ? py::object(py::int_(*s.memory)) : py::object(py::str("inf")),
+                  "reset"_a = s.reset, "op_time_s"_a = s.op_time_s, "seed"_a = s.seed);
+}
+
+std::unique_ptr<PyAdvisor> advisor_open(const std::string& path, const py::dict& options) {
+  CLI::App app;
+  cli::PolicyOptions o;
+  o.add_to(app, "learned");
+  apply_options(app, options, "Advisor.open");
+  auto out = std::make_unique<PyAdvisor>();
+  Expected<storage::Advisor> opened = Error{""};
+  {
+    py::gil_scoped_release release;
+    opened = cli::open_store_advisor(path, o);
+  }
+  out->advisor.emplace(value_or_raise(std::move(opened)));
+  return out;
+}
+
+py::dict advisor_begin(PyAdvisor& a, const py::object& start, const std::optional<int>& day,
+                       std::uint64_t trace, const py::dict& options) {
+  double start_clock_s = 0;
+  if (py::isinstance<py::str>(start)) {
+    auto clock = parse_clock(start.cast<std::string>());
+    if (!clock) throw py::value_error("start: " + clock.error().message);
+    start_clock_s = *clock;
+  } else {
+    start_clock_s = start.cast<double>();
+  }
+  a.setup.emplace(resolve_setup(options, false, false, "Advisor.begin_mission"));
+  auto estimates = value_or_raise(
+      a.get().begin_mission(*a.setup->mission, start_clock_s, day, trace));
+  std::vector<int> poi, hour;
+  std::vector<double> p;
+  py::list decision;
+  for (const auto& e : estimates.estimates) {
+    poi.push_back(e.poi);
+    hour.push_back(e.hour);
+    p.push_back(e.p);
+    decision.append(std::string(policies::to_string(e.decision)));
+  }
+  return py::dict("day"_a = estimates.day, "missions"_a = estimates.missions,
+                  "has_experience"_a = estimates.has_experience, "hours"_a = estimates.hours,
+                  "estimates"_a = py::dict("poi"_a = array_of(poi), "hour"_a = array_of(hour),
+                                           "p"_a = doubles(p), "decision"_a = decision));
+}
+
+py::dict advice_dict(const storage::Advice& a) {
+  return py::dict("decision"_a = std::string(policies::to_string(a.decision)), "hour"_a = a.hour,
+                  "p"_a = a.p, "gain_s"_a = a.gain_s, "penalty_s"_a = a.penalty_s,
+                  "expected_gain_s"_a = a.expected_gain_s);
+}
+
+}  // namespace
+
+
+}  // namespace staygo::python
+
+PYBIND11_MODULE(_staygo, m) {
+  using namespace staygo;
+  using namespace staygo::python;
+  m.doc() = "staygo's C++ core: the simulator, policies, advisor, reproduction and benchmark.";
+
+  py::class_<Visit>(m, "Visit", "What a policy knows at a POI when it decides.")
+      .def_readonly("poi", &Visit::poi, "POI, 1-based in visiting order")
+      .def_readonly("hour", &Visit::hour, "hour of day when sensing started")
+      .def_readonly("clock_s", &Visit::clock_s, "seconds since midnight when sensing started")
+      .def_readonly("gain_s", &Visit::gain_s, "time saved by going when no event follows")
+      .def_readonly("penalty_s", &Visit::penalty_s, "penaltyT: time lost by going on an event")
+      .def_readonly("proc_s", &Visit::proc_s, "procT of the mission")
+      .def_readonly("day", &Visit::day, "campaign day, 0-based")
+      .def_readonly("x_m", &Visit::x_m, "POI position east of home, metres")
+      .def_readonly("y_m", &Visit::y_m, "POI position north of home, metres")
+      .def_readonly("results", &Visit::results, "this mission's Outcomes so far")
+      .def("__repr__", [](const Visit& v) {
+        return fmt::format("Visit(poi={}, hour={}, clock_s={:.3f}, gain_s={:.3f}, penalty_s={:.3f})",
+                           v.poi, v.hour, v.clock_s, v.gain_s, v.penalty_s);
+      });
+  py::class_<Outcome>(m, "Outcome", "A visit's decision and whether its result was an event.")
+      .def_readonly("poi", &Outcome::poi)
+      .def_readonly("hour", &Outcome::hour)
+      .def_readonly("clock_s", &Outcome::clock_s)
+      .def_readonly("decision", &Outcome::decision, "'wait' or 'go'")
+      .def_readonly("event", &Outcome::event)
+      .def_readonly("gain_s", &Outcome::gain_s)
+      .def_readonly("penalty_s", &Outcome::penalty_s)
+      .def("__repr__", [](const Outcome& o) {
+        return fmt::format("Outcome(poi={}, hour={}, decision='{}', event={})", o.poi, o.hour,
+                           o.decision, o.event);
+      });
+
+  py::class_<Setup>(m, "Setup", "An experiment setup (config/paper.toml's shape).")
+      .def_static("paper", [] { return Setup{experiments::paper_setup()}; },
+                  "The built-in paper setup (config/paper.toml).")
+      .def_static("from_toml", &setup_from_toml, py::arg("path"),
+                  "A setup TOML file of config/paper.toml's shape.")
+      .def("options", &Setup::options,
+           "The simulate/run options this setup stands for (plan, profile, calibration, task "
+           "times); its [flight.params] and scenarios apply to reproduce() and bench().")
+      .def_property_readonly("plan", [](const Setup& s) { return s.config.plan; })
+      .def_property_readonly("profile", [](const Setup& s) { return s.config.profile; })
+      .def_property_readonly("traces", [](const Setup& s) { return s.config.traces; })
+      .def_property_readonly("source", [](const Setup& s) { return s.config.source; })
+      .def_property_readonly("tasks",
+                             [](const Setup& s) {
+                               return py::dict("sense_s"_a = s.config.tasks.sense_s,
+                                               "proc_s"_a = s.config.tasks.proc_s,
+                                               "action_s"_a = s.config.tasks.action_s);
+                             })
+      .def_property_readonly("learner",
+                             [](const Setup& s) {
+                               return py::dict("regressor"_a = s.config.regressor,
+                                               "memory"_a = s.config.memory,
+                                               "reset"_a = s.config.reset,
+                                               "op_time_s"_a = s.config.op_time_s);
+                             })
+      .def_property_readonly("scenarios",
+                             [](const Setup& s) {
+                               py::list out;
+                               for (const auto& sc : s.config.scenarios) out.append(sc.name);
+                               return out;
+                             })
+      .def("__repr__", [](const Setup& s) { return fmt::format("Setup('{}')", s.config.source); });
+
+  py::class_<world::World>(m, "World", "True event probabilities per POI, hour and day.")
+      .def_property_readonly("name", &world::World::name)
+      .def_property_readonly("day_count", &world::World::day_count)
+      .def_property_readonly("poi_count", &world::World::poi_count)
+      .def_property_readonly("change_day", &world::World::change_day,
+                             "first day that differs from day 0, or -1")
+      .def(
+          "p",
+          [](const world::World& w, int poi, int hour, int day) {
+            if (poi < 1 || poi > w.poi_count() || hour < 0 || hour > 23 || day < 0 ||
+                day >= w.day_count())
+              throw py::index_error(fmt::format("p({}, {}, {}): POI 1..{}, hour 0..23, day 0..{}",
+                                                poi, hour, day, w.poi_count(),
+                                                w.day_count() - 1));
+            return w.p(day, poi, hour);
+          },
+          py::arg("poi"), py::arg("hour"), py::arg("day") = 0,
+          "Probability of an event at a POI (1-based), hour (0-23) and day.")
+      .def(
+          "table",
+          [](const world::World& w) {
+            py::array_t<double> out({static_cast<py::ssize_t>(w.day_count()),
+                                     static_cast<py::ssize_t>(w.poi_count()), py::ssize_t{24}});
+            auto a = out.mutable_unchecked<3>();
+            for (int d = 0; d < w.day_count(); ++d)
+              for (int p = 1; p <= w.poi_count(); ++p)
+                for (int h = 0; h < 24; ++h) a(d, p - 1, h) = w.p(d, p, h);
+            return out;
+          },
+          "Every p as an array [day, poi - 1, hour].")
+      .def(
+          "trace",
+          [](const world::World& w, std::uint64_t seed) {
+            return trace_array(world::generate_trace(w, seed));
+          },
+          py::arg("seed"),
+          "The trace of seed k (staygo traces --seed k): events as a bool array [day, poi - 1, "
+          "hour].")
+      .def("__repr__", [](const world::World& w) {
+        return fmt::format("World('{}', days={}, pois={})", w.name(), w.day_count(),
+                           w.poi_count());
+      });
+
+  m.def(
+      "load_world",
+      [](const std::string& name, const std::string& plan) {
+        auto p = value_or_raise(mission::load_plan(plan));
+        return value_or_raise(world::load_world(name, p));
+      },
+      py::arg("name"), py::arg("plan") = "paper",
+      "A built-in world (stable, changing, flip7, drift, seasonal, moving) or a TOML world file "
+      "on a plan.");
+  m.def("builtin_worlds", &world::builtin_world_names, "The built-in worlds' names.");
+  m.def("policy_names", &policies::policy_names, "The registered policies, as --policy lists them.");
+  m.def(
+      "load_plan",
+      [](const std::string& plan) { return plan_dict(value_or_raise(mission::load_plan(plan))); },
+      py::arg("plan") = "paper",
+      "A plan ('paper', CSV, QGC .plan, QGC WPL 110): name, home_m, pois_m [n, 2], fingerprint.");
+  m.def(
+      "trace_from_csv",
+      [](const std::string& path) {
+        std::ifstream in(path);
+        if (!in) raise_error(Error{fmt::format("{}: cannot open the trace file", path)});
+        return trace_array(value_or_raise(world::parse_trace_csv(in, path)));
+      },
+      py::arg("path"), "A trace CSV (day,poi,hour,event) as a bool array [day, poi - 1, hour].");
+  m.def("_timings", &timings, py::arg("options"));
+  m.def("_simulate", &simulate, py::arg("options"), py::arg("policy"));
+  m.def("_run", &run, py::arg("options"), py::arg("policy"));
+  m.def("_reproduce", &reproduce, py::arg("setup"), py::arg("traces"), py::arg("jobs"),
+        py::arg("only"), py::arg("plan"), py::arg("world"), py::arg("changing_world"),
+        py::arg("params"), py::arg("calibration"), py::arg("out"), py::arg("figures"));
+  m.def("_bench", &bench, py::arg("setup"), py::arg("worlds"), py::arg("policies"),
+        py::arg("traces"), py::arg("days"), py::arg("jobs"), py::arg("plan"), py::arg("params"),
+        py::arg("calibration"), py::arg("out"), py::arg("figures"));
+
+  py::class_<Simulator>(m, "Simulator",
+                        "A setup, world and scenario resolved once, to fly many missions fast.")
+      .def(py::init<const py::dict&>(), py::arg("options"))
+      .def("fly", &Simulator::fly, py::arg("policy"), py::arg("trace") = 0, py::arg("day") = 0,
+           "One mission of (trace, day): (mission_time_s, decisions as uint8, 1 = go). A "
+           "policy name makes a new policy per call; a Python policy is kept (it learns "
+           "across calls).")
+      .def("_time_cpp_mission", &Simulator::time_cpp_mission, py::arg("trace"), py::arg("day"),
+           py::arg("n"));
+
+  py::class_<PyAdvisor>(m, "Advisor",
+                        "The onboard advisor on an experience store (the CLI's store format).")
+      .def_static("_open", &advisor_open, py::arg("path"), py::arg("options"))
+      .def_property_readonly("settings",
+                             [](PyAdvisor& a) { return settings_dict(a.get().settings()); })
+      .def_property_readonly("path", [](PyAdvisor& a) { return a.get().path(); })
+      .def_property_readonly("mission_count", [](PyAdvisor& a) { return a.get().mission_count(); })
+      .def_property_readonly("warnings", [](PyAdvisor& a) { return a.get().warnings(); })
+      .def("_begin_mission", &advisor_begin, py::arg("start"), py::arg("day"), py::arg("trace"),
+           py::arg("options"))
+      .def(
+          "decide",
+          [](PyAdvisor& a, int poi, double clock_s) {
+            return advice_dict(value_or_raise(a.get().decide(poi, clock_s)));
+          },
+          py::arg("poi"), py::arg("clock_s"),
+          "Stay or go at a POI (1-based), sensing having started at clock_s (seconds since "
+          "midnight): decision 'wait' | 'go', hour, p, gain_s, penalty_s, expected_gain_s.")
+      .def(
+          "record_visit",
+          [](PyAdvisor& a, int poi, double clock_s, const py::object& decision, bool event) {
+            if (auto ok = a.get().record_visit(poi, clock_s, parse_decision(decision), event); !ok)
+              raise_error(ok.error());
+          },
+          py::arg("poi"), py::arg("clock_s"), py::arg("decision"), py::arg("event"),
+          "What happened at the POI, in visiting order.")
+      .def(
+          "end_mission",
+          [](PyAdvisor& a, double end_clock_s) {
+            Expected<storage::MissionSummary> s = Error{""};
+            {
+              py::gil_scoped_release release;
+              s = a.get().end_mission(end_clock_s);
+            }
+            auto summary = value_or_raise(std::move(s));
+            return py::dict("id"_a = summary.id, "day"_a = summary.day,
+                            "visits"_a = summary.visits,
+                            "daily_penalty_s"_a = summary.daily_penalty_s,
+                            "reset"_a = summary.reset);
+          },
+          py::arg("end_clock_s"),
+          "Closes the mission and stores it in one transaction: id, day, visits, "
+          "daily_penalty_s, reset.")
+      .def("abandon_mission", [](PyAdvisor& a) { a.get().abandon_mission(); })
+      .def("close", [](PyAdvisor& a) { a.advisor.reset(); }, "Closes the store.");
+
+  bind_env(m);
+
+}

@@ -1,0 +1,30 @@
+#pragma once
+// The one place where Python keyword arguments become staygo options: each keyword is the
+// command-line option of the same name (proc_time= is --proc-time), set through the same
+// CLI11 declarations the staygo command uses (src/cli: setup_options, policy_options,
+// missions), so defaults, checks and messages are the CLI's. Once the settings model
+// (core/settings) declares an option, it reaches Python through that declaration here.
+#include <pybind11/pybind11.h>
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "core/expected.hpp"
+
+namespace staygo::python {
+
+// Sets the options declared on `app` from `options` (keyword -> value; None is left out).
+// Raises ValueError naming the keyword for an unknown keyword or a value the option refuses.
+void apply_options(CLI::App& app, const pybind11::dict& options, const std::string& what);
+
+// Raises the Python exception for a staygo error, with its message: FileNotFoundError for a
+// file that cannot be opened, ValueError otherwise.
+[[noreturn]] void raise_error(const Error& error);
+
+template <typename T>
+T value_or_raise(Expected<T> result) {
+  if (!result) raise_error(result.error());
+  return std::move(*result);
+}
+
+}  // namespace staygo::python
