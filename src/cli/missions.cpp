@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "core/text.hpp"
-#include "storage/advisor.hpp"
+#include "advisor/advisor.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::cli {

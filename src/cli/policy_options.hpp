@@ -5,11 +5,11 @@
 #include <memory>
 #include <string>
 
+#include "advisor/advisor.hpp"
 #include "core/expected.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/perceptron_policy.hpp"
 #include "policies/policy.hpp"
-#include "storage/advisor.hpp"
 #include "storage/store.hpp"
 
 namespace staygo::world {

@@ -1,4 +1,4 @@
-#include "experiments/report.hpp"
+#include "report/report.hpp"
 
 #include <fmt/format.h>
 #include <sys/wait.h>
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "experiments/report_rows.hpp"
+#include "report/report_rows.hpp"
 
 namespace staygo::experiments {
 
