@@ -32,8 +32,8 @@ int run_simulate(const SimulateCommand& o) {
   if (!o.log_file.empty()) {
     std::ofstream out(o.log_file);
     if (!out) return input_error(fmt::format("{}: cannot write the mission log", o.log_file));
-    sim::write_mission_log(out, {plan.name, plan.fingerprint(), o.mission.day,
-                                 result.start_clock_s, result.end_clock_s, result.visits});
+    sim::write_mission_log(out, {plan.name, plan.fingerprint(), o.mission.day, result.start_clock_s,
+                                 result.end_clock_s, result.visits});
   }
   if (o.json) {
     auto j = mission_json(result);
@@ -48,8 +48,8 @@ int run_simulate(const SimulateCommand& o) {
   } else {
     print_mission_text(result,
                        fmt::format("{} policy, plan {}, {} world, scenario {}, trace {}, day {}",
-                                   flown->policy, plan.name, flown->world,
-                                   o.mission.setup.scenario, o.mission.trace, o.mission.day));
+                                   flown->policy, plan.name, flown->world, o.mission.setup.scenario,
+                                   o.mission.trace, o.mission.day));
   }
   return 0;
 }

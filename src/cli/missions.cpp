@@ -5,8 +5,8 @@
 #include <fstream>
 #include <optional>
 
-#include "core/text.hpp"
 #include "advisor/advisor.hpp"
+#include "core/text.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::cli {
@@ -38,14 +38,13 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
     return Error{fmt::format("--days {}-{} is outside the world's days 0..{}", days->first,
                              days->last, w.day_count() - 1)};
   }
-  const auto make = [&](int trace) {
-    return custom ? custom(trace) : make_policy(o.policy, w);
-  };
+  const auto make = [&](int trace) { return custom ? custom(trace) : make_policy(o.policy, w); };
   // Check the policy before any work.
   if (!custom) {
     if (auto probe = make_policy(o.policy, w); !probe) return probe.error();
   }
-  if (custom && !o.db_file.empty()) return Error{"--db: a store needs --policy learned or adaptive"};
+  if (custom && !o.db_file.empty())
+    return Error{"--db: a store needs --policy learned or adaptive"};
   if (ready) {
     if (auto ok = ready(); !ok) return ok.error();
   }

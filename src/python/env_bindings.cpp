@@ -19,8 +19,8 @@ using namespace pybind11::literals;
 namespace staygo::python {
 namespace {
 
-EnvCore make_core(const py::dict& options, int trace, int day, int days, int history,
-                  double neighbourhood_m) {
+std::unique_ptr<EnvCore> make_core(const py::dict& options, int trace, int day, int days,
+                                   int history, double neighbourhood_m) {
   CLI::App app;
   cli::SetupOptions setup;
   setup.add_to(app);
@@ -35,7 +35,8 @@ EnvCore make_core(const py::dict& options, int trace, int day, int days, int his
                                       resolved.world->day_count() - 1));
   if (history < 1) throw py::value_error("history: at least 1 outcome per (POI, hour)");
   if (!(neighbourhood_m >= 0)) throw py::value_error("neighbourhood_m: a distance >= 0");
-  return EnvCore(std::move(resolved), trace, day, {history, neighbourhood_m});
+  return std::make_unique<EnvCore>(std::move(resolved), trace, day,
+                                   EnvConfig{history, neighbourhood_m});
 }
 
 py::array_t<double> observation(const EnvCore& env) {
@@ -61,14 +62,14 @@ void check_action(int action) {
 
 class VecCore {
  public:
-  std::vector<EnvCore> envs;
+  std::vector<std::unique_ptr<EnvCore>> envs;
 
   py::array_t<double> observations() const {
-    py::array_t<double> out({static_cast<py::ssize_t>(envs.size()),
-                             static_cast<py::ssize_t>(kObservationSize)});
+    py::array_t<double> out(
+        {static_cast<py::ssize_t>(envs.size()), static_cast<py::ssize_t>(kObservationSize)});
     auto a = out.mutable_unchecked<2>();
     for (std::size_t i = 0; i < envs.size(); ++i) {
-      const auto& o = envs[i].observation();
+      const auto& o = envs[i]->observation();
       for (std::size_t j = 0; j < o.size(); ++j)
         a(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = o[j];
     }
@@ -127,8 +128,8 @@ void bind_env(py::module_& m) {
       .def_property_readonly("world_name", [](const EnvCore& e) { return e.world().name(); });
 
   py::class_<VecCore>(m, "_VecCore")
-      .def(py::init([](const py::dict& options, const std::vector<int>& traces, int day,
-                       int days, int history, double neighbourhood_m) {
+      .def(py::init([](const py::dict& options, const std::vector<int>& traces, int day, int days,
+                       int history, double neighbourhood_m) {
              if (traces.empty()) throw py::value_error("traces: at least one environment");
              VecCore v;
              for (int t : traces)
@@ -139,12 +140,12 @@ void bind_env(py::module_& m) {
            py::arg("history"), py::arg("neighbourhood_m"))
       .def("reset",
            [](VecCore& v) {
-             for (auto& e : v.envs) e.reset(std::nullopt, std::nullopt);
+             for (auto& e : v.envs) e->reset(std::nullopt, std::nullopt);
              return v.observations();
            })
       .def("step",
-           [](VecCore& v, const py::array_t<int, py::array::c_style | py::array::forcecast>&
-                              actions) {
+           [](VecCore& v,
+              const py::array_t<int, py::array::c_style | py::array::forcecast>& actions) {
              const auto n = static_cast<py::ssize_t>(v.envs.size());
              if (actions.ndim() != 1 || actions.shape(0) != n)
                throw py::value_error(fmt::format("actions: one per environment ({})", n));
@@ -158,7 +159,7 @@ void bind_env(py::module_& m) {
              auto mt = mission.mutable_unchecked<1>();
              auto ot = oracle.mutable_unchecked<1>();
              for (py::ssize_t i = 0; i < n; ++i) {
-               auto& env = v.envs[static_cast<std::size_t>(i)];
+               auto& env = *v.envs[static_cast<std::size_t>(i)];
                r(i) = env.step(act(i));
                d(i) = env.done();
                mt(i) = d(i) ? env.mission_time_s() : std::nan("");
@@ -168,17 +169,17 @@ void bind_env(py::module_& m) {
              auto pp = p.mutable_unchecked<1>();
              auto oa = oracle_action.mutable_unchecked<1>();
              for (py::ssize_t i = 0; i < n; ++i) {
-               pp(i) = v.envs[static_cast<std::size_t>(i)].p();
-               oa(i) = v.envs[static_cast<std::size_t>(i)].oracle_action();
+               pp(i) = v.envs[static_cast<std::size_t>(i)]->p();
+               oa(i) = v.envs[static_cast<std::size_t>(i)]->oracle_action();
              }
-             return py::make_tuple(v.observations(), rewards, done,
-                                   py::dict("p"_a = p, "oracle_action"_a = oracle_action,
-                                            "mission_time_s"_a = mission,
-                                            "oracle_time_s"_a = oracle));
+             return py::make_tuple(
+                 v.observations(), rewards, done,
+                 py::dict("p"_a = p, "oracle_action"_a = oracle_action,
+                          "mission_time_s"_a = mission, "oracle_time_s"_a = oracle));
            })
       .def_property_readonly("size", [](const VecCore& v) { return v.envs.size(); })
-      .def_property_readonly("poi_count", [](const VecCore& v) { return v.envs[0].poi_count(); })
-      .def_property_readonly("day_count", [](const VecCore& v) { return v.envs[0].day_count(); });
+      .def_property_readonly("poi_count", [](const VecCore& v) { return v.envs[0]->poi_count(); })
+      .def_property_readonly("day_count", [](const VecCore& v) { return v.envs[0]->day_count(); });
 }
 
 }  // namespace staygo::python

@@ -19,8 +19,8 @@ EnvCore::EnvCore(cli::ResolvedSetup setup, int trace, int first_day, EnvConfig c
   neighbours_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j)
-      if (i != j && mission::distance_m(setup_.plan.pois[i], setup_.plan.pois[j]) <=
-                        config_.neighbourhood_m)
+      if (i != j &&
+          mission::distance_m(setup_.plan.pois[i], setup_.plan.pois[j]) <= config_.neighbourhood_m)
         neighbours_[i].push_back(static_cast<int>(j));
   events_ = world::generate_trace(*setup_.world, static_cast<std::uint64_t>(trace_));
 }
@@ -51,8 +51,8 @@ void EnvCore::reset(std::optional<int> trace, std::optional<int> day) {
   today_visits_.assign(n, 0);
   today_events_.assign(n, 0);
   today_ = std::make_unique<sim::TraceDay>(events_, day_);
-  const sim::MissionRequest request{setup_.start_clock_s, day_,
-                                    static_cast<std::uint64_t>(trace_), false};
+  const sim::MissionRequest request{setup_.start_clock_s, day_, static_cast<std::uint64_t>(trace_),
+                                    false};
   // The oracle on the same events, for info and RI.
   sim::MissionResult best;
   sim::fly_mission(*setup_.mission, oracle_, *today_, request, best);

@@ -16,32 +16,35 @@
 namespace staygo::python {
 
 struct EnvConfig {
-  int history = 5;                 // K: outcomes remembered per (POI, hour), the latest days
-  double neighbourhood_m = 75.0;   // POIs within this distance are neighbours (8 on the grid)
+  int history = 5;                // K: outcomes remembered per (POI, hour), the latest days
+  double neighbourhood_m = 75.0;  // POIs within this distance are neighbours (8 on the grid)
 };
 
 // The observation, in this order (kObservationSize values).
 enum Observation : int {
-  obs_poi,            // POI index, 1-based
-  obs_x_m,            // POI position, metres east of home
-  obs_y_m,            // metres north of home
-  obs_hour,           // hour of day sensing started
-  obs_clock_s,        // seconds since midnight
-  obs_proc_s,         // procT
-  obs_penalty_s,      // penaltyT of this POI's leg
-  obs_gain_s,         // time going saves when no event follows
-  obs_rate,           // events / visits remembered at this POI and hour (0 when none)
-  obs_visits,         // visits remembered at this POI and hour (0..K)
-  obs_near_rate,      // the same pooled over the neighbours at this hour
-  obs_near_visits,    // visits remembered there
-  obs_today_rate,     // events / visits at the neighbours earlier in this mission
-  obs_day,            // campaign day
+  obs_poi,          // POI index, 1-based
+  obs_x_m,          // POI position, metres east of home
+  obs_y_m,          // metres north of home
+  obs_hour,         // hour of day sensing started
+  obs_clock_s,      // seconds since midnight
+  obs_proc_s,       // procT
+  obs_penalty_s,    // penaltyT of this POI's leg
+  obs_gain_s,       // time going saves when no event follows
+  obs_rate,         // events / visits remembered at this POI and hour (0 when none)
+  obs_visits,       // visits remembered at this POI and hour (0..K)
+  obs_near_rate,    // the same pooled over the neighbours at this hour
+  obs_near_visits,  // visits remembered there
+  obs_today_rate,   // events / visits at the neighbours earlier in this mission
+  obs_day,          // campaign day
   kObservationSize
 };
 
 class EnvCore {
  public:
   EnvCore(cli::ResolvedSetup setup, int trace, int first_day, EnvConfig config);
+  // The oracle and the stepper point into the members: an EnvCore stays where it was made.
+  EnvCore(const EnvCore&) = delete;
+  EnvCore& operator=(const EnvCore&) = delete;
 
   // Starts the mission of `day` (default: the day after the last one; after the world's last
   // day, day 0 of the next trace with an empty memory). A new trace also empties the memory.
@@ -91,7 +94,7 @@ class EnvCore {
   std::vector<std::uint8_t> ring_;
   std::vector<int> count_;
   std::vector<int> next_;
-  std::vector<std::vector<int>> neighbours_;  // per POI (0-based): neighbours, 0-based
+  std::vector<std::vector<int>> neighbours_;      // per POI (0-based): neighbours, 0-based
   std::vector<int> today_visits_, today_events_;  // per POI this mission (0/1)
 };
 

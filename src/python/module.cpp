@@ -15,20 +15,20 @@
 #include <optional>
 #include <thread>
 
+#include "advisor/advisor.hpp"
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
 #include "cli/missions.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
-#include "report/report.hpp"
 #include "experiments/reproduce.hpp"
-#include "report/summary.hpp"
 #include "mission/plan_io.hpp"
 #include "policies/registry.hpp"
 #include "policies/static_policies.hpp"
 #include "python/options.hpp"
 #include "python/python_policy.hpp"
-#include "advisor/advisor.hpp"
+#include "report/report.hpp"
+#include "report/summary.hpp"
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
@@ -184,9 +184,9 @@ py::dict simulate(const py::dict& options, const py::object& policy) {
                                "clock_s"_a = doubles(clock_s), "decision"_a = decision,
                                "event"_a = array_of(event), "gain_s"_a = doubles(gain_s),
                                "penalty_s"_a = doubles(penalty_s)),
-      "timeline"_a = py::dict("t_s"_a = doubles(t_s), "clock_s"_a = doubles(at_s),
-                              "clock"_a = clock, "kind"_a = kind, "poi"_a = array_of(at_poi),
-                              "detail"_a = detail));
+      "timeline"_a =
+          py::dict("t_s"_a = doubles(t_s), "clock_s"_a = doubles(at_s), "clock"_a = clock,
+                   "kind"_a = kind, "poi"_a = array_of(at_poi), "detail"_a = detail));
 }
 
 py::dict run(const py::dict& options, const py::object& policy) {
@@ -303,8 +303,9 @@ class Simulator {
   const world::Trace& trace_of(int trace) {
     auto it = traces_.find(trace);
     if (it == traces_.end())
-      it = traces_.emplace(trace, world::generate_trace(*setup_.world,
-                                                        static_cast<std::uint64_t>(trace)))
+      it = traces_
+               .emplace(trace,
+                        world::generate_trace(*setup_.world, static_cast<std::uint64_t>(trace)))
                .first;
     return it->second;
   }
@@ -407,9 +408,10 @@ struct PyAdvisor {
 };
 
 py::dict settings_dict(const storage::Settings& s) {
-  return py::dict("policy"_a = s.policy, "regressor"_a = s.regressor,
-                  "memory"_a = s.memory ? py::object(py::int_(*s.memory)) : py::object(py::str("inf")),
-                  "reset"_a = s.reset, "op_time_s"_a = s.op_time_s, "seed"_a = s.seed);
+  return py::dict(
+      "policy"_a = s.policy, "regressor"_a = s.regressor,
+      "memory"_a = s.memory ? py::object(py::int_(*s.memory)) : py::object(py::str("inf")),
+      "reset"_a = s.reset, "op_time_s"_a = s.op_time_s, "seed"_a = s.seed);
 }
 
 std::unique_ptr<PyAdvisor> advisor_open(const std::string& path, const py::dict& options) {
@@ -438,8 +440,8 @@ py::dict advisor_begin(PyAdvisor& a, const py::object& start, const std::optiona
     start_clock_s = start.cast<double>();
   }
   a.setup.emplace(resolve_setup(options, false, false, "Advisor.begin_mission"));
-  auto estimates = value_or_raise(
-      a.get().begin_mission(*a.setup->mission, start_clock_s, day, trace));
+  auto estimates =
+      value_or_raise(a.get().begin_mission(*a.setup->mission, start_clock_s, day, trace));
   std::vector<int> poi, hour;
   std::vector<double> p;
   py::list decision;
@@ -463,6 +465,7 @@ py::dict advice_dict(const storage::Advice& a) {
 
 }  // namespace
 
+void bind_env(py::module_& m);  // env_bindings.cpp
 
 }  // namespace staygo::python
 
@@ -483,8 +486,9 @@ PYBIND11_MODULE(_staygo, m) {
       .def_readonly("y_m", &Visit::y_m, "POI position north of home, metres")
       .def_readonly("results", &Visit::results, "this mission's Outcomes so far")
       .def("__repr__", [](const Visit& v) {
-        return fmt::format("Visit(poi={}, hour={}, clock_s={:.3f}, gain_s={:.3f}, penalty_s={:.3f})",
-                           v.poi, v.hour, v.clock_s, v.gain_s, v.penalty_s);
+        return fmt::format(
+            "Visit(poi={}, hour={}, clock_s={:.3f}, gain_s={:.3f}, penalty_s={:.3f})", v.poi,
+            v.hour, v.clock_s, v.gain_s, v.penalty_s);
       });
   py::class_<Outcome>(m, "Outcome", "A visit's decision and whether its result was an event.")
       .def_readonly("poi", &Outcome::poi)
@@ -500,8 +504,9 @@ PYBIND11_MODULE(_staygo, m) {
       });
 
   py::class_<Setup>(m, "Setup", "An experiment setup (config/paper.toml's shape).")
-      .def_static("paper", [] { return Setup{experiments::paper_setup()}; },
-                  "The built-in paper setup (config/paper.toml).")
+      .def_static(
+          "paper", [] { return Setup{experiments::paper_setup()}; },
+          "The built-in paper setup (config/paper.toml).")
       .def_static("from_toml", &setup_from_toml, py::arg("path"),
                   "A setup TOML file of config/paper.toml's shape.")
       .def("options", &Setup::options,
@@ -519,10 +524,9 @@ PYBIND11_MODULE(_staygo, m) {
                              })
       .def_property_readonly("learner",
                              [](const Setup& s) {
-                               return py::dict("regressor"_a = s.config.regressor,
-                                               "memory"_a = s.config.memory,
-                                               "reset"_a = s.config.reset,
-                                               "op_time_s"_a = s.config.op_time_s);
+                               return py::dict(
+                                   "regressor"_a = s.config.regressor, "memory"_a = s.config.memory,
+                                   "reset"_a = s.config.reset, "op_time_s"_a = s.config.op_time_s);
                              })
       .def_property_readonly("scenarios",
                              [](const Setup& s) {
@@ -544,8 +548,7 @@ PYBIND11_MODULE(_staygo, m) {
             if (poi < 1 || poi > w.poi_count() || hour < 0 || hour > 23 || day < 0 ||
                 day >= w.day_count())
               throw py::index_error(fmt::format("p({}, {}, {}): POI 1..{}, hour 0..23, day 0..{}",
-                                                poi, hour, day, w.poi_count(),
-                                                w.day_count() - 1));
+                                                poi, hour, day, w.poi_count(), w.day_count() - 1));
             return w.p(day, poi, hour);
           },
           py::arg("poi"), py::arg("hour"), py::arg("day") = 0,
@@ -571,8 +574,7 @@ PYBIND11_MODULE(_staygo, m) {
           "The trace of seed k (staygo traces --seed k): events as a bool array [day, poi - 1, "
           "hour].")
       .def("__repr__", [](const world::World& w) {
-        return fmt::format("World('{}', days={}, pois={})", w.name(), w.day_count(),
-                           w.poi_count());
+        return fmt::format("World('{}', days={}, pois={})", w.name(), w.day_count(), w.poi_count());
       });
 
   m.def(
@@ -585,7 +587,8 @@ PYBIND11_MODULE(_staygo, m) {
       "A built-in world (stable, changing, flip7, drift, seasonal, moving) or a TOML world file "
       "on a plan.");
   m.def("builtin_worlds", &world::builtin_world_names, "The built-in worlds' names.");
-  m.def("policy_names", &policies::policy_names, "The registered policies, as --policy lists them.");
+  m.def("policy_names", &policies::policy_names,
+        "The registered policies, as --policy lists them.");
   m.def(
       "load_plan",
       [](const std::string& plan) { return plan_dict(value_or_raise(mission::load_plan(plan))); },
@@ -654,8 +657,7 @@ PYBIND11_MODULE(_staygo, m) {
               s = a.get().end_mission(end_clock_s);
             }
             auto summary = value_or_raise(std::move(s));
-            return py::dict("id"_a = summary.id, "day"_a = summary.day,
-                            "visits"_a = summary.visits,
+            return py::dict("id"_a = summary.id, "day"_a = summary.day, "visits"_a = summary.visits,
                             "daily_penalty_s"_a = summary.daily_penalty_s,
                             "reset"_a = summary.reset);
           },
@@ -663,8 +665,8 @@ PYBIND11_MODULE(_staygo, m) {
           "Closes the mission and stores it in one transaction: id, day, visits, "
           "daily_penalty_s, reset.")
       .def("abandon_mission", [](PyAdvisor& a) { a.get().abandon_mission(); })
-      .def("close", [](PyAdvisor& a) { a.advisor.reset(); }, "Closes the store.");
+      .def(
+          "close", [](PyAdvisor& a) { a.advisor.reset(); }, "Closes the store.");
 
   bind_env(m);
-
 }

@@ -44,8 +44,8 @@ void apply_options(CLI::App& app, const py::dict& options, const std::string& wh
         std::replace(n.begin(), n.end(), '-', '_');
         known.push_back(n.substr(2));
       }
-      throw py::value_error(fmt::format("{}: unknown option '{}' (options: {})", what, name,
-                                        fmt::join(known, ", ")));
+      throw py::value_error(
+          fmt::format("{}: unknown option '{}' (options: {})", what, name, fmt::join(known, ", ")));
     }
     args.push_back(option);
     args.push_back(option_text(value));

@@ -14,8 +14,8 @@ policies::Decision parse_decision(const py::handle& value) {
     if (text == "wait") return policies::Decision::wait;
     if (text == "go") return policies::Decision::go;
   }
-  throw py::value_error(fmt::format("a policy returns 'wait' or 'go', not {}",
-                                    py::repr(value).cast<std::string>()));
+  throw py::value_error(
+      fmt::format("a policy returns 'wait' or 'go', not {}", py::repr(value).cast<std::string>()));
 }
 
 namespace {
@@ -95,13 +95,9 @@ policies::Decision PythonPolicy::decide(const policies::VisitContext& visit) {
 
 void PythonPolicy::observe(const policies::VisitOutcome& visit) {
   py::gil_scoped_acquire gil;
-  Outcome o{visit.poi,
-            visit.hour,
-            visit.clock_s,
-            std::string(policies::to_string(visit.decision)),
-            visit.event,
-            visit.gain_s,
-            visit.penalty_s};
+  Outcome o{
+      visit.poi,   visit.hour,   visit.clock_s,  std::string(policies::to_string(visit.decision)),
+      visit.event, visit.gain_s, visit.penalty_s};
   auto object = py::cast(std::move(o));
   results_.append(object);
   if (!observe_.is_none()) observe_(object);

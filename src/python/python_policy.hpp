@@ -13,8 +13,8 @@ namespace staygo::python {
 
 // What a Python policy sees at a POI: what the drone knows when it decides.
 struct Visit {
-  int poi = 0;     // 1-based, in visiting order
-  int hour = 0;    // hour of day sensing started
+  int poi = 0;   // 1-based, in visiting order
+  int hour = 0;  // hour of day sensing started
   double clock_s = 0;
   double gain_s = 0;     // saved by going when no event follows
   double penalty_s = 0;  // penaltyT: lost by going when an event follows

@@ -135,7 +135,7 @@ def test_policy_object_sees_outcomes_and_missions():
             assert len(mission["visits"]) == 50
 
     python = staygo.run(Counting(), traces=(0, 0), days=(0, 4))
-    assert seen == {"begin": 31, "observe": 31 * 50, "end": 31}  # every day is flown
+    assert seen == {"begin": 5, "observe": 5 * 50, "end": 5}  # days 0..4
     go = staygo.run("go", traces=(0, 0), days=(0, 4))
     assert (python["mission_time_s"] == go["mission_time_s"]).all()
 

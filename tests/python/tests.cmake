@@ -11,3 +11,7 @@ foreach(file ${python_tests})
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;STAYGO_BINARY=$<TARGET_FILE:staygo>;STAYGO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 900)
 endforeach()
+# test_dqn exits 77 when PyTorch is not installed: reported as skipped.
+if(TEST python_dqn)
+  set_tests_properties(python_dqn PROPERTIES SKIP_RETURN_CODE 77)
+endif()
