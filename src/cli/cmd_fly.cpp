@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "advisor/advisor.hpp"
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/option_checks.hpp"
@@ -47,14 +48,14 @@ struct EventsSpec {
 };
 
 Expected<EventsSpec> parse_events(const std::string& text) {
-  const auto bad = Error{fmt::format("--events {}: expected trace:K:DAY", text)};
+  const auto bad = Error{fmt::format("--events {}: expected trace:K:DAY", quote_value(text))};
   if (!text.starts_with("trace:")) return bad;
   const std::string rest = text.substr(6);
   const auto colon = rest.find(':');
   if (colon == std::string::npos) return bad;
   const auto k = parse_int(rest.substr(0, colon));
   const auto d = parse_int(rest.substr(colon + 1));
-  if (!k || !d || *k < 0 || *d < 0) return bad;
+  if (!k || !d || *k < 0 || *d < 0 || *k > kIntMax || *d > kIntMax) return bad;
   return EventsSpec{static_cast<int>(*k), static_cast<int>(*d)};
 }
 
@@ -151,8 +152,7 @@ int run_fly(const FlyOptions& o) {
   };
   flight::FlightParams params;
   if (!o.setup.params_file.empty()) {
-    std::ifstream in(o.setup.params_file);
-    if (auto p = flight::parse_param_file(in, o.setup.params_file)) params = p->params;
+    if (auto p = flight::load_param_file(o.setup.params_file)) params = p->params;
   }
   executor::LinkOptions link_options;
   link_options.heartbeat_timeout_s = o.link_timeout_s;
@@ -247,7 +247,8 @@ const Registration registration{
                      "Write the mission log (for 'staygo record') to this CSV");
       app.add_flag("--json", o->json, "Print JSON (as 'staygo simulate --json') instead of text");
       app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(whole_number(1, 255));
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
           ->capture_default_str()
           ->check(finite_positive(1000, "Hz"));

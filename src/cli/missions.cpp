@@ -15,8 +15,10 @@ void RunOptions::add_to(CLI::App& app) {
   policy.add_to(app);
   setup.add_to(app);
   app.add_option("--traces", traces, "Trace indices A-B (trace k from seed k)")
-      ->capture_default_str();
-  app.add_option("--days", days, "Days A-B to print (default: all days of the world)");
+      ->capture_default_str()
+      ->check(int_range(0, kIntMax));
+  app.add_option("--days", days, "Days A-B to print (default: all days of the world)")
+      ->check(int_range(0, limits::kMaxDays - 1));
   app.add_option("--db", db_file,
                  "Experience store: the learned policy reads and writes it (continues its days)");
 }
@@ -99,10 +101,11 @@ void SimulateOptions::add_to(CLI::App& app) {
   setup.add_to(app);
   app.add_option("--trace", trace, "Trace index K: the trace generated from seed K")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number(0, kIntMax));
   app.add_option("--trace-file", trace_file, "Replay this trace CSV instead (day,poi,hour,event)");
   app.add_option("--day", day, "Day of the campaign to fly (a learner flies days 0..D-1 first)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(whole_number(0, limits::kMaxDays - 1));
 }
 
 namespace {
@@ -110,8 +113,9 @@ namespace {
 Expected<world::Trace> load_or_generate_trace(const std::string& file, const world::World& world,
                                               int seed) {
   if (file.empty()) return world::generate_trace(world, static_cast<std::uint64_t>(seed));
-  std::ifstream in(file);
-  if (!in) return Error{fmt::format("{}: cannot open the trace file", file)};
+  auto text = read_input_file(file, "trace");
+  if (!text) return text.error();
+  std::istringstream in(*text);
   return world::parse_trace_csv(in, file);
 }
 

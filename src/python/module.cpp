@@ -9,16 +9,17 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "advisor/advisor.hpp"
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
 #include "cli/missions.hpp"
+#include "core/input_file.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "experiments/reproduce.hpp"
@@ -81,8 +82,8 @@ struct Setup {
 };
 
 Setup setup_from_toml(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) raise_error(Error{fmt::format("{}: cannot open the setup file", path)});
+  auto text = value_or_raise(read_input_file(path, "setup"));
+  std::istringstream in(text);
   return {value_or_raise(experiments::parse_setup_toml(in, path))};
 }
 
@@ -597,8 +598,8 @@ PYBIND11_MODULE(_staygo, m) {
   m.def(
       "trace_from_csv",
       [](const std::string& path) {
-        std::ifstream in(path);
-        if (!in) raise_error(Error{fmt::format("{}: cannot open the trace file", path)});
+        auto text = value_or_raise(read_input_file(path, "trace"));
+        std::istringstream in(text);
         return trace_array(value_or_raise(world::parse_trace_csv(in, path)));
       },
       py::arg("path"), "A trace CSV (day,poi,hour,event) as a bool array [day, poi - 1, hour].");

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/limits.hpp"
 #include "core/text.hpp"
 #include "mission/plan.hpp"
 #include "world/world.hpp"
@@ -37,9 +38,11 @@ class Reader {
       if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
       std::string list;
       for (auto a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
+      const auto close = closest_name(key.str(), allowed);
       return error(key.source(),
                    path.empty() ? std::string(key.str()) : path + "." + std::string(key.str()),
-                   fmt::format("unknown key (expected one of: {})", list));
+                   close ? fmt::format("unknown key (did you mean '{}'?)", *close)
+                         : fmt::format("unknown key (expected one of: {})", list));
     }
     return Ok{};
   }
@@ -56,7 +59,11 @@ class Reader {
 
   Expected<double> number(const toml::node& node, const std::string& key) const {
     if (node.is_integer()) return static_cast<double>(node.as_integer()->get());
-    if (node.is_floating_point()) return node.as_floating_point()->get();
+    if (node.is_floating_point()) {
+      const double v = node.as_floating_point()->get();
+      if (std::isfinite(v)) return v;
+      return error(node.source(), key, fmt::format("{} is not a finite number of metres", v));
+    }
     return error(node.source(), key, "expected a number");
   }
 
@@ -84,6 +91,7 @@ class Reader {
       }
       if (n.is_string()) {
         for (auto part : split_csv(n.as_string()->get())) {
+          // int bounds here (no wrapping); add_range then names the plan's or the day's bound.
           const auto range = parse_int_range(part);
           if (!range) return error(n.source(), key, range.error().message);
           if (auto s = add_range(n, range->first, range->last); !s) return s;
@@ -211,9 +219,15 @@ Expected<std::vector<RuleCells>> read_rules(const Reader& r, const toml::node& n
       if (!region_node->is_string())
         return r.error(region_node->source(), at + ".region", "expected a region name");
       const auto it = regions.find(region_node->as_string()->get());
-      if (it == regions.end())
-        return r.error(region_node->source(), at + ".region",
-                       fmt::format("unknown region '{}'", region_node->as_string()->get()));
+      if (it == regions.end()) {
+        std::vector<std::string> names;
+        for (const auto& [region_name, unused] : regions) names.push_back(region_name);
+        const auto close = closest_name(region_node->as_string()->get(), names);
+        return r.error(
+            region_node->source(), at + ".region",
+            fmt::format("unknown region '{}'{}", quote_value(region_node->as_string()->get()),
+                        close ? fmt::format(" (did you mean '{}'?)", *close) : ""));
+      }
       cells.pois = it->second;
     }
     if (const auto* h = rule->get("hours")) {
@@ -275,8 +289,11 @@ void apply_schedule(World& world, const std::vector<Keyframe>& keys, Interpolati
     const Keyframe* to = nullptr;
     int from_day = 0;
     int to_day = 0;
-    for (std::size_t k = 0; k < m; ++k)
-      if (keys[k].day <= phase) from = &keys[k];
+    // The last keyframe on or before phase (keyframe days increase): a binary search, since a
+    // periodic schedule may have as many keyframes as days.
+    const auto after = std::upper_bound(keys.begin(), keys.end(), phase,
+                                        [](int d, const Keyframe& key) { return d < key.day; });
+    if (after != keys.begin()) from = &*(after - 1);
     if (from == nullptr) {  // before the first keyframe
       if (!period) {
         set_day(day, keys.front().table, keys.front().table, 0.0);
@@ -312,12 +329,14 @@ void apply_schedule(World& world, const std::vector<Keyframe>& keys, Interpolati
 
 Expected<World> parse_world_toml(std::istream& in, const std::string& source,
                                  const mission::Plan& plan) {
-  const std::string text(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>{});
+  const std::string text_read(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>{});
+  const std::string_view text = skip_bom(text_read);
   toml::table root;
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    return Error{fmt::format("{}:{}: {}", source, e.source().begin.line, e.description())};
+    return Error{fmt::format("{}:{}: invalid TOML: {}", source, e.source().begin.line,
+                             quote_value(e.description(), 120))};
   }
   const Reader r(source, plan);
   if (auto s = r.check_keys(
@@ -335,9 +354,15 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
   const auto* days_node = root.get("days");
   if (!days_node) return Error{fmt::format("{}: days: missing (the number of days)", source)};
   if (!days_node->is_integer() || days_node->as_integer()->get() < 1 ||
-      days_node->as_integer()->get() > 100000)
-    return r.error(days_node->source(), "days", "expected a whole number of days, 1..100000");
+      days_node->as_integer()->get() > limits::kMaxDays)
+    return r.error(days_node->source(), "days",
+                   fmt::format("expected a whole number of days, 1..{}", limits::kMaxDays));
   const int day_count = static_cast<int>(days_node->as_integer()->get());
+  if (static_cast<std::int64_t>(day_count) * r.poi_count() * 24 > limits::kMaxWorldCells)
+    return r.error(days_node->source(), "days",
+                   fmt::format("{} days x {} POIs x 24 hours is more than the {} probabilities a "
+                               "world may have",
+                               day_count, r.poi_count(), limits::kMaxWorldCells));
 
   double initial = 0.0;
   if (const auto* node = root.get("default_probability")) {
@@ -400,15 +425,18 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
       } else if (v == "cosine") {
         how = Interpolation::cosine;
       } else {
+        const auto close = value ? closest_name(v, {"step", "linear", "cosine"}) : std::nullopt;
         return r.error(node->source(), "schedule.interpolation",
-                       "expected \"step\", \"linear\" or \"cosine\"");
+                       close ? fmt::format("unknown interpolation '{}' (did you mean '{}'?)",
+                                           quote_value(v), *close)
+                             : "expected \"step\", \"linear\" or \"cosine\"");
       }
     }
     if ((period_node = table->get("period_days"))) {
       if (!period_node->is_integer() || period_node->as_integer()->get() < 1 ||
-          period_node->as_integer()->get() > 100000)
+          period_node->as_integer()->get() > limits::kMaxDays)
         return r.error(period_node->source(), "schedule.period_days",
-                       "expected a whole number of days, 1..100000");
+                       fmt::format("expected a whole number of days, 1..{}", limits::kMaxDays));
       period = static_cast<int>(period_node->as_integer()->get());
     }
   }
@@ -428,7 +456,7 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
     if (!day_node) return r.error(key->source(), at, "day: missing");
     // A periodic schedule's keyframes are bounded by the period (checked below), others by
     // the world's days.
-    const long long last_day = period ? 100000 : day_count - 1;
+    const long long last_day = period ? limits::kMaxDays : day_count - 1;
     if (!day_node->is_integer() || day_node->as_integer()->get() < 0 ||
         day_node->as_integer()->get() > last_day)
       return r.error(day_node->source(), at + ".day",
@@ -439,6 +467,11 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
                      fmt::format("day {} does not come after the previous keyframe's day {} "
                                  "(keyframe days must increase)",
                                  day, keys.back().day));
+    if (static_cast<std::int64_t>(i + 1) * r.poi_count() * 24 > limits::kMaxWorldCells)
+      return r.error(key_node.source(), at,
+                     fmt::format("{} keyframes x {} POIs x 24 hours is more than the {} "
+                                 "probabilities a world may have",
+                                 i + 1, r.poi_count(), limits::kMaxWorldCells));
     Keyframe frame{day, DayTable(static_cast<std::size_t>(r.poi_count()) * 24, initial)};
     paint(frame.table, rules);  // the rules shared by every keyframe first
     if (const auto* own = key->get("rules")) {
