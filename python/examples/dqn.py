@@ -141,7 +141,7 @@ def metrics(ri):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--steps", type=int, default=300_000, help="training transitions")
+    parser.add_argument("--steps", type=int, default=100_000, help="training transitions")
     parser.add_argument("--traces", type=int, default=5, help="evaluation traces 0..K-1")
     parser.add_argument("--worlds", default=",".join(staygo.builtin_worlds()))
     parser.add_argument("--json", help="write the results here")
@@ -170,10 +170,8 @@ def main(argv=None):
         ri = np.concatenate([evaluate(agent, w, s, range(args.traces)) for s in scenarios])
         row = {"dqn": metrics(ri)}
         for p in ("learned", "perceptron", "adaptive"):
-            m = bench["worlds"][w]["policies"][p]["all"] if "worlds" in bench else None
-            if m:
-                row[p] = {"mean": m["mean_ri_percent"], "median": m["median_ri_percent"],
-                          "worst": m["max_ri_percent"]}
+            m = bench["worlds_metrics"][w]["policies"][p]["all_scenarios"]["ri_percent"]
+            row[p] = {"mean": m["mean"], "median": m["median"], "worst": m["max"]}
         results["worlds"][w] = row
         for p, m in row.items():
             print(f"{w:<9} {p:<11} {m['mean']:.2f} / {m['median']:.2f} / {m['worst']:.1f}")

@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <optional>
+#include <sstream>
 
 #include "advisor/advisor.hpp"
+#include "cli/checks.hpp"
+#include "core/input_file.hpp"
+#include "core/limits.hpp"
 #include "core/text.hpp"
 #include "world/trace.hpp"
 
