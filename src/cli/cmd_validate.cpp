@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/setup_options.hpp"
@@ -87,7 +88,8 @@ const Registration registration{
                      "Calibration table CSV instead of the model");
       app.add_option("--proc-time", o->proc_s,
                      "procT values, seconds (v1: default 8 10 12; v2: 10)")
-          ->delimiter(',');
+          ->delimiter(',')
+          ->check(finite_number(0.0, 86400.0));
       app.add_option("--timeline", o->timeline_file, "Write the (first) timeline to this CSV");
       app.add_flag("--json", o->json, "Print JSON instead of text");
       return [o] { return run_validate(*o); };

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/checks.hpp"
 #include "learning/regressor.hpp"
 #include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
@@ -42,7 +43,7 @@ void PolicyOptions::add_learned_to(CLI::App& app) {
   op_time_option = app.add_option("--op-time", op_time_s,
                                   "Learned policy: opT, seconds (context of hours to fit)")
                        ->capture_default_str()
-                       ->check(CLI::NonNegativeNumber);
+                       ->check(finite_number(0.0, 86400.0));  // opT: at most a day
 }
 
 Expected<policies::PerceptronConfig> perceptron_config(const PolicyOptions& options) {

@@ -5,12 +5,17 @@
 
 #include <fstream>
 
+#include "cli/checks.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "mission/plan_io.hpp"
 #include "world/world.hpp"
 
 namespace staygo::cli {
+
+// A time per POI (senseT, procT, actionT) or opT: finite, and at most a day (a longer one is a
+// typo, and 1e308 s overflows the mission clock).
+constexpr double kMaxTaskTime_s = 86400.0;
 
 SetupOptions::SetupOptions()
     : proc_s(experiments::paper_setup().tasks.proc_s),
@@ -38,13 +43,13 @@ void SetupOptions::add_to(CLI::App& app, bool with_world, bool with_scenario) {
   }
   app.add_option("--proc-time", proc_s, "procT: processing time per POI, seconds")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0.0, kMaxTaskTime_s));
   app.add_option("--sense-time", sense_s, "senseT: sensing time per POI, seconds")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0.0, kMaxTaskTime_s));
   app.add_option("--action-time", action_s, "actionT: action time after an event, seconds")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0.0, kMaxTaskTime_s));
 }
 
 Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(

@@ -151,6 +151,11 @@ TEST(Cli, HeldOutSweepFindsAreRefusedNamingTheOptionOrCommand) {
       {"simulate --policy go --start ''", "--start: an empty value"},
       {"simulate --policy go --params ''", "--params: an empty value"},
       {"simulate --policy go --timeline ''", "--timeline: an empty value"},
+      {"simulate --policy go --proc-time nan", "--proc-time"},
+      {"simulate --policy go --sense-time 1e308", "--sense-time"},
+      {"simulate --policy go --action-time inf", "--action-time"},
+      {"run --policy learned --traces 0-0 --days 0-1 --op-time nan", "--op-time"},
+      {"validate v1 --proc-time 8,nan", "--proc-time"},
   };
   for (const auto& [args, names] : cases) {
     const auto out = run(args);
