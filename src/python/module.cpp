@@ -258,13 +258,19 @@ class Simulator {
     const auto& events = trace_of(trace);
     std::unique_ptr<policies::Policy> owned;
     if (py::isinstance<py::str>(policy)) {
-      cli::PolicyOptions o;
-      CLI::App app;
-      o.add_to(app);
-      py::dict options;
-      options["policy"] = policy;
-      apply_options(app, options, "Simulator.fly");
-      owned = value_or_raise(cli::make_policy(o, *setup_.world));
+      // A name's options are read once (building the CLI11 options costs more than a mission).
+      const auto name = policy.cast<std::string>();
+      auto it = policy_options_.find(name);
+      if (it == policy_options_.end()) {
+        auto o = std::make_unique<cli::PolicyOptions>();
+        CLI::App app;
+        o->add_to(app);
+        py::dict options;
+        options["policy"] = policy;
+        apply_options(app, options, "Simulator.fly");
+        it = policy_options_.emplace(name, std::move(o)).first;
+      }
+      owned = value_or_raise(cli::make_policy(*it->second, *setup_.world));
     } else {
       owned = std::make_unique<PythonPolicy>(policy);
     }
@@ -313,6 +319,7 @@ class Simulator {
 
   cli::ResolvedSetup setup_;
   std::map<int, world::Trace> traces_;
+  std::map<std::string, std::unique_ptr<cli::PolicyOptions>> policy_options_;
   sim::MissionResult result_;
 };
 
