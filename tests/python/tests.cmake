@@ -8,7 +8,7 @@ foreach(file ${python_tests})
   add_test(NAME ${test_name}
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
   set_tests_properties(${test_name} PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;STAYGO_BINARY=$<TARGET_FILE:staygo>;STAYGO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;STAYGO_BINARY=$<TARGET_FILE:staygo>;STAYGO_SOURCE_DIR=${PROJECT_SOURCE_DIR};STAYGO_BUILD_DIR=${CMAKE_BINARY_DIR}"
     TIMEOUT 900)
 endforeach()
 # test_dqn exits 77 when PyTorch is not installed: reported as skipped.
