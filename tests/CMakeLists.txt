@@ -48,3 +48,8 @@ add_test(NAME cli.adversarial_inputs
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/adversarial_inputs.py
                  $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.adversarial_inputs PROPERTIES TIMEOUT 3000)
+
+# The Python module's pytest suites (tests/python), when the module is built.
+if(STAYGO_WITH_PYTHON)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/python/tests.cmake)
+endif()
