@@ -7,11 +7,6 @@ function(staygo_warnings target)
   endif()
 endfunction()
 
-# STAYGO_SANITIZE applies to every target from the top-level CMakeLists.txt; kept so module
-# files can say which targets the sanitizer build is for.
-function(staygo_sanitize target)
-endfunction()
-
 function(staygo_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;LIBS" ${ARGN})
   if(M_SOURCES)
@@ -19,7 +14,6 @@ function(staygo_module name)
     target_include_directories(staygo_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(staygo_${name} PUBLIC ${M_DEPS} ${M_LIBS})
     staygo_warnings(staygo_${name})
-    staygo_sanitize(staygo_${name})
   else()
     add_library(staygo_${name} INTERFACE)
     target_include_directories(staygo_${name} INTERFACE ${PROJECT_SOURCE_DIR}/src)

@@ -24,7 +24,6 @@ foreach(dir ${module_dirs})
     STAYGO_CALIBRATION_DIR="${PROJECT_SOURCE_DIR}/config/calibration"
     STAYGO_BINARY="$<TARGET_FILE:staygo>")
   staygo_warnings(test_${module})
-  staygo_sanitize(test_${module})
   add_dependencies(test_${module} staygo)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()

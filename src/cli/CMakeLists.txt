@@ -13,4 +13,3 @@ target_link_libraries(staygo PRIVATE ${cli_deps} CLI11::CLI11 fmt::fmt nlohmann_
 # At the top of the build tree: ./build/staygo.
 set_target_properties(staygo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 staygo_warnings(staygo)
-staygo_sanitize(staygo)

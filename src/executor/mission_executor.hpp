@@ -80,12 +80,11 @@ class MissionExecutor {
  public:
   MissionExecutor(VehicleLink& link, const sim::MissionSetup& setup, ExecutorOptions options,
                   Logger log);
-  // Flies the mission. policy.begin_mission and decide are called, not end_mission.
+  // Flies the mission. policy.begin_mission, decide and observe are called, not end_mission.
   Expected<sim::MissionResult> fly(policies::Policy& policy, Processing& processing,
                                    const FlightRequest& request);
 
  private:
-  struct Impl;
   VehicleLink& link_;
   const sim::MissionSetup& setup_;
   ExecutorOptions options_;

@@ -31,8 +31,6 @@ class AnomalyDetector {
   bool observe(double daily_penalty_s, std::uint64_t seed);
   // The current window, oldest first (for storing the detector's state).
   std::span<const double> window() const { return window_; }
-  // Restores a stored window (the onboard advisor resumes a campaign).
-  void restore_window(std::vector<double> window) { window_ = std::move(window); }
 
  private:
   ResetMethod method_;

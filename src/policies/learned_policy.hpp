@@ -8,7 +8,7 @@
 // it waits everywhere.
 //
 // For the onboard advisor: memory() loads and exports entries, estimate() is the current p̂,
-// detector_window()/restore_detector_window() save and restore the detector's state. The
+// detector_window() is the detector's state (tests read it). The
 // detector's Isolation Forest seed is derived from (config.seed, context.stream, day), so a
 // campaign's runs are deterministic and do not depend on which thread runs them.
 #include <cstdint>
@@ -63,9 +63,6 @@ class LearnedPolicy final : public Policy {
   double estimate(int poi, int hour) const;
   const std::vector<int>& context_hours() const { return hours_; }
   std::span<const double> detector_window() const { return detector_.window(); }
-  void restore_detector_window(std::vector<double> window) {
-    detector_.restore_window(std::move(window));
-  }
   // The Isolation Forest seed of a day's check.
   static std::uint64_t detector_seed(std::uint64_t seed, std::uint64_t stream, int day);
 
