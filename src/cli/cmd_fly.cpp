@@ -18,6 +18,7 @@
 #include "core/text.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/processing.hpp"
+#include "executor/recorded_flight.hpp"
 #include "sim/mission_log.hpp"
 #include "world/trace.hpp"
 
@@ -58,88 +59,127 @@ Expected<EventsSpec> parse_events(const std::string& text) {
   return EventsSpec{static_cast<int>(*k), static_cast<int>(*d)};
 }
 
-// The advisor's decisions as a simulator policy: the executor calls decide() only; the
-// mission is begun before takeoff and closed after landing, by run_fly.
-class AdvisorPolicy final : public policies::Policy {
- public:
-  explicit AdvisorPolicy(storage::Advisor& advisor) : advisor_(advisor) {}
-  std::string name() const override { return advisor_.policy().name(); }
-  policies::Decision decide(const policies::VisitContext& visit) override {
-    auto advice = advisor_.decide(visit.poi, visit.clock_s);
-    if (!advice) {
-      if (status_) status_ = advice.error();
-      return policies::Decision::wait;
-    }
-    return advice->decision;
-  }
-  // Each result goes to the advisor as soon as it is known, so the policy learns in flight.
-  void observe(const policies::VisitOutcome& visit) override {
-    if (!status_) return;
-    if (auto s = advisor_.record_visit(visit.poi, visit.clock_s, visit.decision, visit.event); !s)
-      status_ = s.error();
-  }
-  const Status& status() const { return status_; }
-
- private:
-  storage::Advisor& advisor_;
-  Status status_ = Ok{};
+// What the mission replays or runs at each POI, checked before anything flies.
+struct ProcessingSpec {
+  std::optional<EventsSpec> events;
+  std::optional<world::Trace> trace;  // with events
 };
 
-int run_fly(const FlyOptions& o) {
-  auto setup = resolve(o.setup);
-  if (!setup) return input_error(setup.error().message);
-  const auto& w = *setup->world;
+// Exit status on bad input (nonzero), else 0 with `out` filled.
+int parse_processing(const FlyOptions& o, const world::World& w, ProcessingSpec& out) {
   if (!o.process.empty() && !o.events.empty())
     return input_error("--process and --events are alternatives: give one");
   if (o.process.empty() && o.events.empty())
     return input_error("processing: give --process CMD or --events trace:K:DAY");
-  std::optional<EventsSpec> events_spec;
-  std::optional<world::Trace> trace;
-  if (!o.events.empty()) {
-    auto e = parse_events(o.events);
-    if (!e) return input_error(e.error().message);
-    events_spec = *e;
-    trace = world::generate_trace(w, static_cast<std::uint64_t>(e->trace));
-    if (e->day >= trace->day_count())
-      return input_error(fmt::format("--events {}: day {} is outside the world's days 0..{}",
-                                     o.events, e->day, trace->day_count() - 1));
+  if (o.events.empty()) return 0;
+  auto e = parse_events(o.events);
+  if (!e) return input_error(e.error().message);
+  out.events = *e;
+  out.trace = world::generate_trace(w, static_cast<std::uint64_t>(e->trace));
+  if (e->day >= out.trace->day_count())
+    return input_error(fmt::format("--events {}: day {} is outside the world's days 0..{}",
+                                   o.events, e->day, out.trace->day_count() - 1));
+  return 0;
+}
+
+// The decider: the store's advisor with --db (its mission begun for this day), else a fresh
+// policy (learned: no experience).
+struct Deciders {
+  std::optional<storage::Advisor> advisor;
+  std::unique_ptr<policies::Policy> own;
+  int day = 0;
+  std::uint64_t stream = 0;
+  executor::Decider decider() {
+    return {advisor ? &*advisor : nullptr, advisor ? nullptr : own.get()};
   }
+  std::string name() { return advisor ? advisor->policy().name() : own->name(); }
+};
+
+int choose_decider(const FlyOptions& o, const ResolvedSetup& setup, const ProcessingSpec& spec,
+                   Deciders& out) {
+  out.day = spec.events ? spec.events->day : 0;
+  out.stream = spec.events ? static_cast<std::uint64_t>(spec.events->trace) : 0;
+  if (o.db.empty()) {
+    auto made = make_policy(o.policy, *setup.world);
+    if (!made) return input_error(made.error().message);
+    out.own = std::move(*made);
+    return 0;
+  }
+  auto opened = open_store_advisor(o.db, o.policy);
+  if (!opened) return store_error(opened.error());
+  out.advisor.emplace(std::move(*opened));
+  for (const auto& warning : out.advisor->warnings())
+    fmt::print(stderr, "staygo: warning: {}\n", warning);
+  auto stored = out.advisor->missions();
+  if (!stored) return input_error(stored.error().message);
+  const int next_day = stored->empty() ? 0 : stored->back().day + 1;
+  if (spec.events && spec.events->day < next_day)
+    return input_error(
+        fmt::format("--events {}: {} already holds days up to {}", o.events, o.db, next_day - 1));
+  if (!spec.events) out.day = next_day;
+  auto begun = out.advisor->begin_mission(*setup.mission, setup.start_clock_s, out.day, out.stream);
+  if (!begun) return input_error(begun.error().message);
+  return 0;
+}
+
+flight::FlightParams flight_params(const FlyOptions& o) {
+  flight::FlightParams params;
+  if (!o.setup.params_file.empty()) {  // already parsed by resolve(): it is valid
+    std::ifstream in(o.setup.params_file);
+    if (auto p = flight::parse_param_file(in, o.setup.params_file)) params = p->params;
+  }
+  return params;
+}
+
+int write_outputs(const FlyOptions& o, const ResolvedSetup& setup, int day,
+                  const sim::MissionResult& result) {
+  if (!o.timeline_file.empty()) {
+    std::ofstream out(o.timeline_file);
+    if (!out) return input_error(fmt::format("{}: cannot write the timeline", o.timeline_file));
+    write_timeline_csv(out, result);
+  }
+  if (!o.log_file.empty()) {
+    std::ofstream out(o.log_file);
+    if (!out) return input_error(fmt::format("{}: cannot write the mission log", o.log_file));
+    sim::write_mission_log(out, {setup.plan.name, setup.plan.fingerprint(), day,
+                                 result.start_clock_s, result.end_clock_s, result.visits});
+  }
+  return 0;
+}
+
+void print_flight(const FlyOptions& o, const ResolvedSetup& setup, const ProcessingSpec& spec,
+                  Deciders& deciders, const sim::MissionResult& result, double vehicle_clock_rate) {
+  if (!o.json) {
+    print_mission_text(result, fmt::format("flown: {} policy, plan {}, day {}", deciders.name(),
+                                           setup.plan.name, deciders.day));
+    return;
+  }
+  auto j = mission_json(result);
+  j["policy"] = deciders.name();
+  j["plan"] = setup.plan.name;
+  j["world"] = setup.world->name();
+  j["scenario"] = o.setup.scenario;
+  j["trace"] = spec.events ? nlohmann::json(spec.events->trace) : nlohmann::json(nullptr);
+  j["day"] = deciders.day;
+  j["proc_time_s"] = o.setup.proc_s;
+  j["vehicle_clock_rate"] = vehicle_clock_rate;
+  std::cout << j.dump(2) << "\n";
+}
+
+int run_fly(const FlyOptions& o) {
+  auto setup = resolve(o.setup);
+  if (!setup) return input_error(setup.error().message);
+  ProcessingSpec spec;
+  if (int rc = parse_processing(o, *setup->world, spec)) return rc;
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
   if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
-
-  // The policy: the store's advisor with --db, else a fresh one (learned: no experience).
-  std::unique_ptr<policies::Policy> own_policy;
-  std::optional<storage::Advisor> advisor;
-  std::unique_ptr<AdvisorPolicy> advisor_policy;
-  int day = events_spec ? events_spec->day : 0;
-  const std::uint64_t stream = events_spec ? static_cast<std::uint64_t>(events_spec->trace) : 0;
-  if (!o.db.empty()) {
-    auto opened = open_store_advisor(o.db, o.policy);
-    if (!opened) return store_error(opened.error());
-    advisor.emplace(std::move(*opened));
-    for (const auto& warning : advisor->warnings())
-      fmt::print(stderr, "staygo: warning: {}\n", warning);
-    auto stored = advisor->missions();
-    if (!stored) return input_error(stored.error().message);
-    const int next_day = stored->empty() ? 0 : stored->back().day + 1;
-    if (events_spec && events_spec->day < next_day)
-      return input_error(
-          fmt::format("--events {}: {} already holds days up to {}", o.events, o.db, next_day - 1));
-    if (!events_spec) day = next_day;
-    auto begun = advisor->begin_mission(*setup->mission, setup->start_clock_s, day, stream);
-    if (!begun) return input_error(begun.error().message);
-    advisor_policy = std::make_unique<AdvisorPolicy>(*advisor);
-  } else {
-    auto made = make_policy(o.policy, w);
-    if (!made) return input_error(made.error().message);
-    own_policy = std::move(*made);
-  }
-  policies::Policy& policy = advisor_policy ? *advisor_policy : *own_policy;
+  Deciders deciders;
+  if (int rc = choose_decider(o, *setup, spec, deciders)) return rc;
 
   std::unique_ptr<executor::Processing> processing;
   std::optional<sim::TraceDay> trace_day;
-  if (trace) {
-    trace_day.emplace(*trace, events_spec->day);
+  if (spec.trace) {
+    trace_day.emplace(*spec.trace, spec.events->day);
     processing =
         std::make_unique<executor::ReplayedProcessing>(*trace_day, setup->mission->tasks().proc_s);
   } else {
@@ -149,11 +189,7 @@ int run_fly(const FlyOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo fly: {}\n", line);
   };
-  flight::FlightParams params;
-  if (!o.setup.params_file.empty()) {
-    std::ifstream in(o.setup.params_file);
-    if (auto p = flight::parse_param_file(in, o.setup.params_file)) params = p->params;
-  }
+  const flight::FlightParams params = flight_params(o);
   executor::LinkOptions link_options;
   link_options.heartbeat_timeout_s = o.link_timeout_s;
   link_options.connect_timeout_s = o.connect_timeout_s;
@@ -163,63 +199,16 @@ int run_fly(const FlyOptions& o) {
     log(session.error().message);
     return 1;
   }
-  executor::VehicleLink& vehicle = *session->link;
   auto options = executor::ExecutorOptions::from(params);
   options.telemetry_hz = o.telemetry_hz;
   options.process_timeout_s = o.process_timeout_s;
-  executor::MissionExecutor ex(vehicle, *setup->mission, options, log);
-  auto result = ex.fly(policy, *processing, {setup->start_clock_s, day, stream});
-  if (!result) {
-    if (advisor) advisor->abandon_mission();
-    log("nothing was recorded");
-    return 1;
-  }
-  if (advisor_policy && !advisor_policy->status()) {
-    log(fmt::format("advisor: {}; nothing was recorded", advisor_policy->status().error().message));
-    advisor->abandon_mission();
-    return 1;
-  }
-  if (advisor) {
-    // Every visit was recorded in flight (AdvisorPolicy::observe).
-    auto summary = advisor->end_mission(result->end_clock_s);
-    if (!summary) {
-      log(fmt::format("store {}: {}; nothing was recorded", o.db, summary.error().message));
-      advisor->abandon_mission();
-      return 1;
-    }
-    log(fmt::format("recorded mission {} (day {}) in {}{}", summary->id, summary->day, o.db,
-                    summary->reset ? "; anomaly: the memory was reset to this mission" : ""));
-  } else {
-    own_policy->end_mission({day, result->start_clock_s, result->mission_time_s,
-                             result->daily_penalty_s, result->visits});
-  }
-
-  if (!o.timeline_file.empty()) {
-    std::ofstream out(o.timeline_file);
-    if (!out) return input_error(fmt::format("{}: cannot write the timeline", o.timeline_file));
-    write_timeline_csv(out, *result);
-  }
-  if (!o.log_file.empty()) {
-    std::ofstream out(o.log_file);
-    if (!out) return input_error(fmt::format("{}: cannot write the mission log", o.log_file));
-    sim::write_mission_log(out, {setup->plan.name, setup->plan.fingerprint(), day,
-                                 result->start_clock_s, result->end_clock_s, result->visits});
-  }
-  if (o.json) {
-    auto j = mission_json(*result);
-    j["policy"] = policy.name();
-    j["plan"] = setup->plan.name;
-    j["world"] = w.name();
-    j["scenario"] = o.setup.scenario;
-    j["trace"] = events_spec ? nlohmann::json(events_spec->trace) : nlohmann::json(nullptr);
-    j["day"] = day;
-    j["proc_time_s"] = o.setup.proc_s;
-    j["vehicle_clock_rate"] = vehicle.clock_rate();
-    std::cout << j.dump(2) << "\n";
-  } else {
-    print_mission_text(*result, fmt::format("flown: {} policy, plan {}, day {}", policy.name(),
-                                            setup->plan.name, day));
-  }
+  executor::MissionExecutor ex(*session->link, *setup->mission, options, log);
+  auto flown = executor::fly_and_record(ex, *processing,
+                                        {setup->start_clock_s, deciders.day, deciders.stream},
+                                        deciders.decider(), log);
+  if (!flown) return 1;
+  if (int rc = write_outputs(o, *setup, deciders.day, flown->result)) return rc;
+  print_flight(o, *setup, spec, deciders, flown->result, session->link->clock_rate());
   return 0;
 }
 
