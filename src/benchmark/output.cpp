@@ -141,44 +141,9 @@ std::pair<double, double> range_from_zero(const std::vector<double>& values) {
   return {lo, hi};
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 using experiments::write_file;
 
-// Runs one figure's script in its folder; the error names the figure and quotes gnuplot.
-Status run_gnuplot(const fs::path& dir, const std::string& name) {
-  const fs::path log = dir / (name + ".gnuplot.log");
-  const std::string cmd =
-      fmt::format("cd {} && gnuplot {} >{} 2>&1", shell_quote(dir.string()),
-                  shell_quote(name + ".gp"), shell_quote(log.filename().string()));
-  const int status = std::system(cmd.c_str());
-  std::string output;
-  {
-    std::ifstream in(log, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    output = text.str();
-  }
-  std::error_code ignored;
-  fs::remove(log, ignored);
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string first =
-        output.substr(0, output.find_first_of('\n', output.find_first_not_of('\n')));
-    return Error{fmt::format("figure {}: gnuplot failed (status {}){}", name,
-                             WIFEXITED(status) ? WEXITSTATUS(status) : status,
-                             first.empty() ? "" : ": " + first)};
-  }
-  for (const char* ext : {".png", ".svg"}) {
-    std::error_code ec;
-    if (fs::file_size(dir / (name + ext), ec) == 0 || ec)
-      return Error{fmt::format("figure {}: gnuplot wrote no {}", name, ext)};
-  }
-  return Ok{};
-}
+using experiments::run_gnuplot;
 
 // Policies of one world ranked by their mean per-mission RI over every scenario.
 struct Ranked {

@@ -50,6 +50,8 @@ std::string shell_quote(const std::string& s) {
 
 bool gnuplot_on_path() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+}  // namespace
+
 // Runs the figure's script in its folder; the error names the figure and quotes gnuplot.
 Status run_gnuplot(const fs::path& dir, const std::string& name) {
   const fs::path log = dir / (name + ".gnuplot.log");
@@ -75,8 +77,6 @@ Status run_gnuplot(const fs::path& dir, const std::string& name) {
   }
   return Ok{};
 }
-
-}  // namespace
 
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
                                                 const nlohmann::json& summary,
