@@ -141,44 +141,9 @@ std::pair<double, double> range_from_zero(const std::vector<double>& values) {
   return {lo, hi};
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 using experiments::write_file;
 
-// Runs one figure's script in its folder; the error names the figure and quotes gnuplot.
-Status run_gnuplot(const fs::path& dir, const std::string& name) {
-  const fs::path log = dir / (name + ".gnuplot.log");
-  const std::string cmd =
-      fmt::format("cd {} && gnuplot {} >{} 2>&1", shell_quote(dir.string()),
-                  shell_quote(name + ".gp"), shell_quote(log.filename().string()));
-  const int status = std::system(cmd.c_str());
-  std::string output;
-  {
-    std::ifstream in(log, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    output = text.str();
-  }
-  std::error_code ignored;
-  fs::remove(log, ignored);
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string first =
-        output.substr(0, output.find_first_of('\n', output.find_first_not_of('\n')));
-    return Error{fmt::format("figure {}: gnuplot failed (status {}){}", name,
-                             WIFEXITED(status) ? WEXITSTATUS(status) : status,
-                             first.empty() ? "" : ": " + first)};
-  }
-  for (const char* ext : {".png", ".svg"}) {
-    std::error_code ec;
-    if (fs::file_size(dir / (name + ext), ec) == 0 || ec)
-      return Error{fmt::format("figure {}: gnuplot wrote no {}", name, ext)};
-  }
-  return Ok{};
-}
+using experiments::run_gnuplot;
 
 // Policies of one world ranked by their mean per-mission RI over every scenario.
 struct Ranked {
@@ -465,10 +430,12 @@ Expected<std::vector<std::string>> write_bench(const BenchResult& r,
   }
   // gnuplot processes in parallel, each figure's status in its own slot.
   std::vector<Status> status(figures.size(), Ok{});
+  std::vector<std::map<std::string, std::string>> images(figures.size());
+  std::vector<std::vector<std::string>> image_files(figures.size());
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < figures.size(); i = next++)
-      status[i] = run_gnuplot(dir, figures[i].name);
+      status[i] = run_gnuplot(dir, figures[i].name, &images[i], &image_files[i]);
   };
   std::vector<std::thread> threads;
   for (int j = 1; j < std::max(1, options.jobs); ++j) threads.emplace_back(worker);
@@ -476,8 +443,7 @@ Expected<std::vector<std::string>> write_bench(const BenchResult& r,
   for (auto& t : threads) t.join();
   for (std::size_t i = 0; i < figures.size(); ++i) {
     if (!status[i]) return status[i].error();
-    written.push_back((dir / (figures[i].name + ".png")).string());
-    written.push_back((dir / (figures[i].name + ".svg")).string());
+    written.insert(written.end(), image_files[i].begin(), image_files[i].end());
   }
   if (auto s = write_file(out / "report.md",
                           bench_report(r, metrics, figures, options.command, true), &written);

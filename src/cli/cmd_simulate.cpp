@@ -1,14 +1,11 @@
 // staygo simulate: one mission, with its timeline.
 #include <fmt/format.h>
 
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/missions.hpp"
-#include "sim/mission_log.hpp"
 
 namespace staygo::cli {
 namespace {
@@ -25,17 +22,8 @@ int run_simulate(const SimulateCommand& o) {
   if (!flown) return input_error(flown.error().message);
   const auto& result = flown->result;
   const auto& plan = flown->plan;
-  if (!o.timeline_file.empty()) {
-    std::ostringstream csv;
-    write_timeline_csv(csv, result);
-    if (int status = write_output(o.timeline_file, csv.str())) return status;
-  }
-  if (!o.log_file.empty()) {
-    std::ostringstream log_csv;
-    sim::write_mission_log(log_csv, {plan.name, plan.fingerprint(), o.mission.day,
-                                     result.start_clock_s, result.end_clock_s, result.visits});
-    if (int status = write_output(o.log_file, log_csv.str())) return status;
-  }
+  if (int status = write_mission_files(o.timeline_file, o.log_file, plan, o.mission.day, result))
+    return status;
   if (o.json) {
     auto j = mission_json(result);
     j["policy"] = flown->policy;

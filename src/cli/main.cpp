@@ -68,7 +68,9 @@ int store_error(const staygo::Error& error) {
 
 }  // namespace staygo::cli
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_staygo(int argc, char** argv) {
   using namespace staygo::cli;
   CLI::App app{
       "staygo: should a drone stay or go at each point of interest? "
@@ -86,6 +88,7 @@ int main(int argc, char** argv) {
   // A misspelt command: CLI11 would only say "A subcommand is required".
   if (argc >= 2 && argv[1][0] != '-') {
     std::vector<std::string> names;
+    names.reserve(table.size());
     for (const auto& command : table) names.push_back(command.name);
     if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
       const auto close = staygo::closest_name(argv[1], names);
@@ -122,4 +125,19 @@ int main(int argc, char** argv) {
     }
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Every expected failure is a value with its message; an exception here is a bug (or memory
+  // exhausted), and must still end with a line and a failure status, not std::terminate.
+  try {
+    return run_staygo(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "staygo: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fputs("staygo: internal error\n", stderr);
+  }
+  return 1;
 }

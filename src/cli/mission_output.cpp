@@ -4,8 +4,11 @@
 #include <fmt/ostream.h>
 
 #include <ostream>
+#include <sstream>
 
+#include "cli/command.hpp"
 #include "core/text.hpp"
+#include "sim/mission_log.hpp"
 
 namespace staygo::cli {
 
@@ -58,6 +61,22 @@ void print_mission_text(const sim::MissionResult& result, const std::string& tit
   fmt::print("  {} POIs: {} go, {} wait, {} events, {} wrong decisions, daily penalty {:.2f} s\n",
              result.visits.size(), gos, result.visits.size() - static_cast<std::size_t>(gos),
              events, wrong, result.daily_penalty_s);
+}
+
+int write_mission_files(const std::string& timeline_file, const std::string& log_file,
+                        const mission::Plan& plan, int day, const sim::MissionResult& result) {
+  if (!timeline_file.empty()) {
+    std::ostringstream csv;
+    write_timeline_csv(csv, result);
+    if (int status = write_output(timeline_file, csv.str())) return status;
+  }
+  if (!log_file.empty()) {
+    std::ostringstream log_csv;
+    sim::write_mission_log(log_csv, {plan.name, plan.fingerprint(), day, result.start_clock_s,
+                                     result.end_clock_s, result.visits});
+    if (int status = write_output(log_file, log_csv.str())) return status;
+  }
+  return 0;
 }
 
 }  // namespace staygo::cli

@@ -44,6 +44,7 @@ Status CommandProcessing::start(int poi, int hour, double clock_s, double) {
   env_strings.push_back(fmt::format("STAYGO_HOUR={}", hour));
   env_strings.push_back(fmt::format("STAYGO_CLOCK={}", format_clock(clock_s, 0)));
   std::vector<char*> envp;
+  envp.reserve(env_strings.size() + 1);
   for (auto& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
   std::string sh = "/bin/sh", dash_c = "-c", cmd = command_;

@@ -47,8 +47,10 @@ Expected<SetupConfig> parse_setup_toml(std::istream& in, const std::string& sour
       {"experiments", {"traces", "memories", "proc_times_s", "convergence_ri_percent"}},
       {"scenario", {}}};
   for (const auto& [key, node] : root) {
+    // A copy: clang 14 cannot capture a structured binding in a lambda.
+    const std::string section_name(key.str());
     const auto section = std::find_if(known.begin(), known.end(),
-                                      [&](const auto& k) { return k.first == key.str(); });
+                                      [&](const auto& k) { return k.first == section_name; });
     if (section == known.end()) return fail(&node, fmt::format("unknown section [{}]", key.str()));
     if (const auto* table = node.as_table()) {
       for (const auto& [sub, subnode] : *table) {

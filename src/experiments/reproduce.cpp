@@ -44,7 +44,7 @@ std::string canonical_key(const PolicySpec& p) {
 
 PolicySpec learned_spec(const SetupConfig& setup, const std::string& regressor,
                         std::optional<int> memory, policies::ResetMethod reset,
-                        std::string label = {}) {
+                        const std::string& label = {}) {
   PolicySpec p;
   p.kind = "learned";
   p.learned.regressor = regressor;

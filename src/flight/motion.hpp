@@ -79,7 +79,6 @@ class GuidedMotion {
   KinematicState vehicle_;
   Eigen::Vector2d vel_integrator_mps2_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d accel_demand_mps2_ = Eigen::Vector3d::Zero();
-  double vel_integrator_z_mps2_ = 0.0;
   double time_s_ = 0.0;
 };
 

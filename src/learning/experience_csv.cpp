@@ -25,6 +25,7 @@ Expected<std::vector<Entry>> parse_experience_csv(std::istream& in, const std::s
     const auto where = [&] { return fmt::format("{}:{}", source, line_number); };
     if (!header_seen) {
       std::vector<std::string_view> names;
+      names.reserve(fields.size());
       for (auto f : fields) names.push_back(trim(f));
       const bool three =
           names.size() == 3 && names[0] == "poi" && names[1] == "hour" && names[2] == "event";

@@ -60,7 +60,10 @@ bool image_complete(const std::string& bytes, const std::string& ext) {
   return bytes.rfind("</svg>") != std::string::npos;
 }
 
-// Runs the figure's script (already written to dir) in a private folder inside dir, so gnuplot's
+}  // namespace
+
+// Declared in report.hpp (the benchmark draws its figures through it too). Runs the figure's
+// script (already written to dir) in a private folder inside dir, so gnuplot's
 // PNG and SVG never appear under their final names half-written; each image is then checked
 // and written to dir through write_file. The error names the figure and quotes gnuplot.
 Status run_gnuplot(const fs::path& dir, const std::string& name,
@@ -101,8 +104,6 @@ Status run_gnuplot(const fs::path& dir, const std::string& name,
   }
   return Ok{};
 }
-
-}  // namespace
 
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
                                                 const nlohmann::json& summary,

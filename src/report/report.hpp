@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "core/expected.hpp"
@@ -16,12 +17,19 @@ struct ReportOptions {
   bool figures = true;  // off: CSV and JSON only (no gnuplot needed)
 };
 
-// Files written, in order, for the caller to list.
 // Writes `text` to `path` and appends the path to `*written`; a failed open or write is an
 // error naming the file.
 Status write_file(const std::filesystem::path& path, const std::string& text,
                   std::vector<std::string>* written);
 
+// Runs the gnuplot script DIR/NAME.gp in a private folder inside DIR, checks that NAME.png and
+// NAME.svg are complete, and only then writes them to DIR (their bytes into (*images)[".png"] /
+// [".svg"], their paths appended to *written). An error names the figure and quotes gnuplot's
+// first line, or names the image it could not write.
+Status run_gnuplot(const std::filesystem::path& dir, const std::string& name,
+                   std::map<std::string, std::string>* images, std::vector<std::string>* written);
+
+// Files written, in order, for the caller to list.
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
                                                 const nlohmann::json& summary,
                                                 const ReportOptions& options);

@@ -1,5 +1,7 @@
 #include "sim/campaign.hpp"
 
+#include <algorithm>
+
 #include "policies/static_policies.hpp"
 #include "world/trace.hpp"
 #include "world/world.hpp"
@@ -10,7 +12,7 @@ std::vector<DayRow> run_campaign(const MissionSetup& setup, const world::World& 
                                  const world::Trace& trace, policies::Policy& policy,
                                  const CampaignRequest& request) {
   std::vector<DayRow> rows;
-  rows.reserve(static_cast<std::size_t>(request.last_day + 1));
+  rows.reserve(static_cast<std::size_t>(std::max(0, request.last_day - request.first_day + 1)));
   policies::OraclePolicy oracle(world);
   MissionResult flown;
   MissionResult best;
