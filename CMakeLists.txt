@@ -15,7 +15,12 @@ option(STAYGO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(STAYGO_TSAN "Build with ThreadSanitizer (not with STAYGO_SANITIZE)" OFF)
 option(STAYGO_WERROR "Treat warnings as errors" OFF)
 option(STAYGO_PYTHON "Build the Python module (when Python's headers and pybind11 are found)" ON)
-option(STAYGO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz-all.sh)" OFF)
+option(STAYGO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; implies STAYGO_SANITIZE)" OFF)
+if(STAYGO_FUZZ)
+  # One instrumented build serves the sanitizer tests and the fuzzers (scripts/test-sanitizers.sh
+  # then scripts/fuzz-all.sh), so CI compiles the libraries once for both.
+  set(STAYGO_SANITIZE ON)
+endif()
 
 if(STAYGO_SANITIZE)
   # For every target, helper executables in tests/ included, so no object is linked without
@@ -33,11 +38,9 @@ if(STAYGO_TSAN)
 endif()
 
 if(STAYGO_FUZZ)
-  # Every library instrumented for coverage and checked by ASan and UBSan; the fuzz targets
-  # link libFuzzer's main.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # Every object also instrumented for libFuzzer's coverage (the ASan runtime answers its hooks
+  # in the test programs); the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake /usr/share/cmake/geographiclib)

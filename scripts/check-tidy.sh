@@ -29,7 +29,20 @@ canary_out=$(cd "$canary_dir" && run-clang-tidy -quiet -clang-tidy-binary "$tidy
 diagnostics_in <<<"$canary_out" | grep -q 'modernize-use-nullptr' ||
   fail "$tidy_path finds nothing in a file with a known finding (status $canary_status): $canary_out"
 
-files=$(git ls-files 'src/*.cpp')
+# The product's translation units in the compile database: each src/ file, or in a unity build
+# (-DCMAKE_UNITY_BUILD=ON) the unity files that include them, so that every header and source is
+# parsed once per batch instead of once per file (HeaderFilterRegex reports what they include).
+files=$(python3 - "$PWD" "$(cd "$build_dir" && pwd)" <<'PY'
+import json, os, sys
+root, build = sys.argv[1], sys.argv[2]
+entries = json.load(open(os.path.join(build, "compile_commands.json")))
+for e in entries:
+    f = os.path.normpath(os.path.join(e["directory"], e["file"]))
+    if f.startswith(os.path.join(root, "src") + os.sep) or f.startswith(os.path.join(build, "src") + os.sep):
+        print(f)
+PY
+)
+[ -n "$files" ] || fail "no src/ files in $build_dir/compile_commands.json"
 status=0
 out=$(run-clang-tidy -quiet -clang-tidy-binary "$tidy_path" -p "$build_dir" -j "$(nproc)" $files 2>&1) ||
   status=$?

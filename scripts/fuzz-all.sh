@@ -4,7 +4,8 @@
 # (default 20; FUZZ_SECONDS works too) [TARGET...] (default: all). Exits non-zero on the first
 # crash, leak or timeout; the reproducer is left in build-fuzz/artifacts/. Each target's corpus
 # grows in build-fuzz/corpus/TARGET across runs; seeds come from examples/, config/ and
-# fuzz/seeds/.
+# fuzz/seeds/. FUZZ_BUILD=DIR fuzzes from an existing STAYGO_FUZZ build folder instead of
+# build-fuzz (CI reuses the sanitizer build).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-${FUZZ_SECONDS:-20}}"
@@ -15,14 +16,22 @@ all=(plan_csv_fuzz plan_qgc_fuzz plan_wpl_fuzz world_toml_fuzz setup_toml_fuzz p
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 
-# -O1 -gline-tables-only: OSS-Fuzz's flags (fast to build, line numbers in reports); only the
-# libraries the targets link are built (no tests, no benchmarks).
-launcher=()
-if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-cmake -S "$root" -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
-  -DCMAKE_CXX_COMPILER=clang++ -DSTAYGO_FUZZ=ON -DSTAYGO_BUILD_TESTS=OFF \
-  -DSTAYGO_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+if [ -n "${FUZZ_BUILD:-}" ]; then
+  # A build folder configured with STAYGO_FUZZ already (scripts/test-sanitizers.sh's, in CI):
+  # only the targets are built there.
+  out=$(cd "$FUZZ_BUILD" && pwd)
+  grep -q '^STAYGO_FUZZ:BOOL=ON' "$out/CMakeCache.txt" ||
+    { echo "fuzz-all: $FUZZ_BUILD is not configured with -DSTAYGO_FUZZ=ON" >&2; exit 2; }
+else
+  # -O1 -gline-tables-only: OSS-Fuzz's flags (fast to build, line numbers in reports); only the
+  # libraries the targets link are built (no tests, no benchmarks).
+  launcher=()
+  if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+  cmake -S "$root" -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+    -DCMAKE_CXX_COMPILER=clang++ -DSTAYGO_FUZZ=ON -DSTAYGO_BUILD_TESTS=OFF \
+    -DSTAYGO_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+fi
 cmake --build "$out" -j "${FUZZ_JOBS:-2}" --target "${targets[@]}"
 
 # Seed directories per target: the project's own files of that kind (libFuzzer reads them

@@ -11,7 +11,7 @@ if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cc
 # -O1 -g1: what the sanitizer runtimes are made for, and a faster build than -O2 -g.
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DSTAYGO_TSAN=ON -DSTAYGO_WERROR=ON \
-  -DSTAYGO_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+  -DCMAKE_UNITY_BUILD=ON -DSTAYGO_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 threaded=(test_experiments test_executor test_storage test_core)
 cmake --build "$build_dir" -j "$(nproc)" --target staygo "${threaded[@]}"
 export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1

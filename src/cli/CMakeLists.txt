@@ -27,5 +27,7 @@ add_executable(staygo ${cli_sources})
 target_link_libraries(staygo PRIVATE staygo_cli_options ${cli_deps} CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json Threads::Threads)
 # At the top of the build tree: ./build/staygo.
-set_target_properties(staygo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Every cmd_*.cpp registers itself through a file-local `registration`: never batched into one
+# unity file (CI builds the libraries and tests with -DCMAKE_UNITY_BUILD=ON).
+set_target_properties(staygo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} UNITY_BUILD OFF)
 staygo_warnings(staygo)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flight/vector_limits.hpp"
+
 namespace staygo::flight {
 namespace {
 
@@ -21,11 +23,6 @@ double error_for_speed(double speed_mps, double p, double accel_max) {
   if (!(p > 0.0) || !(accel_max > 0.0)) return speed_mps / std::max(p, 1e-9);
   if (speed_mps <= accel_max / p) return speed_mps / p;
   return speed_mps * speed_mps / (2.0 * accel_max) + accel_max / (2.0 * p * p);
-}
-
-void limit_length(Vector2d& v, double max_length) {
-  const double length = v.norm();
-  if (length > max_length && length > 0.0) v *= max_length / length;
 }
 
 }  // namespace

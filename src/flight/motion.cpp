@@ -3,16 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flight/vector_limits.hpp"
+
 namespace staygo::flight {
 namespace {
 
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-
-void limit_length(Vector2d& v, double max_length) {
-  const double length = v.norm();
-  if (max_length >= 0.0 && length > max_length && length > 0.0) v *= max_length / length;
-}
 
 // Limits the acceleration to accel_max, keeping the part across the velocity first
 // (limit_accel_xy), so a turn is not cut short by braking.

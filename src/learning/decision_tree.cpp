@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "learning/regressor.hpp"
+#include "learning/tree_threshold.hpp"
 
 namespace staygo::learning {
 namespace {
 
-constexpr float kFeatureThreshold = 1e-7f;
 constexpr double kEpsilon = DBL_EPSILON;
 
 struct Node {

@@ -9,11 +9,11 @@
 #include <stdexcept>
 
 #include "core/splitmix64.hpp"
+#include "learning/tree_threshold.hpp"
 
 namespace staygo::learning {
 
 namespace {
-constexpr float kFeatureThreshold = 1e-7f;  // sklearn's tree: values this close are equal
 
 // Uniform integer in [0, bound).
 std::size_t draw_index(SplitMix64& rng, std::size_t bound) {

@@ -27,32 +27,10 @@
 namespace staygo::storage {
 namespace {
 
+using testing::fixtures::file_bytes;
+using testing::fixtures::Run;
+using testing::fixtures::staygo;
 using testing::fixtures::TempDir;
-
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Run staygo(const TempDir& dir, const std::string& args) {
-  const auto out = dir.file("stdout.txt");
-  const auto err = dir.file("stderr.txt");
-  const std::string command = fmt::format("'{}' {} > '{}' 2> '{}'", STAYGO_BINARY, args, out, err);
-  const int raw = std::system(command.c_str());
-  Run r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
 
 // Mission logs of the paper plan, flown by Random (so there are goes and waits) on trace 1.
 class CliTest : public ::testing::Test {
@@ -146,7 +124,7 @@ TEST_F(CliTest, RecordHistoryExportAndAdviseAgreeWithTheApi) {
   std::ifstream in(csv);
   auto entries = learning::parse_experience_csv(in, csv);
   ASSERT_TRUE(entries) << entries.error().message;
-  EXPECT_EQ(slurp(csv).substr(0, 15), "poi,hour,event\n");
+  EXPECT_EQ(file_bytes(csv).substr(0, 15), "poi,hour,event\n");
   auto advisor = Advisor::open(db());
   ASSERT_TRUE(advisor);
   const auto memory = advisor->experience();

@@ -19,7 +19,7 @@ mission::Plan plan_with(int pois) {
   return plan;
 }
 
-constexpr double kStart = 8 * 3600.0;
+constexpr double kLearnedStart_s = 8 * 3600.0;
 
 struct Day {
   std::vector<VisitOutcome> visits;
@@ -30,16 +30,16 @@ struct Day {
 // Flies one mission: every POI visited at the start hour, with the given events.
 Day fly(LearnedPolicy& policy, const mission::Plan& plan, int day, const std::vector<bool>& events,
         double penalty_s = 0, double gain_s = 10, double penalty_cost_s = 20) {
-  policy.begin_mission({&plan, day, 3, kStart, 10});
+  policy.begin_mission({&plan, day, 3, kLearnedStart_s, 10});
   Day d;
   for (int poi = 1; poi <= static_cast<int>(plan.poi_count()); ++poi) {
-    const VisitContext visit{poi, kStart + poi, 8, gain_s, penalty_cost_s};
+    const VisitContext visit{poi, kLearnedStart_s + poi, 8, gain_s, penalty_cost_s};
     const Decision decision = policy.decide(visit);
     d.decisions.push_back(decision);
     d.visits.push_back({poi, 8, visit.clock_s, decision, events[static_cast<std::size_t>(poi - 1)],
                         gain_s, penalty_cost_s});
   }
-  d.report = policy.end_mission({day, kStart, 1000, penalty_s, d.visits});
+  d.report = policy.end_mission({day, kLearnedStart_s, 1000, penalty_s, d.visits});
   return d;
 }
 
@@ -92,7 +92,7 @@ TEST(LearnedPolicy, HourOutsideTheContextAsksTheModel) {
   LearnedPolicy policy({.regressor = "linear"});
   fly(policy, plan, 0, {true, false, false});
   fly(policy, plan, 1, {true, false, false});
-  policy.begin_mission({&plan, 2, 3, kStart, 10});
+  policy.begin_mission({&plan, 2, 3, kLearnedStart_s, 10});
   EXPECT_EQ(policy.context_hours(), std::vector<int>({8}));
   // Fitted on hour 8 only: the hour has no weight, p̂ falls linearly with the POI (1, 0, 0).
   EXPECT_NEAR(policy.estimate(1, 15), policy.estimate(1, 8), 1e-12);
@@ -117,13 +117,14 @@ TEST(LearnedPolicy, DecideDoesNotAllocate) {
   const auto plan = plan_with(50);
   LearnedPolicy policy({});
   fly(policy, plan, 0, std::vector<bool>(50, false));
-  policy.begin_mission({&plan, 1, 0, kStart, 10});
+  policy.begin_mission({&plan, 1, 0, kLearnedStart_s, 10});
   testing_alloc::allocations = 0;
   testing_alloc::counting = true;
   int goes = 0;
   for (int poi = 1; poi <= 50; ++poi) {
-    goes += policy.decide({poi, kStart, 8, 10, 20}) == Decision::go;
-    goes += policy.decide({poi, kStart, 13, 10, 20}) == Decision::go;  // outside the context
+    goes += policy.decide({poi, kLearnedStart_s, 8, 10, 20}) == Decision::go;
+    goes +=
+        policy.decide({poi, kLearnedStart_s, 13, 10, 20}) == Decision::go;  // outside the context
   }
   testing_alloc::counting = false;
   EXPECT_EQ(testing_alloc::allocations, 0);

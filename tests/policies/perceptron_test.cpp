@@ -15,17 +15,17 @@
 namespace staygo::policies {
 namespace {
 
-constexpr double kStart = 8 * 3600.0;
+constexpr double kPerceptronStart_s = 8 * 3600.0;
 
 // One mission: every POI decided, then its outcome, in visiting order; returns the decisions.
 std::vector<Decision> fly(PerceptronPolicy& policy, const mission::Plan& plan, int day,
                           const std::vector<bool>& events, double gain_s, double penalty_s,
                           std::vector<double>* outputs = nullptr) {
-  policy.begin_mission({&plan, day, 0, kStart, gain_s});
+  policy.begin_mission({&plan, day, 0, kPerceptronStart_s, gain_s});
   std::vector<Decision> decisions;
   std::vector<VisitOutcome> visits;
   for (int poi = 1; poi <= static_cast<int>(plan.poi_count()); ++poi) {
-    const VisitContext visit{poi, kStart + poi, 8, gain_s, penalty_s};
+    const VisitContext visit{poi, kPerceptronStart_s + poi, 8, gain_s, penalty_s};
     if (outputs) outputs->push_back(policy.output(poi, gain_s, penalty_s));
     const Decision d = policy.decide(visit);
     decisions.push_back(d);
@@ -34,7 +34,7 @@ std::vector<Decision> fly(PerceptronPolicy& policy, const mission::Plan& plan, i
     policy.observe(outcome);
     visits.push_back(outcome);
   }
-  policy.end_mission({day, kStart, 1000, daily_penalty_s(visits), visits});
+  policy.end_mission({day, kPerceptronStart_s, 1000, daily_penalty_s(visits), visits});
   return decisions;
 }
 
@@ -89,7 +89,7 @@ TEST(Perceptron, WithWeightsAtOneIsTheCostWeightedVote) {
 TEST(Perceptron, NeighbourhoodsOnThePaperGrid) {
   PerceptronPolicy policy;
   const auto plan = mission::paper_plan();
-  policy.begin_mission({&plan, 0, 0, kStart, 10});
+  policy.begin_mission({&plan, 0, 0, kPerceptronStart_s, 10});
   // POI 1 is a corner of the 5 x 10 grid (3 neighbours), POI 3 an edge (5), POI 8 inside (8).
   EXPECT_EQ(policy.neighbourhood(1).size(), 4U);
   EXPECT_EQ(policy.neighbourhood(3).size(), 6U);
@@ -170,7 +170,7 @@ TEST(Perceptron, ANewPlanStartsOverAndBadConfigsAreRefused) {
   PerceptronPolicy policy;
   fly(policy, a, 0, {true, true}, 10, 20);
   EXPECT_EQ(policy.history(1, 1), 1);
-  policy.begin_mission({&b, 1, 0, kStart, 10});
+  policy.begin_mission({&b, 1, 0, kPerceptronStart_s, 10});
   EXPECT_EQ(policy.history(1, 1), 0);
   EXPECT_EQ(policy.neighbourhood(1), std::vector<int>{1});
   PerceptronConfig bad;

@@ -15,9 +15,10 @@
 namespace staygo::sim {
 namespace {
 
-const std::vector<Scenario> kScenarios{{"out", Scenario::Kind::fixed_start, 8 * 3600.0},
-                                       {"out-in", Scenario::Kind::half_at_boundary, 12 * 3600.0},
-                                       {"in-out", Scenario::Kind::half_at_boundary, 16 * 3600.0}};
+const std::vector<Scenario> kAdaptiveScenarios{
+    {"out", Scenario::Kind::fixed_start, 8 * 3600.0},
+    {"out-in", Scenario::Kind::half_at_boundary, 12 * 3600.0},
+    {"in-out", Scenario::Kind::half_at_boundary, 16 * 3600.0}};
 
 struct PaperSetup {
   mission::Plan plan = mission::paper_plan();
@@ -31,7 +32,7 @@ TEST(AdaptiveCampaign, TheStableWorldsLuckDeclaresNoChange) {
   auto world = world::builtin_world("stable");
   ASSERT_TRUE(world) << world.error().message;
   int missions = 0;
-  for (const auto& scenario : kScenarios) {
+  for (const auto& scenario : kAdaptiveScenarios) {
     const auto start = scenario_start_clock_s(scenario, paper.setup, *world);
     ASSERT_TRUE(start);
     for (int k = 0; k < 20; ++k) {
@@ -51,7 +52,7 @@ TEST(AdaptiveCampaign, TheChangingWorldsSwapIsDeclaredOnItsDay) {
   PaperSetup paper;
   auto world = world::builtin_world("changing");
   ASSERT_TRUE(world) << world.error().message;
-  for (const auto& scenario : kScenarios) {
+  for (const auto& scenario : kAdaptiveScenarios) {
     const auto start = scenario_start_clock_s(scenario, paper.setup, *world);
     ASSERT_TRUE(start);
     for (int k = 0; k < 20; ++k) {

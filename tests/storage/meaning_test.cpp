@@ -28,27 +28,11 @@
 namespace staygo::storage {
 namespace {
 
+using testing::fixtures::file_bytes;
 using testing::fixtures::make_mission;
+using testing::fixtures::Run;
+using testing::fixtures::staygo;
 using testing::fixtures::TempDir;
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-Run staygo(const TempDir& dir, const std::string& args) {
-  const auto out = dir.file("stdout.txt");
-  const auto err = dir.file("stderr.txt");
-  const std::string command = fmt::format("'{}' {} > '{}' 2> '{}'", STAYGO_BINARY, args, out, err);
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, file_bytes(out), file_bytes(err)};
-}
 
 std::size_t lines(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));

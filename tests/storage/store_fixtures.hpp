@@ -1,9 +1,13 @@
 #pragma once
 // Test helpers: temporary directories and synthetic missions.
+#include <fmt/format.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/splitmix64.hpp"
@@ -30,6 +34,28 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+inline std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+#ifdef STAYGO_BINARY
+// One run of the staygo command (args as the shell reads them) with its status and outputs.
+struct Run {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+inline Run staygo(const TempDir& dir, const std::string& args) {
+  const auto out = dir.file("stdout.txt");
+  const auto err = dir.file("stderr.txt");
+  const std::string command = fmt::format("'{}' {} > '{}' 2> '{}'", STAYGO_BINARY, args, out, err);
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, file_bytes(out), file_bytes(err)};
+}
+#endif
 
 // A mission of `pois` visits 70 s apart, decisions and events drawn from `seed`.
 inline MissionRecord make_mission(int day, double start_clock_s, int pois, std::uint64_t seed,

@@ -15,13 +15,9 @@
 namespace staygo::storage {
 namespace {
 
+using testing::fixtures::file_bytes;
 using testing::fixtures::make_mission;
 using testing::fixtures::TempDir;
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 TEST(Store, RoundTripKeepsEveryField) {
   TempDir dir;

@@ -124,7 +124,7 @@ TEST(BenchmarkWorlds, ThePaperWorldsAreListedFirst) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
 }
 
-Expected<World> parse(const std::string& text) {
+Expected<World> parse_two_poi_world(const std::string& text) {
   mission::Plan plan;
   plan.pois = {{0, 0}, {50, 0}};
   std::istringstream in(text);
@@ -134,7 +134,7 @@ Expected<World> parse(const std::string& text) {
 TEST(DaySchedule, PeriodicLinearWrapsFromTheLastKeyframeToTheFirst) {
   // Keyframes on days 1 (p = 0.2) and 3 (p = 0.8), period 6: day 1 0.2, day 2 0.5, day 3 0.8,
   // then toward day 7 (= day 1 of the next cycle): day 4 0.65, 5 0.5, 6 (phase 0) 0.35, 7 0.2.
-  const auto w = parse(R"(
+  const auto w = parse_two_poi_world(R"(
 days = 9
 [schedule]
 interpolation = "linear"
@@ -154,7 +154,7 @@ rules = [{ probability = 0.8 }]
 TEST(DaySchedule, StepHoldsAndSharedRulesComeFirst) {
   // Shared rule: POI 2 at p = 1 on every keyframe; keyframe 2 overrides POI 1 only. Before the
   // first keyframe (day 0) the first is held; after the last the last is held.
-  const auto w = parse(R"(
+  const auto w = parse_two_poi_world(R"(
 days = 6
 default_probability = 0.5
 [[rules]]
@@ -179,7 +179,7 @@ probability = 0
 }
 
 TEST(DaySchedule, CosineIsAHalfCosineBetweenKeyframes) {
-  const auto w = parse(R"(
+  const auto w = parse_two_poi_world(R"(
 days = 5
 [schedule]
 interpolation = "cosine"
@@ -197,7 +197,7 @@ rules = [{ probability = 0 }]
 
 TEST(DaySchedule, ErrorsNameTheLineAndKey) {
   auto msg = [](const std::string& text) {
-    const auto w = parse(text);
+    const auto w = parse_two_poi_world(text);
     return w ? std::string("(parsed)") : w.error().message;
   };
   // Days not increasing.
@@ -240,7 +240,7 @@ TEST(DaySchedule, ErrorsNameTheLineAndKey) {
 
 TEST(DaySchedule, BadSchedulesAreRefusedLikeEveryWorldKey) {
   auto msg = [](const std::string& text) {
-    const auto w = parse(text);
+    const auto w = parse_two_poi_world(text);
     return w ? std::string("(parsed)") : w.error().message;
   };
   // Misspelt keys, sections and values: the closest name.
