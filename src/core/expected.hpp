@@ -1,15 +1,72 @@
 #pragma once
-// Expected failures (a bad file, a bad option) travel as values that say what failed, in the
-// words a user needs: "plan.csv:3: x_m is not a number". Broken invariants are not errors:
-// they stop the program (assert or std::logic_error).
+// Expected failures (a bad file, a bad option, a locked store, a silent vehicle) travel as
+// values that say what failed, in the words a user needs: "plan.csv:3: x_m is not a number",
+// with a code a caller can branch on without reading the text (as MAVSDK's `enum class
+// Result`). Broken invariants are not errors: they stop the program (assert or
+// std::logic_error).
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
 namespace staygo {
 
+enum class ErrorCode {
+  invalid_input,    // a malformed file, an option or setting outside its range (exit status 2)
+  not_found,        // a file, store, plan or policy that does not exist
+  io_error,         // reading, writing, opening or syncing failed (exit status 1)
+  store_locked,     // another process holds the store's write lock past the busy timeout
+  store_corrupt,    // not SQLite, or SQLite / staygo integrity checks fail; left untouched
+  store_foreign,    // a SQLite database that is not a staygo store; left untouched
+  store_newer,      // a staygo store of a newer schema than this build knows
+  link_timeout,     // the vehicle did not answer (no HEARTBEAT, no ACK) in time
+  link_lost,        // the link closed or went silent during a mission
+  vehicle_refused,  // the autopilot refused a command or mode, or left the mission's mode
+  internal,         // a failure that is a bug in staygo
+};
+
+constexpr std::string_view to_string(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::invalid_input:
+      return "invalid_input";
+    case ErrorCode::not_found:
+      return "not_found";
+    case ErrorCode::io_error:
+      return "io_error";
+    case ErrorCode::store_locked:
+      return "store_locked";
+    case ErrorCode::store_corrupt:
+      return "store_corrupt";
+    case ErrorCode::store_foreign:
+      return "store_foreign";
+    case ErrorCode::store_newer:
+      return "store_newer";
+    case ErrorCode::link_timeout:
+      return "link_timeout";
+    case ErrorCode::link_lost:
+      return "link_lost";
+    case ErrorCode::vehicle_refused:
+      return "vehicle_refused";
+    case ErrorCode::internal:
+      return "internal";
+  }
+  return "unknown";
+}
+
 struct Error {
+  // An error from text alone is bad input, the common case (a file's or an option's value).
+  Error(std::string text)  // NOLINT(google-explicit-constructor): Error{"..."} everywhere
+      : message(std::move(text)) {}
+  Error(const char* text) : message(text) {}  // NOLINT(google-explicit-constructor)
+  Error(ErrorCode error_code, std::string text) : code(error_code), message(std::move(text)) {}
+
+  // The same failure, its message behind "prefix: " (where it happened), code kept.
+  Error prefixed(std::string_view prefix) const {
+    return Error{code, std::string(prefix) + ": " + message};
+  }
+
+  ErrorCode code = ErrorCode::invalid_input;
   std::string message;
 };
 

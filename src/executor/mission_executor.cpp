@@ -58,7 +58,8 @@ Status wait_for(VehicleLink& link, const std::function<Expected<bool>()>& done, 
     if (!d) return d.error();
     if (*d) return Ok{};
     if (link.now_s() > deadline_s)
-      return Error{fmt::format("timeout: {} did not happen in time", what)};
+      return Error{ErrorCode::link_timeout,
+                   fmt::format("timeout: {} did not happen in time", what)};
     if (check)
       if (auto s = check(); !s) return s;
     if (auto s = link.pump(2); !s) return s;
@@ -107,10 +108,10 @@ Expected<TakeoffTimes> prepare_and_take_off(VehicleLink& link, const ExecutorOpt
   out.ground_ned_m = link.last_position()->pos_ned_m;
   if (auto r = link.set_mode(ml::copter_mode::guided); !r) return r.error();
   if (auto r = link.command(ml::cmd::component_arm_disarm, {1, 0, 0, 0, 0, 0, 0}); !r)
-    return Error{fmt::format("arming: {}", r.error().message)};
+    return r.error().prefixed("arming");
   auto sent = link.command(ml::cmd::nav_takeoff, {0, 0, 0, std::numeric_limits<float>::quiet_NaN(),
                                                   0, 0, static_cast<float>(options.mission_alt_m)});
-  if (!sent) return Error{fmt::format("takeoff: {}", sent.error().message)};
+  if (!sent) return sent.error().prefixed("takeoff");
   out.command_s = *sent;
   const double target_down = out.ground_ned_m.z() - options.mission_alt_m;
   ThresholdDetector detector(options.takeoff_tolerance_m, options.takeoff_speed_mps, *sent);
@@ -132,7 +133,7 @@ Expected<TakeoffTimes> prepare_and_take_off(VehicleLink& link, const ExecutorOpt
 
 Expected<std::pair<double, double>> land(VehicleLink& link, double deadline_after_s) {
   auto sent = link.set_mode(ml::copter_mode::land);
-  if (!sent) return Error{fmt::format("landing: {}", sent.error().message)};
+  if (!sent) return sent.error().prefixed("landing");
   const double t = *sent;
   auto s = wait_for(
       link, [&]() -> Expected<bool> { return link.on_ground_seen_s() >= t; }, t + deadline_after_s,
@@ -189,9 +190,10 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
   };
   const auto in_flight_check = [&]() -> Status {
     if (link_.mode() != ml::copter_mode::guided)
-      return Error{fmt::format("the vehicle left GUIDED (now mode {} {})", link_.mode(),
+      return Error{ErrorCode::vehicle_refused,
+                   fmt::format("the vehicle left GUIDED (now mode {} {})", link_.mode(),
                                ml::copter_mode_name(link_.mode()))};
-    if (!link_.armed()) return Error{"the vehicle disarmed in flight"};
+    if (!link_.armed()) return Error{ErrorCode::vehicle_refused, "the vehicle disarmed in flight"};
     return Ok{};
   };
 

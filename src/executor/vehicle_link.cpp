@@ -97,7 +97,8 @@ Status VehicleLink::pump(int timeout_ms) {
     if (m) handle(**f, *m);
   }
   if (have_target_ && local_now_s() - last_heartbeat_local_s_ > options_.heartbeat_timeout_s)
-    return Error{fmt::format("link lost: no HEARTBEAT from the vehicle for {:g} s",
+    return Error{ErrorCode::link_lost,
+                 fmt::format("link lost: no HEARTBEAT from the vehicle for {:g} s",
                              options_.heartbeat_timeout_s)};
   return Ok{};
 }
@@ -106,7 +107,8 @@ Status VehicleLink::wait_heartbeat() {
   const double deadline = local_now_s() + options_.connect_timeout_s;
   while (!have_target_) {
     if (local_now_s() > deadline)
-      return Error{fmt::format("no HEARTBEAT from an autopilot within {:g} s on {}",
+      return Error{ErrorCode::link_timeout,
+                   fmt::format("no HEARTBEAT from an autopilot within {:g} s on {}",
                                options_.connect_timeout_s, connection_.link().describe())};
     if (auto s = pump(20); !s) return s;
   }
@@ -189,6 +191,7 @@ std::string command_name(uint16_t c) {
 
 Expected<double> VehicleLink::command(uint16_t command, std::array<float, 7> params) {
   std::string last;
+  ErrorCode last_code = ErrorCode::link_timeout;
   for (int attempt = 0; attempt < 2; ++attempt) {
     if (attempt > 0) {
       const double resume = local_now_s() + options_.retry_delay_s;
@@ -206,16 +209,17 @@ Expected<double> VehicleLink::command(uint16_t command, std::array<float, 7> par
     if (*got && result == static_cast<uint8_t>(ml::MavResult::accepted)) return sent_s;
     last = *got ? fmt::format("refused ({})", result_name(result))
                 : fmt::format("not acknowledged within {:g} s", options_.ack_timeout_s);
+    last_code = *got ? ErrorCode::vehicle_refused : ErrorCode::link_timeout;
   }
-  return Error{fmt::format("{} {} twice", command_name(command), last)};
+  return Error{last_code, fmt::format("{} {} twice", command_name(command), last)};
 }
 
 Expected<double> VehicleLink::set_mode(uint32_t custom_mode) {
   auto r = command(ml::cmd::do_set_mode, {static_cast<float>(ml::mode_flag::custom_mode_enabled),
                                           static_cast<float>(custom_mode), 0, 0, 0, 0, 0});
   if (!r)
-    return Error{fmt::format("mode {} ({}): {}", ml::copter_mode_name(custom_mode), custom_mode,
-                             r.error().message)};
+    return Error{r.error().code, fmt::format("mode {} ({}): {}", ml::copter_mode_name(custom_mode),
+                                             custom_mode, r.error().message)};
   return r;
 }
 

@@ -54,7 +54,7 @@ Expected<Endpoint> parse_endpoint(std::string_view url) {
 namespace {
 
 Error sys_error(const std::string& what) {
-  return Error{fmt::format("{}: {}", what, std::strerror(errno))};
+  return Error{ErrorCode::io_error, fmt::format("{}: {}", what, std::strerror(errno))};
 }
 
 // Waits until fd is readable; false on timeout.
@@ -92,7 +92,8 @@ Expected<sockaddr_in> resolve(const Endpoint& e) {
   addrinfo* res = nullptr;
   const int rc = ::getaddrinfo(e.host.c_str(), nullptr, &hints, &res);
   if (rc != 0 || !res)
-    return Error{fmt::format("{}: cannot resolve: {}", e.host, ::gai_strerror(rc))};
+    return Error{ErrorCode::not_found,
+                 fmt::format("{}: cannot resolve: {}", e.host, ::gai_strerror(rc))};
   sockaddr_in addr{};
   std::memcpy(&addr, res->ai_addr, sizeof addr);
   ::freeaddrinfo(res);
@@ -133,7 +134,7 @@ class TcpClient final : public Link {
   Expected<size_t> read(std::span<uint8_t> buf, int timeout_ms) override {
     if (!wait_readable(fd_.get(), timeout_ms)) return size_t{0};
     const ssize_t n = ::recv(fd_.get(), buf.data(), buf.size(), 0);
-    if (n == 0) return Error{name_ + ": connection closed by peer"};
+    if (n == 0) return Error{ErrorCode::link_lost, name_ + ": connection closed by peer"};
     if (n < 0)
       return errno == EINTR || errno == EAGAIN ? Expected<size_t>(size_t{0})
                                                : Expected<size_t>(sys_error(name_));

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 #include "core/text.hpp"
 #include "storage/schema.hpp"
@@ -33,22 +34,27 @@ std::string describe(const Settings& settings) {
 
 namespace {
 
-std::string sqlite_message(const std::exception& e) {
+// SQLite's failure in words and as a code (not a database and corrupt are both "corrupt":
+// the file is not a store this build can trust).
+std::pair<ErrorCode, std::string> sqlite_failure(const std::exception& e) {
   if (const auto* s = dynamic_cast<const SQLite::Exception*>(&e)) {
     switch (s->getErrorCode()) {
       case SQLITE_NOTADB:
-        return "not a SQLite database";
+        return {ErrorCode::store_corrupt, "not a SQLite database"};
       case SQLITE_CORRUPT:
-        return fmt::format("the database is corrupt ({})", e.what());
+        return {ErrorCode::store_corrupt, fmt::format("the database is corrupt ({})", e.what())};
       case SQLITE_CANTOPEN:
-        return fmt::format("cannot open ({})", e.what());
+        return {ErrorCode::io_error, fmt::format("cannot open ({})", e.what())};
       case SQLITE_READONLY:
-        return fmt::format("the file is read-only ({})", e.what());
+        return {ErrorCode::io_error, fmt::format("the file is read-only ({})", e.what())};
+      case SQLITE_IOERR:
+      case SQLITE_FULL:
+        return {ErrorCode::io_error, e.what()};
       default:
         break;
     }
   }
-  return e.what();
+  return {ErrorCode::internal, e.what()};
 }
 
 bool is_busy(const std::exception& e) {
@@ -69,9 +75,11 @@ policies::Decision decision_from(const std::string& text) {
 Error Store::failure(const std::exception& e, const std::string& doing) const {
   if (is_busy(e))
     return Error{
+        ErrorCode::store_locked,
         fmt::format("{}: the store is locked by another process (waited {:.1f} s while {})", path_,
                     busy_timeout_ms_ / 1000.0, doing)};
-  return Error{fmt::format("{}: {} while {}", path_, sqlite_message(e), doing)};
+  const auto [code, what] = sqlite_failure(e);
+  return Error{code, fmt::format("{}: {} while {}", path_, what, doing)};
 }
 
 Store::Store(Store&&) noexcept = default;
@@ -86,7 +94,7 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
   std::error_code ec;
   const bool exists = !in_memory && std::filesystem::exists(path, ec);
   if (!in_memory && !exists && options.mode == OpenMode::must_exist)
-    return Error{fmt::format("{}: no such store", path)};
+    return Error{ErrorCode::not_found, fmt::format("{}: no such store", path)};
   if (!exists) {
     if (auto valid = validate(options.settings_for_new); !valid)
       return Error{fmt::format("{}: settings: {}", path, valid.error().message)};
@@ -106,15 +114,19 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
     if ((app_id != 0 && app_id != schema::kApplicationId) ||
         (app_id == 0 && (version != 0 || tables != 0)))
       return Error{
+          ErrorCode::store_foreign,
           fmt::format("{}: a SQLite database but not a staygo store; left untouched", path)};
     if (version > kSchemaVersion)
-      return Error{fmt::format(
-          "{}: schema version {} is newer than this staygo supports ({}); upgrade staygo", path,
-          version, kSchemaVersion)};
+      return Error{
+          ErrorCode::store_newer,
+          fmt::format(
+              "{}: schema version {} is newer than this staygo supports ({}); upgrade staygo", path,
+              version, kSchemaVersion)};
     if (version > 0) {
       const std::string check = db.execAndGet("PRAGMA quick_check").getString();
       if (check != "ok")
-        return Error{fmt::format("{}: the database is corrupt (quick_check: {}); left untouched",
+        return Error{ErrorCode::store_corrupt,
+                     fmt::format("{}: the database is corrupt (quick_check: {}); left untouched",
                                  path, check)};
     }
     db.exec("PRAGMA journal_mode = WAL");
@@ -127,7 +139,9 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
     SQLite::Statement q(db,
                         "SELECT regressor, memory_h, reset, op_time_s, seed FROM settings "
                         "WHERE id = 1");
-    if (!q.executeStep()) return Error{fmt::format("{}: the store has no settings row", path)};
+    if (!q.executeStep())
+      return Error{ErrorCode::store_corrupt,
+                   fmt::format("{}: the store has no settings row", path)};
     Settings& s = store.settings_;
     s.regressor = q.getColumn(0).getString();
     if (q.getColumn(1).isNull())
@@ -138,7 +152,8 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
     s.op_time_s = q.getColumn(3).getDouble();
     s.seed = static_cast<std::uint64_t>(q.getColumn(4).getInt64());
     if (auto valid = validate(s); !valid)
-      return Error{fmt::format("{}: stored settings: {}", path, valid.error().message)};
+      return Error{ErrorCode::store_corrupt,
+                   fmt::format("{}: stored settings: {}", path, valid.error().message)};
   } catch (const std::exception& e) {
     return store.failure(e, "opening");
   }
@@ -369,14 +384,17 @@ Status Store::integrity_check() const {
       const std::string line = q.getColumn(0).getString();
       if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
     }
-    if (!problems.empty()) return Error{fmt::format("{}: integrity_check: {}", path_, problems)};
+    if (!problems.empty())
+      return Error{ErrorCode::store_corrupt,
+                   fmt::format("{}: integrity_check: {}", path_, problems)};
     SQLite::Statement half(*db_,
                            "SELECT id, visit_count, (SELECT count(*) FROM visits WHERE "
                            "mission_id = missions.id) AS n FROM missions WHERE n != visit_count");
     if (half.executeStep())
-      return Error{fmt::format("{}: mission {} has {} of its {} visits", path_,
-                               half.getColumn(0).getInt64(), half.getColumn(2).getInt64(),
-                               half.getColumn(1).getInt64())};
+      return Error{
+          ErrorCode::store_corrupt,
+          fmt::format("{}: mission {} has {} of its {} visits", path_, half.getColumn(0).getInt64(),
+                      half.getColumn(2).getInt64(), half.getColumn(1).getInt64())};
     return Ok{};
   } catch (const std::exception& e) {
     return failure(e, "checking integrity");

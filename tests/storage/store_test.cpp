@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <tuple>
 
 #include "storage/schema.hpp"
 #include "storage/store.hpp"
@@ -178,6 +179,7 @@ TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
   ASSERT_FALSE(store);
   EXPECT_NE(store.error().message.find("schema version 3 is newer"), std::string::npos)
       << store.error().message;
+  EXPECT_EQ(store.error().code, ErrorCode::store_newer);
   EXPECT_EQ(file_bytes(path), bytes);
 }
 
@@ -193,13 +195,15 @@ TEST(Store, RefusesFilesThatAreNotStoresAndNeverOverwritesThem) {
     SQLite::Database db(foreign, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
     db.exec("CREATE TABLE t (x); INSERT INTO t VALUES (1)");
   }
-  for (const auto& [path, what] : {std::pair{garbage, std::string("not a SQLite database")},
-                                   std::pair{foreign, std::string("not a staygo store")}}) {
+  for (const auto& [path, what, code] :
+       {std::tuple{garbage, std::string("not a SQLite database"), ErrorCode::store_corrupt},
+        std::tuple{foreign, std::string("not a staygo store"), ErrorCode::store_foreign}}) {
     const auto bytes = file_bytes(path);
     auto store = Store::open(path);
     ASSERT_FALSE(store) << path;
     EXPECT_NE(store.error().message.find(what), std::string::npos) << store.error().message;
     EXPECT_NE(store.error().message.find(path), std::string::npos);
+    EXPECT_EQ(store.error().code, code) << to_string(store.error().code);
     EXPECT_EQ(file_bytes(path), bytes);
   }
 }
@@ -228,6 +232,8 @@ TEST(Store, ReportsACorruptStoreAndLeavesItAlone) {
   auto store = Store::open(path);
   ASSERT_FALSE(store);
   EXPECT_NE(store.error().message.find("corrupt"), std::string::npos) << store.error().message;
+  // A caller tells corrupt from locked by the code, not the text.
+  EXPECT_EQ(store.error().code, ErrorCode::store_corrupt) << to_string(store.error().code);
   EXPECT_EQ(file_bytes(path), bytes);
 }
 
@@ -246,6 +252,7 @@ TEST(Store, ALockedStoreIsWaitedForThenReported) {
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("locked by another process"), std::string::npos)
       << r.error().message;
+  EXPECT_EQ(r.error().code, ErrorCode::store_locked) << to_string(r.error().code);
   holder.exec("ROLLBACK");
   EXPECT_TRUE(store->insert_mission(make_mission(0, 8 * 3600.0, 3, 0)));
 }
@@ -257,6 +264,7 @@ TEST(Store, MustExistDoesNotCreate) {
   auto store = Store::open(dir.file("none.db"), options);
   ASSERT_FALSE(store);
   EXPECT_NE(store.error().message.find("no such store"), std::string::npos);
+  EXPECT_EQ(store.error().code, ErrorCode::not_found);
   EXPECT_FALSE(std::filesystem::exists(dir.file("none.db")));
 }
 
