@@ -113,11 +113,12 @@ BENCHMARK(iforest_fit)->Arg(12)->Arg(100)->Arg(1000);
 
 // A whole learned campaign: 31 missions of 50 POIs (31 fits + 1550 decisions), tree, H = 12,
 // reset1; events drawn from the paper's stable-world probabilities (hours 8-9).
-void campaign(benchmark::State& state, const char* regressor) {
+void campaign(benchmark::State& state, learning::RegressorKind regressor) {
   mission::Plan plan;
   for (int k = 0; k < 50; ++k) plan.pois.push_back({50.0 * k, 0});
   for (auto _ : state) {
-    policies::LearnedPolicy policy({.regressor = regressor});
+    auto owned = std::move(*policies::LearnedPolicy::make({.regressor = regressor}));
+    policies::LearnedPolicy& policy = *owned;
     SplitMix64 rng(kSeed);
     std::vector<policies::VisitOutcome> visits(50);
     for (int day = 0; day < 31; ++day) {
@@ -136,8 +137,8 @@ void campaign(benchmark::State& state, const char* regressor) {
     }
   }
 }
-BENCHMARK_CAPTURE(campaign, tree, "tree")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(campaign, linear, "linear")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(campaign, bayes, "bayes")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(campaign, tree, learning::RegressorKind::tree)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(campaign, linear, learning::RegressorKind::linear)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(campaign, bayes, learning::RegressorKind::bayes)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -49,9 +49,9 @@ BENCHMARK_CAPTURE(BM_MissionStaticPolicy, oracle, "oracle");
 void BM_LearnedCampaign31Days(benchmark::State& state) {
   const auto& f = fixture();
   for (auto _ : state) {
-    staygo::policies::LearnedPolicy policy({});
+    auto policy = std::move(*staygo::policies::LearnedPolicy::make({}));
     const auto rows =
-        staygo::sim::run_campaign(f.setup, f.world, f.trace, policy, {8 * 3600.0, 0, 30, {}});
+        staygo::sim::run_campaign(f.setup, f.world, f.trace, *policy, {8 * 3600.0, 0, 30, {}});
     benchmark::DoNotOptimize(rows.back().ri_percent);
   }
 }

@@ -22,12 +22,19 @@ struct AdviseOptions {
   bool json = false;
 };
 
+// Every declared learner setting under its name, as a JSON number or string.
 nlohmann::json settings_json(const storage::Settings& s) {
-  return {{"regressor", s.regressor},
-          {"memory", s.memory ? nlohmann::json(*s.memory) : nlohmann::json("inf")},
-          {"reset", s.reset},
-          {"op_time_s", s.op_time_s},
-          {"seed", s.seed}};
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& f : policies::learner_settings().fields()) {
+    const auto v = f.get(s);
+    if (const auto* i = std::get_if<std::int64_t>(&v.data))
+      out[f.info.name] = *i;
+    else if (const auto* d = std::get_if<double>(&v.data))
+      out[f.info.name] = *d;
+    else
+      out[f.info.name] = settings::to_text(v);
+  }
+  return out;
 }
 
 int run_advise(const AdviseOptions& o) {
@@ -64,7 +71,7 @@ int run_advise(const AdviseOptions& o) {
     return 0;
   }
   fmt::print("store {}: {} missions; {}\n", exists ? o.db : o.db + " (not created yet)",
-             estimates->missions, storage::describe(advisor->settings()));
+             estimates->missions, policies::describe(advisor->settings()));
   if (!estimates->has_experience) {
     fmt::print(
         "no experience for this plan and these hours yet: the drone will wait at every POI\n");

@@ -17,14 +17,15 @@
 #include "learning/experience_csv.hpp"
 #include "learning/experience_memory.hpp"
 #include "learning/regressor.hpp"
+#include "cli/settings_options.hpp"
 #include "policies/learned_policy.hpp"
 
 namespace {
 
 struct Options {
   std::string experience;
-  std::string regressor = "tree";
-  std::string memory = "inf";
+  // The learner's declared settings; estimate's own default is H = inf (the whole file).
+  staygo::policies::LearnerSettings learner{.memory = std::nullopt};
   std::string pois;
   std::string hours;
   bool json = false;
@@ -32,10 +33,8 @@ struct Options {
 
 int run(const Options& o) {
   using namespace staygo;
-  auto regressor = learning::make_regressor(o.regressor);
-  if (!regressor) return cli::input_error("--regressor: " + regressor.error().message);
-  const auto memory_limit = policies::parse_memory(o.memory);
-  if (!memory_limit) return cli::input_error("--memory: " + memory_limit.error().message);
+  auto regressor = learning::make_regressor(o.learner.regressor);
+  const auto memory_limit = o.learner.memory;
   std::optional<IntRange> poi_range, hour_range;
   if (!o.pois.empty()) {
     auto r = parse_int_range(o.pois);
@@ -57,7 +56,7 @@ int run(const Options& o) {
   if (!entries) return cli::input_error(entries.error().message);
   if (entries->empty()) return cli::input_error(fmt::format("{}: no entries", o.experience));
 
-  learning::ExperienceMemory memory(*memory_limit);
+  learning::ExperienceMemory memory(memory_limit);
   if (auto loaded = memory.load(*entries); !loaded) return cli::input_error(loaded.error().message);
   int max_poi = 1;
   std::set<std::pair<int, int>> present;
@@ -68,7 +67,7 @@ int run(const Options& o) {
   std::vector<int> all_hours(24);
   for (int h = 0; h < 24; ++h) all_hours[static_cast<std::size_t>(h)] = h;
   const auto data = memory.training_set({IntRange{1, max_poi}, all_hours});
-  if (auto fitted = (*regressor)->fit(data.features, data.targets, &data.weights); !fitted)
+  if (auto fitted = regressor->fit(data.features, data.targets, &data.weights); !fitted)
     return cli::input_error(fmt::format("{}: {}", o.experience, fitted.error().message));
 
   // The pairs asked: the grid of --pois x --hours (a missing range: the file's), else every
@@ -93,7 +92,7 @@ int run(const Options& o) {
   if (!o.json) fmt::print("{:>5} {:>4} {:>10}\n", "poi", "hour", "p");
   for (const auto& [poi, hour] : asked) {
     const std::array<double, 2> x{static_cast<double>(poi), static_cast<double>(hour)};
-    const double p = std::clamp((*regressor)->predict_row(x), 0.0, 1.0);
+    const double p = std::clamp(regressor->predict_row(x), 0.0, 1.0);
     if (o.json) {
       out.push_back({{"poi", poi}, {"hour", hour}, {"p", p}});
     } else {
@@ -109,13 +108,8 @@ staygo::cli::Runner setup(CLI::App& app) {
   app.add_option("--experience", o->experience,
                  "Experience CSV 'poi,hour,event' (optionally ',mission'), oldest first")
       ->required();
-  app.add_option("--regressor", o->regressor,
-                 "Estimator: linear (LinearRegression), tree (DecisionTreeRegressor), bayes "
-                 "(BayesianRidge)")
-      ->default_val("tree");
-  app.add_option("--memory", o->memory,
-                 "H: keep only the H most recent entries per (poi, hour), or inf")
-      ->default_val("inf");
+  staygo::cli::add_setting(app, staygo::policies::learner_settings(), o->learner, "regressor");
+  staygo::cli::add_setting(app, staygo::policies::learner_settings(), o->learner, "memory");
   app.add_option("--pois", o->pois,
                  "Predict for POIs A-B (with --hours: the grid; default: the pairs in the file)");
   app.add_option("--hours", o->hours, "Predict for hours A-B (0-23)");

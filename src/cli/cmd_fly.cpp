@@ -107,12 +107,10 @@ int run_fly(const FlyOptions& o) {
   int day = events_spec ? events_spec->day : 0;
   const std::uint64_t stream = events_spec ? static_cast<std::uint64_t>(events_spec->trace) : 0;
   if (!o.db.empty()) {
-    if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
-    auto config = learned_config(o.policy);
-    if (!config) return input_error(config.error().message);
+    if (o.policy.policy() != policies::PolicyKind::learned)
+      return input_error("--db needs --policy learned");
     storage::OpenOptions open;
-    open.settings_for_new = {config->regressor, config->memory, o.policy.reset, config->op_time_s,
-                             config->seed};
+    open.settings_for_new = o.policy.learner();
     auto opened = storage::Advisor::open(o.db, open);
     if (!opened) return input_error(opened.error().message);
     advisor.emplace(std::move(*opened));
@@ -220,7 +218,7 @@ int run_fly(const FlyOptions& o) {
     j["scenario"] = o.setup.scenario;
     j["trace"] = events_spec ? nlohmann::json(events_spec->trace) : nlohmann::json(nullptr);
     j["day"] = day;
-    j["proc_time_s"] = o.setup.proc_s;
+    j["proc_time_s"] = o.setup.tasks().proc_s;
     j["vehicle_clock_rate"] = vehicle.clock_rate();
     std::cout << j.dump(2) << "\n";
   } else {
@@ -237,7 +235,7 @@ const Registration registration{
       app.add_option("--connect", o->connect,
                      "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT or serial:/dev/ttyX:BAUD")
           ->required();
-      o->policy.add_to(app, "learned");
+      o->policy.add_to(app, policies::PolicyKind::learned);
       o->setup.add_to(app);
       app.add_option("--db", o->db,
                      "Experience store (SQLite): the learned policy's memory; the flown mission "

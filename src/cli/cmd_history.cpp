@@ -25,7 +25,7 @@ int run_history(const HistoryOptions& o) {
   if (!missions) return input_error(missions.error().message);
   nlohmann::json rows = nlohmann::json::array();
   if (!o.json) {
-    fmt::print("{}: {} missions; {}\n", o.db, missions->size(), describe(store->settings()));
+    fmt::print("{}: {} missions; {}\n", o.db, missions->size(), policies::describe(store->settings()));
     fmt::print("{:>5} {:>4} {:>8} {:>8} {:>6} {:>4} {:>6} {:>15} {:>5}  {}\n", "id", "day", "start",
                "end", "visits", "go", "events", "daily_penalty_s", "reset", "recorded_at");
   }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cli/command.hpp"
+#include "cli/settings_options.hpp"
 #include "experiments/config.hpp"
 #include "experiments/report.hpp"
 #include "experiments/reproduce.hpp"
@@ -18,7 +19,7 @@ namespace {
 
 struct ReproduceOptions {
   std::string out_dir = "results";
-  int traces = 0;  // 0: the setup's
+  std::optional<std::string> traces;  // experiments.traces over the setup's
   int jobs = 0;    // 0: every core
   std::vector<std::string> only;
   bool quiet = false;
@@ -71,7 +72,12 @@ int run_reproduce(const ReproduceOptions& o) {
     if (!parsed) return input_error(parsed.error().message);
     request.setup = *parsed;
   }
-  request.traces = o.traces > 0 ? o.traces : request.setup.traces;
+  if (o.traces) {
+    const auto& experiments_section = *experiments::setup_section("experiments");
+    if (auto ok = experiments_section.set(request.setup, "traces", settings::Value(*o.traces)); !ok)
+      return input_error("--traces: " + ok.error().message);
+  }
+  request.traces = request.setup.traces;
   request.jobs =
       o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   for (const auto& id : o.only) request.only.insert(id);
@@ -121,8 +127,7 @@ const Registration registration{
     [](CLI::App& app) -> Runner {
       auto o = std::make_shared<ReproduceOptions>();
       app.add_option("--out", o->out_dir, "Output folder")->capture_default_str();
-      app.add_option("--traces", o->traces, "Number of traces (default: the setup's, 20)")
-          ->check(CLI::PositiveNumber);
+      add_setting_override(app, *experiments::setup_section("experiments"), "traces", o->traces);
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
           ->check(CLI::PositiveNumber);
       app.add_option("--only", o->only, "Only these experiments, e.g. E1,E3")->delimiter(',');

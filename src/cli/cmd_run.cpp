@@ -58,14 +58,12 @@ int run_run(const RunOptions& o) {
   int first_day = 0;
   if (!o.db_file.empty()) {
     // The campaign continues the store's: its missions are the days already flown.
-    if (o.policy.policy != "learned") return input_error("--db needs --policy learned");
+    if (o.policy.policy() != policies::PolicyKind::learned)
+      return input_error("--db needs --policy learned");
     if (traces->size() != 1)
       return input_error("--db: one store holds one campaign: give one trace");
-    auto config = learned_config(o.policy);
-    if (!config) return input_error(config.error().message);
     storage::OpenOptions open;
-    open.settings_for_new = {config->regressor, config->memory, o.policy.reset, config->op_time_s,
-                             config->seed};
+    open.settings_for_new = o.policy.learner();
     auto opened = storage::Advisor::open(o.db_file, open);
     if (!opened) return input_error(opened.error().message);
     advisor.emplace(std::move(*opened));
@@ -95,7 +93,7 @@ int run_run(const RunOptions& o) {
     for (const auto& row : rows) {
       if (row.day < days->first) continue;
       fmt::print(out, "{},{},{},{},{},{},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{}\n",
-                 (*policy)->name(), w.name(), o.setup.scenario, o.setup.proc_s, row.trace, row.day,
+                 (*policy)->name(), w.name(), o.setup.scenario, o.setup.tasks().proc_s, row.trace, row.day,
                  row.start_clock_s, row.mission_time_s, row.oracle_time_s, row.ri_percent,
                  row.daily_penalty_s, row.reset ? 1 : 0, row.go_count, row.event_count);
     }

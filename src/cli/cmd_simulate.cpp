@@ -85,7 +85,7 @@ int run_simulate(const SimulateOptions& o) {
     j["scenario"] = o.setup.scenario;
     j["trace"] = o.trace;
     j["day"] = o.day;
-    j["proc_time_s"] = o.setup.proc_s;
+    j["proc_time_s"] = o.setup.tasks().proc_s;
     std::cout << j.dump(2) << "\n";
   } else {
     print_mission_text(result,

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "cli/command.hpp"
+#include "cli/setup_options.hpp"
+#include "cli/settings_options.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
 
@@ -49,8 +51,8 @@ nlohmann::json params_json(const flight::FlightParams& p) {
 
 struct Options {
   std::string params_file;
-  std::string profile = "guided";
-  std::string calibration_file;
+  // --profile and --calibration (declared in the setup's [flight] section).
+  experiments::SetupConfig flight = experiments::paper_setup();
   bool json = false;
 };
 
@@ -67,15 +69,15 @@ int run(const Options& opt) {
                  name);
     }
   }
-  auto profile = flight::parse_profile(opt.profile);
-  if (!profile) return cli::input_error("--profile: " + profile.error().message);
+  const auto profile = &opt.flight.profile;
+  const std::string& calibration_file = opt.flight.calibration_file;
   std::unique_ptr<flight::FlightModel> model;
-  if (!opt.calibration_file.empty()) {
-    std::ifstream in(opt.calibration_file);
+  if (!calibration_file.empty()) {
+    std::ifstream in(calibration_file);
     if (!in) {
-      return cli::input_error(fmt::format("--calibration: cannot open {}", opt.calibration_file));
+      return cli::input_error(fmt::format("--calibration: cannot open {}", calibration_file));
     }
-    auto table = flight::parse_calibration_table(in, opt.calibration_file);
+    auto table = flight::parse_calibration_table(in, calibration_file);
     if (!table) return cli::input_error(table.error().message);
     model = std::move(*table);
   } else {
@@ -91,7 +93,7 @@ int run(const Options& opt) {
     }
   };
   nlohmann::json out;
-  out["profile"] = opt.calibration_file.empty() ? std::string(flight::to_string(*profile))
+  out["profile"] = calibration_file.empty() ? std::string(flight::to_string(*profile))
                                                 : std::string("calibration");
   out["model"] = model->describe();
   out["params"] = params_json(params);
@@ -127,9 +129,7 @@ cli::Runner setup(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   app.add_option("--params", opt->params_file,
                  "ArduPilot parameter file (NAME,VALUE or NAME VALUE) over the paper defaults");
-  app.add_option("--profile", opt->profile, "motion profile: guided (default) or auto");
-  app.add_option("--calibration", opt->calibration_file,
-                 "measured timings CSV (kind,leg_m,proc_s,time_s) instead of the kinematic model");
+  cli::add_flight_model_options(app, opt->flight);
   app.add_flag("--json", opt->json, "print one JSON object instead of the table");
   return [opt] { return run(*opt); };
 }

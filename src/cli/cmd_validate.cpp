@@ -16,8 +16,7 @@ namespace {
 struct ValidateOptions {
   std::string scenario;
   std::string params_file;
-  std::string profile = "guided";
-  std::string calibration_file;
+  experiments::SetupConfig flight = experiments::paper_setup();  // --profile, --calibration
   std::vector<double> proc_s;
   std::string timeline_file;
   bool json = false;
@@ -32,7 +31,7 @@ void print_timeline(const sim::MissionResult& result) {
 }
 
 int run_validate(const ValidateOptions& o) {
-  auto model = load_flight_model(o.params_file, o.profile, o.calibration_file);
+  auto model = load_flight_model(o.params_file, o.flight);
   if (!model) return input_error(model.error().message);
   std::vector<sim::ValidationRun> runs;
   try {
@@ -81,10 +80,7 @@ const Registration registration{
           ->required()
           ->check(CLI::IsMember({"v1", "v2"}));
       app.add_option("--params", o->params_file, "ArduPilot parameter file");
-      app.add_option("--profile", o->profile, "Flight profile: guided or auto")
-          ->capture_default_str();
-      app.add_option("--calibration", o->calibration_file,
-                     "Calibration table CSV instead of the model");
+      add_flight_model_options(app, o->flight);
       app.add_option("--proc-time", o->proc_s,
                      "procT values, seconds (v1: default 8 10 12; v2: 10)")
           ->delimiter(',');

@@ -1,13 +1,13 @@
 #pragma once
-// The --policy option and the learned policy's settings, alike in every command.
+// The --policy option and the learned policy's settings, alike in every command: options
+// generated from the declarations in policies/policy_settings.hpp.
 #include <CLI/CLI.hpp>
 
 #include <memory>
-#include <string>
 
 #include "core/expected.hpp"
-#include "policies/learned_policy.hpp"
 #include "policies/policy.hpp"
+#include "policies/policy_settings.hpp"
 
 namespace staygo::world {
 class World;
@@ -16,16 +16,14 @@ class World;
 namespace staygo::cli {
 
 struct PolicyOptions {
-  std::string policy = "wait";
-  std::string regressor = "tree";
-  std::string memory = "12";
-  std::string reset = "reset1";
-  double op_time_s = 1800;
+  policies::PolicySettings settings;
 
-  void add_to(CLI::App& app, const std::string& default_policy = "wait");
+  policies::PolicyKind policy() const { return settings.policy; }
+  const policies::LearnerSettings& learner() const { return settings.learner; }
+  // --policy, --regressor, --memory, --reset, --op-time, --learning-seed.
+  void add_to(CLI::App& app, policies::PolicyKind default_policy = policies::PolicyKind::wait);
 };
 
-Expected<policies::LearnedConfig> learned_config(const PolicyOptions& options);
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world);
 

@@ -4,62 +4,55 @@
 
 #include <fstream>
 
+#include "cli/settings_options.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "mission/plan_io.hpp"
 
 namespace staygo::cli {
 
-SetupOptions::SetupOptions()
-    : proc_s(experiments::paper_setup().tasks.proc_s),
-      sense_s(experiments::paper_setup().tasks.sense_s),
-      action_s(experiments::paper_setup().tasks.action_s) {}
+SetupOptions::SetupOptions() : config(experiments::paper_setup()) {}
+
+void add_flight_model_options(CLI::App& app, experiments::SetupConfig& config) {
+  const auto& flight = *experiments::setup_section("flight");
+  add_setting(app, flight, config, "profile");
+  add_setting(app, flight, config, "calibration");
+}
 
 void SetupOptions::add_to(CLI::App& app, bool with_world, bool with_scenario) {
-  app.add_option("--plan", plan, "Mission plan: 'paper', or a CSV / QGC .plan / QGC WPL file")
-      ->capture_default_str();
+  add_setting(app, *experiments::setup_section("mission"), config, "plan");
   if (with_world) {
     app.add_option("--world", world, "World: 'stable', 'changing', or a TOML world file")
         ->capture_default_str();
   }
   app.add_option("--params", params_file, "ArduPilot parameter file (NAME,VALUE or NAME VALUE)");
-  app.add_option("--profile", profile, "Flight profile: guided (GUIDED targets) or auto (S-curves)")
-      ->capture_default_str();
-  app.add_option("--calibration", calibration_file,
-                 "Calibration table CSV (kind,leg_m,proc_s,time_s) instead of the flight model");
+  add_flight_model_options(app, config);
   if (with_scenario) {
     app.add_option("--scenario", scenario, "Scenario: out, out-in or in-out")
         ->capture_default_str();
     app.add_option("--start", start_clock, "Start clock HH:MM[:SS], overriding the scenario's");
   }
-  app.add_option("--proc-time", proc_s, "procT: processing time per POI, seconds")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--sense-time", sense_s, "senseT: sensing time per POI, seconds")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--action-time", action_s, "actionT: action time after an event, seconds")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  const auto& mission = *experiments::setup_section("mission");
+  for (const char* name : {"proc_time_s", "sense_time_s", "action_time_s"})
+    add_setting(app, mission, config, name);
 }
 
 Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const std::string& profile_name,
-    const std::string& calibration_file) {
+    const std::string& params_file, const experiments::SetupConfig& config) {
   auto setup = experiments::paper_setup();
-  setup.profile = profile_name;
-  return experiments::make_flight_model(setup, params_file, calibration_file);
+  setup.profile = config.profile;
+  return experiments::make_flight_model(setup, params_file, config.calibration_file);
 }
 
 Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bool with_scenario) {
   ResolvedSetup setup;
-  auto plan = mission::load_plan(options.plan);
+  auto plan = mission::load_plan(options.config.plan);
   if (!plan) return plan.error();
   setup.plan = std::move(*plan);
-  auto model = load_flight_model(options.params_file, options.profile, options.calibration_file);
+  auto model = load_flight_model(options.params_file, options.config);
   if (!model) return model.error();
   setup.flight = std::move(*model);
-  const mission::TaskTimes tasks{options.sense_s, options.proc_s, options.action_s};
+  const mission::TaskTimes& tasks = options.config.tasks;
   try {
     setup.mission = std::make_unique<sim::MissionSetup>(setup.plan, *setup.flight, tasks);
   } catch (const std::out_of_range& e) {  // a calibration table asked outside its range

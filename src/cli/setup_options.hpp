@@ -1,6 +1,9 @@
 #pragma once
 // Options that describe the mission being flown, shared by every command that flies one
-// (simulate, run, reproduce, advise, fly), so they are spelled alike everywhere.
+// (simulate, run, reproduce, advise, fly), so they are spelled alike everywhere. The plan,
+// profile, calibration and task-time options are the setup's declared settings
+// (experiments/config.hpp, mission/task_settings.hpp): read and refused as the setup TOML
+// reads and refuses them.
 #include <CLI/CLI.hpp>
 
 #include <memory>
@@ -8,6 +11,7 @@
 #include <string>
 
 #include "core/expected.hpp"
+#include "experiments/config.hpp"
 #include "flight/flight_model.hpp"
 #include "mission/plan.hpp"
 #include "sim/mission_setup.hpp"
@@ -17,22 +21,21 @@
 namespace staygo::cli {
 
 struct SetupOptions {
-  std::string plan = "paper";
+  // plan, tasks, profile, calibration_file: the paper setup's (config/paper.toml) unless given.
+  experiments::SetupConfig config;
   std::string world = "stable";
   std::string params_file;
-  std::string profile = "guided";
-  std::string calibration_file;
   std::string scenario = "out";
   std::string start_clock;  // overrides the scenario's start
-  // The paper setup's task times (config/paper.toml) unless given.
-  double proc_s;
-  double sense_s;
-  double action_s;
   SetupOptions();
 
+  const mission::TaskTimes& tasks() const { return config.tasks; }
   // with_world/with_scenario: whether the command takes --world / --scenario / --start.
   void add_to(CLI::App& app, bool with_world = true, bool with_scenario = true);
 };
+
+// --profile and --calibration into `config` (commands that build only a flight model).
+void add_flight_model_options(CLI::App& app, experiments::SetupConfig& config);
 
 struct ResolvedSetup {
   mission::Plan plan;
@@ -47,8 +50,9 @@ struct ResolvedSetup {
 Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world = true,
                                 bool with_scenario = true);
 
+// The paper setup's flight model with `config`'s profile and calibration, `params_file` over
+// the paper setup's parameters.
 Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const std::string& profile,
-    const std::string& calibration_file);
+    const std::string& params_file, const experiments::SetupConfig& config);
 
 }  // namespace staygo::cli

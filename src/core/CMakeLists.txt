@@ -1,1 +1,1 @@
-staygo_module(core SOURCES text.cpp LIBS fmt::fmt)
+staygo_module(core SOURCES settings.cpp text.cpp LIBS fmt::fmt)

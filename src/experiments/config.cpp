@@ -1,6 +1,7 @@
 #include "experiments/config.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <toml++/toml.h>
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "core/text.hpp"
+#include "mission/task_settings.hpp"
 #include "experiments/paper_setup_text.hpp"
 
 namespace staygo::experiments {
@@ -17,14 +19,210 @@ const std::string& paper_setup_toml() {
   return text;
 }
 
+namespace st = staygo::settings;
+
 namespace {
 
-std::string where(const std::string& source, const toml::node* node) {
-  if (!node) return source;
-  return fmt::format("{}:{}", source, node->source().begin.line);
+// A TOML node as the value the settings model checks (a table is not a value).
+std::optional<st::Value> value_of(const toml::node& node) {
+  if (const auto* i = node.as_integer()) return st::Value(static_cast<std::int64_t>(i->get()));
+  if (const auto* d = node.as_floating_point()) return st::Value(d->get());
+  if (const auto* t = node.as_string()) return st::Value(t->get());
+  if (const auto* b = node.as_boolean()) return st::Value(b->get());
+  if (const auto* a = node.as_array()) {
+    st::Value::List items;
+    for (const auto& item : *a) {
+      auto v = value_of(item);
+      if (!v) return std::nullopt;
+      items.push_back(std::move(*v));
+    }
+    return st::Value(std::move(items));
+  }
+  return std::nullopt;  // a table, a date or a time
 }
 
+std::vector<st::Field<SetupConfig>> plus(std::vector<st::Field<SetupConfig>> a,
+                                          std::vector<st::Field<SetupConfig>> b) {
+  for (auto& f : b) a.push_back(std::move(f));
+  return a;
+}
+
+std::vector<st::Schema<SetupConfig>> make_setup_settings() {
+  std::vector<st::Schema<SetupConfig>> sections;
+  sections.emplace_back(
+      "mission",
+      plus({st::text(st::Info{.name = "plan",
+                              .option = "--plan",
+                              .description = "Mission plan: 'paper', or a CSV / QGC .plan / QGC "
+                                             "WPL file"},
+                     &SetupConfig::plan)},
+           st::nest(mission::task_time_settings(), &SetupConfig::tasks)));
+  sections.emplace_back(
+      "flight",
+      std::vector<st::Field<SetupConfig>>{
+          st::choice(st::Info{.name = "profile",
+                              .option = "--profile",
+                              .description = "Flight profile: guided (GUIDED position targets) or "
+                                             "auto (AUTO S-curves)"},
+                     &SetupConfig::profile,
+                     {{"guided", flight::Profile::guided}, {"auto", flight::Profile::auto_mission}}),
+          st::text(st::Info{.name = "calibration",
+                            .option = "--calibration",
+                            .description = "Calibration table CSV (kind,leg_m,proc_s,time_s) "
+                                           "instead of the flight model ('': none)"},
+                   &SetupConfig::calibration_file)});
+  sections.emplace_back("flight.params",
+                        st::nest(flight::flight_param_settings(), &SetupConfig::params));
+  sections.emplace_back(
+      "worlds",
+      std::vector<st::Field<SetupConfig>>{
+          st::text(st::Info{.name = "stable",
+                            .description = "The stable world: 'stable' or a TOML world file"},
+                   &SetupConfig::stable_world),
+          st::text(st::Info{.name = "changing",
+                            .description = "The changing world (E2, E4): 'changing' or a TOML "
+                                           "world file"},
+                   &SetupConfig::changing_world)});
+  sections.emplace_back("learning", st::nest(policies::learner_settings(), &SetupConfig::learning));
+  sections.emplace_back(
+      "experiments",
+      std::vector<st::Field<SetupConfig>>{
+          // Trace k is generated from seed k; 10 000 traces is hours of computing already.
+          st::count(st::Info{.name = "traces",
+                             .option = "--traces",
+                             .unit = "traces",
+                             .description = "Traces per configuration (trace k from seed k)",
+                             .min = 1,
+                             .max = 10000},
+                    &SetupConfig::traces),
+          st::counts_or_inf(st::Info{.name = "memories",
+                                     .unit = "entries",
+                                     .description = "E1/E2: the memories H compared",
+                                     .min = 1,
+                                     .max = 1000000},
+                            &SetupConfig::memories),
+          st::numbers(st::Info{.name = "proc_times_s",
+                               .unit = "s",
+                               .description = "E5: the procT values compared",
+                               .min = 0,
+                               .max = 86400},
+                      &SetupConfig::proc_times_s),
+          st::number(st::Info{.name = "convergence_ri_percent",
+                              .unit = "%",
+                              .description = "A day has converged when the mean RI is below "
+                                             "this",
+                              .min = 0,
+                              .max = 1000},
+                     &SetupConfig::convergence_ri_percent)});
+  return sections;
+}
+
+std::vector<std::string> section_names() {
+  std::vector<std::string> names{"scenario"};
+  for (const auto& s : setup_settings()) names.push_back(s.section());
+  return names;
+}
+
+class SetupReader {
+ public:
+  explicit SetupReader(std::string source) : source_(std::move(source)) {}
+
+  Error at(const toml::node* node, const std::string& what) const {
+    if (!node || !node->source().begin) return Error{fmt::format("{}: {}", source_, what)};
+    return Error{fmt::format("{}:{}: {}", source_, node->source().begin.line, what)};
+  }
+
+  // Every key of a section's table through its schema; unknown keys are errors.
+  Status read_section(SetupConfig& c, const st::Schema<SetupConfig>& schema,
+                      const toml::table& table) const {
+    for (const auto& [key, node] : table) {
+      const std::string name(key.str());
+      if (schema.section() == "flight" && name == "params" && node.is_table()) continue;
+      const auto* field = schema.find(name);
+      if (!field) {
+        return at(&node, fmt::format("unknown key {} in [{}]{}", name, schema.section(),
+                                     st::did_you_mean(name, schema.names())));
+      }
+      const auto value = value_of(node);
+      const std::string qualified = schema.section() + "." + name;
+      if (!value) return at(&node, fmt::format("{}: a table is not a value", qualified));
+      if (auto ok = field->set(c, *value); !ok)
+        return at(&node, fmt::format("{}: {}", qualified, ok.error().message));
+    }
+    return Ok{};
+  }
+
+  Status read_scenarios(SetupConfig& c, const toml::node& node) const {
+    const auto* list = node.as_array();
+    if (!list) return at(&node, "scenario must be written [[scenario]] (an array of tables)");
+    const std::vector<std::string> keys{"name", "start", "boundary"};
+    for (const auto& item : *list) {
+      const auto* s = item.as_table();
+      if (!s) return at(&item, "each [[scenario]] must be a table");
+      for (const auto& [key, value] : *s) {
+        const std::string k(key.str());
+        if (std::find(keys.begin(), keys.end(), k) == keys.end())
+          return at(&value, fmt::format("unknown key {} in [[scenario]]{} (keys: name, start, "
+                                        "boundary)",
+                                        k, st::did_you_mean(k, keys)));
+      }
+      const auto name = (*s)["name"].value<std::string>();
+      if (!name || name->empty()) return at(&item, "a [[scenario]] needs a name (text)");
+      for (const auto& known : c.scenarios)
+        if (known.name == *name) return at((*s).get("name"), fmt::format("scenario {} is given twice", *name));
+      const auto start = (*s)["start"].value<std::string>();
+      const auto boundary = (*s)["boundary"].value<std::string>();
+      if (start.has_value() == boundary.has_value())
+        return at(&item, fmt::format("scenario {}: give exactly one of start or boundary (a "
+                                     "clock \"HH:MM\")",
+                                     *name));
+      const toml::node* clock_node = (*s).get(start ? "start" : "boundary");
+      auto clock = parse_clock(start ? *start : *boundary);
+      if (!clock)
+        return at(clock_node, fmt::format("scenario {}: {}: {}", *name,
+                                          start ? "start" : "boundary", clock.error().message));
+      sim::Scenario scenario;
+      scenario.name = *name;
+      scenario.kind = start ? sim::Scenario::Kind::fixed_start : sim::Scenario::Kind::half_at_boundary;
+      scenario.clock_s = *clock;
+      c.scenarios.push_back(scenario);
+    }
+    return Ok{};
+  }
+
+ private:
+  std::string source_;
+};
+
 }  // namespace
+
+const std::vector<st::Schema<SetupConfig>>& setup_settings() {
+  static const std::vector<st::Schema<SetupConfig>> sections = make_setup_settings();
+  return sections;
+}
+
+const st::Schema<SetupConfig>* setup_section(std::string_view name) {
+  for (const auto& s : setup_settings())
+    if (s.section() == name) return &s;
+  return nullptr;
+}
+
+Status set_setting(SetupConfig& setup, std::string_view qualified_name, std::string_view text) {
+  const auto dot = qualified_name.rfind('.');
+  const std::string section(dot == std::string_view::npos ? std::string_view{}
+                                                          : qualified_name.substr(0, dot));
+  const std::string name(dot == std::string_view::npos ? qualified_name
+                                                       : qualified_name.substr(dot + 1));
+  const auto* schema = setup_section(section);
+  if (!schema) {
+    return Error{fmt::format("unknown setting '{}': expected section.name, sections {}{}",
+                             qualified_name, fmt::join(section_names(), ", "),
+                             st::did_you_mean(section, section_names()))};
+  }
+  if (auto ok = schema->set(setup, name, st::Value(std::string(text))); !ok)
+    return ok.error().prefixed(std::string(qualified_name));
+  return Ok{};
+}
 
 Expected<SetupConfig> parse_setup_toml(std::istream& in, const std::string& source) {
   toml::table root;
@@ -35,121 +233,29 @@ Expected<SetupConfig> parse_setup_toml(std::istream& in, const std::string& sour
   }
   SetupConfig c;
   c.source = source;
-  auto fail = [&](const toml::node* node, const std::string& what) {
-    return Error{fmt::format("{}: {}", where(source, node), what)};
-  };
-  // Every key must be known, so a typo is an error instead of a silent default.
-  const std::vector<std::pair<std::string, std::vector<std::string>>> known{
-      {"mission", {"plan", "sense_time_s", "proc_time_s", "action_time_s"}},
-      {"flight", {"profile", "calibration", "params"}},
-      {"worlds", {"stable", "changing"}},
-      {"learning", {"regressor", "memory", "reset", "op_time_s", "seed"}},
-      {"experiments", {"traces", "memories", "proc_times_s", "convergence_ri_percent"}},
-      {"scenario", {}}};
+  const SetupReader reader(source);
+  // Every section and key must be known, so a typo is an error instead of a silent default.
   for (const auto& [key, node] : root) {
-    const auto section = std::find_if(known.begin(), known.end(),
-                                      [&](const auto& k) { return k.first == key.str(); });
-    if (section == known.end()) return fail(&node, fmt::format("unknown section [{}]", key.str()));
-    if (const auto* table = node.as_table()) {
-      for (const auto& [sub, subnode] : *table) {
-        const auto& keys = section->second;
-        if (std::find(keys.begin(), keys.end(), sub.str()) == keys.end()) {
-          return fail(&subnode, fmt::format("unknown key {}.{}", key.str(), sub.str()));
-        }
+    const std::string name(key.str());
+    if (name == "scenario") {
+      if (auto ok = reader.read_scenarios(c, node); !ok) return ok.error();
+      continue;
+    }
+    const auto* schema = setup_section(name);
+    const auto* table = node.as_table();
+    if (!schema || !table) {
+      return reader.at(&node, fmt::format("unknown section [{}]{}", name,
+                                          st::did_you_mean(name, section_names())));
+    }
+    if (auto ok = reader.read_section(c, *schema, *table); !ok) return ok.error();
+    if (name == "flight") {
+      if (const auto* params = (*table)["params"].as_table()) {
+        if (auto ok = reader.read_section(c, *setup_section("flight.params"), *params); !ok)
+          return ok.error();
       }
     }
   }
-  auto number = [&](const toml::node_view<toml::node> v, double& out, const char* name,
-                    double min) -> std::optional<Error> {
-    if (!v) return std::nullopt;
-    const auto value = v.value<double>();
-    if (!value || *value < min)
-      return fail(v.node(), fmt::format("{} must be a number >= {}", name, min));
-    out = *value;
-    return std::nullopt;
-  };
-  auto text = [&](const toml::node_view<toml::node> v, std::string& out,
-                  const char* name) -> std::optional<Error> {
-    if (!v) return std::nullopt;
-    const auto value = v.value<std::string>();
-    if (!value) return fail(v.node(), fmt::format("{} must be a string", name));
-    out = *value;
-    return std::nullopt;
-  };
-  std::optional<Error> err;
-  if ((err = text(root["mission"]["plan"], c.plan, "mission.plan"))) return *err;
-  if ((err = number(root["mission"]["sense_time_s"], c.tasks.sense_s, "mission.sense_time_s", 0)))
-    return *err;
-  if ((err = number(root["mission"]["proc_time_s"], c.tasks.proc_s, "mission.proc_time_s", 0)))
-    return *err;
-  if ((err =
-           number(root["mission"]["action_time_s"], c.tasks.action_s, "mission.action_time_s", 0)))
-    return *err;
-  if ((err = text(root["flight"]["profile"], c.profile, "flight.profile"))) return *err;
-  if ((err = text(root["flight"]["calibration"], c.calibration_file, "flight.calibration")))
-    return *err;
-  if (const auto* params = root["flight"]["params"].as_table()) {
-    // Written as a parameter file so the one parameter parser checks names and ranges.
-    for (const auto& [name, value] : *params) {
-      const auto v = value.value<double>();
-      if (!v) return fail(&value, fmt::format("flight.params.{} must be a number", name.str()));
-      c.params_text += fmt::format("{},{}\n", name.str(), *v);
-    }
-  }
-  if ((err = text(root["worlds"]["stable"], c.stable_world, "worlds.stable"))) return *err;
-  if ((err = text(root["worlds"]["changing"], c.changing_world, "worlds.changing"))) return *err;
-  if (const auto* scenarios = root["scenario"].as_array()) {
-    for (const auto& node : *scenarios) {
-      const auto* s = node.as_table();
-      if (!s) return fail(&node, "each [[scenario]] must be a table");
-      sim::Scenario scenario;
-      const auto name = (*s)["name"].value<std::string>();
-      if (!name) return fail(&node, "a [[scenario]] needs a name");
-      scenario.name = *name;
-      const auto start = (*s)["start"].value<std::string>();
-      const auto boundary = (*s)["boundary"].value<std::string>();
-      if (start.has_value() == boundary.has_value()) {
-        return fail(&node,
-                    fmt::format("scenario {}: give exactly one of start or boundary", *name));
-      }
-      auto clock = parse_clock(start ? *start : *boundary);
-      if (!clock) return fail(&node, fmt::format("scenario {}: {}", *name, clock.error().message));
-      scenario.kind =
-          start ? sim::Scenario::Kind::fixed_start : sim::Scenario::Kind::half_at_boundary;
-      scenario.clock_s = *clock;
-      c.scenarios.push_back(scenario);
-    }
-  }
-  if (c.scenarios.empty()) return fail(nullptr, "no [[scenario]] given");
-  if ((err = text(root["learning"]["regressor"], c.regressor, "learning.regressor"))) return *err;
-  if ((err = text(root["learning"]["memory"], c.memory, "learning.memory"))) return *err;
-  if ((err = text(root["learning"]["reset"], c.reset, "learning.reset"))) return *err;
-  if ((err = number(root["learning"]["op_time_s"], c.op_time_s, "learning.op_time_s", 0)))
-    return *err;
-  double seed = 0;
-  if ((err = number(root["learning"]["seed"], seed, "learning.seed", 0))) return *err;
-  c.learning_seed = static_cast<std::uint64_t>(seed);
-  double traces = c.traces;
-  if ((err = number(root["experiments"]["traces"], traces, "experiments.traces", 1))) return *err;
-  c.traces = static_cast<int>(traces);
-  if (const auto* memories = root["experiments"]["memories"].as_array()) {
-    for (const auto& m : *memories) {
-      const auto v = m.value<std::string>();
-      if (!v) return fail(&m, "experiments.memories holds strings like \"12\" or \"inf\"");
-      c.memories.push_back(*v);
-    }
-  }
-  if (const auto* procs = root["experiments"]["proc_times_s"].as_array()) {
-    for (const auto& p : *procs) {
-      const auto v = p.value<double>();
-      if (!v || *v < 0) return fail(&p, "experiments.proc_times_s holds numbers >= 0");
-      c.proc_times_s.push_back(*v);
-    }
-  }
-  if ((err = number(root["experiments"]["convergence_ri_percent"], c.convergence_ri_percent,
-                    "experiments.convergence_ri_percent", 0))) {
-    return *err;
-  }
+  if (c.scenarios.empty()) return reader.at(nullptr, "no [[scenario]] given");
   return c;
 }
 
@@ -161,12 +267,7 @@ Expected<std::unique_ptr<flight::FlightModel>> make_flight_model(
     if (!in) return Error{fmt::format("{}: cannot open the calibration table", table)};
     return flight::parse_calibration_table(in, table);
   }
-  auto profile = flight::parse_profile(setup.profile);
-  if (!profile) return Error{"--profile: " + profile.error().message};
-  std::istringstream params_in(setup.params_text);
-  auto params = flight::parse_param_file(params_in, setup.source + " [flight.params]");
-  if (!params) return params.error();
-  flight::FlightParams resolved = params->params;
+  flight::FlightParams resolved = setup.params;
   if (!params_file.empty()) {
     std::ifstream in(params_file);
     if (!in) return Error{fmt::format("{}: cannot open the parameter file", params_file)};
@@ -177,7 +278,7 @@ Expected<std::unique_ptr<flight::FlightModel>> make_flight_model(
     }
     resolved = user->params;
   }
-  return flight::make_kinematic_model(resolved, *profile);
+  return flight::make_kinematic_model(resolved, setup.profile);
 }
 
 const SetupConfig& paper_setup() {

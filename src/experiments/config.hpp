@@ -5,36 +5,53 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/expected.hpp"
 #include "flight/flight_model.hpp"
+#include "core/settings.hpp"
+#include "flight/params.hpp"
 #include "mission/plan.hpp"
+#include "policies/policy_settings.hpp"
 #include "sim/scenario.hpp"
 
 namespace staygo::experiments {
 
+// The setup: one struct, every member a declared setting (setup_settings()) but the
+// scenarios (an array of tables) and where it was read from.
 struct SetupConfig {
+  // [mission]
   std::string plan = "paper";
   mission::TaskTimes tasks;
-  std::string profile = "guided";
+  // [flight]
+  flight::Profile profile = flight::Profile::guided;
   std::string calibration_file;
-  std::string params_text;  // the [flight.params] table as a parameter file ("NAME,VALUE" lines)
-  std::string params_file;  // a parameter file read after params_text (command line)
+  flight::FlightParams params;  // [flight.params], under ArduPilot's names (paper-setup §2)
+  // [worlds]
   std::string stable_world = "stable";
   std::string changing_world = "changing";
+  // [[scenario]]
   std::vector<sim::Scenario> scenarios;
-  std::string regressor = "tree";
-  std::string memory = "12";
-  std::string reset = "reset1";
-  double op_time_s = 1800;
-  std::uint64_t learning_seed = 0;
+  // [learning]: the chosen learned configuration
+  policies::LearnerSettings learning;
+  // [experiments]
   int traces = 20;
-  std::vector<std::string> memories;
-  std::vector<double> proc_times_s;
+  std::vector<std::optional<int>> memories;  // E1/E2's H values (nullopt: inf)
+  std::vector<double> proc_times_s;          // E5's procT values
   double convergence_ri_percent = 1.0;
   std::string source;  // where it was read from
 };
+
+// The setup's sections, each a schema over SetupConfig: mission, flight, flight.params,
+// worlds, learning, experiments. For listings, sweeps and bindings: every setting's Info, and
+// set_setting() by "section.name".
+const std::vector<settings::Schema<SetupConfig>>& setup_settings();
+// One section's schema ("mission", "flight", ...); nullptr for an unknown section.
+const settings::Schema<SetupConfig>* setup_section(std::string_view name);
+// Sets "learning.memory" (or any "section.name") from text, as the TOML reader would; errors
+// name the setting: "learning.memory: 0 is outside 1..1000000 or inf entries".
+Status set_setting(SetupConfig& setup, std::string_view qualified_name, std::string_view text);
 
 // The setup's flight model: its calibration table if it names one (or `calibration_file`),
 // else the kinematic model with the setup's [flight.params], then `params_file` over them.

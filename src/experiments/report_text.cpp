@@ -141,11 +141,14 @@ std::vector<Block> document(const Reproduction& r, const nlohmann::json& s,
                           setup.changing_world, r.changing_days - 1, r.change_day);
   }
   items.push_back(worlds + ".");
+  std::vector<std::string> memory_texts;
+  for (const auto& m : setup.memories) memory_texts.push_back(policies::memory_text(m));
   items.push_back(fmt::format(
       "Learned policy: regressor {}, memory H = {}, {}, opT = {:g} s; memories compared: {}; "
       "procT values for E5: {} s.",
-      setup.regressor, setup.memory, setup.reset, setup.op_time_s, fmt::join(setup.memories, ", "),
-      fmt::join(setup.proc_times_s, ", ")));
+      learning::to_string(setup.learning.regressor), policies::memory_text(setup.learning.memory),
+      learning::to_string(setup.learning.reset), setup.learning.op_time_s,
+      fmt::join(memory_texts, ", "), fmt::join(setup.proc_times_s, ", ")));
   items.push_back(fmt::format("Traces: {} (trace k drawn from SplitMix64 seeded with k).", traces));
   items.push_back(fmt::format("Simulated: {} missions (policies and oracle) in {:.1f} s wall time.",
                               r.missions_flown, r.wall_s));

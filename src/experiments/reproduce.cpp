@@ -19,78 +19,76 @@ namespace staygo::experiments {
 
 namespace {
 
-std::string memory_label(const std::optional<int>& memory) {
-  return memory ? fmt::format("H{}", *memory) : std::string("Hinf");
-}
-
-std::string_view reset_label(policies::ResetMethod reset) {
-  switch (reset) {
-    case policies::ResetMethod::none:
-      return "none";
-    case policies::ResetMethod::reset1:
-      return "reset1";
-    case policies::ResetMethod::reset2:
-      return "reset2";
-  }
-  return "?";
-}
+using policies::memory_label;
 
 // What makes two runs the same computation, whatever an experiment calls them.
 std::string canonical_key(const PolicySpec& p) {
-  if (p.kind != "learned") return p.kind;
-  return fmt::format("{}-{}-{}-op{}-seed{}", p.learned.regressor, memory_label(p.learned.memory),
-                     reset_label(p.learned.reset), p.learned.op_time_s, p.learned.seed);
+  if (p.kind != policies::PolicyKind::learned) return std::string(policies::to_string(p.kind));
+  return fmt::format("{}-{}-{}-op{}-seed{}", learning::to_string(p.learned.regressor),
+                     memory_label(p.learned.memory), learning::to_string(p.learned.reset),
+                     p.learned.op_time_s, p.learned.seed);
 }
 
-PolicySpec learned_spec(const SetupConfig& setup, const std::string& regressor,
+PolicySpec learned_spec(const SetupConfig& setup, learning::RegressorKind regressor,
                         std::optional<int> memory, policies::ResetMethod reset,
                         std::string label = {}) {
   PolicySpec p;
-  p.kind = "learned";
+  p.kind = policies::PolicyKind::learned;
+  p.learned = setup.learning;
   p.learned.regressor = regressor;
   p.learned.memory = memory;
   p.learned.reset = reset;
-  p.learned.op_time_s = setup.op_time_s;
-  p.learned.seed = setup.learning_seed;
+  const auto r = learning::to_string(regressor);
   if (!label.empty()) {
     p.label = label;
   } else if (reset == policies::ResetMethod::none) {
-    p.label = fmt::format("{}-{}", regressor, memory_label(memory));
+    p.label = fmt::format("{}-{}", r, memory_label(memory));
   } else {
-    p.label = fmt::format("{}-{}-{}", regressor, memory_label(memory), reset_label(reset));
+    p.label = fmt::format("{}-{}-{}", r, memory_label(memory), learning::to_string(reset));
   }
   return p;
 }
 
-PolicySpec static_spec(const std::string& kind) { return {kind, kind, {}}; }
+PolicySpec static_spec(policies::PolicyKind kind) {
+  return {std::string(policies::to_string(kind)), kind, {}};
+}
+
+Expected<std::unique_ptr<policies::Policy>> make_run_policy(const PolicySpec& spec,
+                                                            const world::World& world) {
+  if (spec.kind == policies::PolicyKind::learned) {
+    auto made = policies::LearnedPolicy::make(spec.learned);
+    if (!made) return made.error();
+    return std::unique_ptr<policies::Policy>(std::move(*made));
+  }
+  return policies::make_static_policy(policies::to_string(spec.kind), world);
+}
 
 }  // namespace
 
 Expected<std::vector<ExperimentDef>> paper_experiments(const SetupConfig& setup) {
-  auto chosen_memory = policies::parse_memory(setup.memory);
-  if (!chosen_memory) return Error{"learning.memory: " + chosen_memory.error().message};
-  auto chosen_reset = policies::parse_reset_method(setup.reset);
-  if (!chosen_reset) return Error{"learning.reset: " + chosen_reset.error().message};
+  using policies::PolicyKind;
+  const auto& chosen_settings = setup.learning;
+  const std::optional<int> chosen_memory = chosen_settings.memory;
+  const auto chosen_reset = chosen_settings.reset;
+  const auto regressor = chosen_settings.regressor;
   std::vector<PolicySpec> memories;
   for (const auto& m : setup.memories) {
-    auto memory = policies::parse_memory(m);
-    if (!memory) return Error{"experiments.memories: " + memory.error().message};
-    memories.push_back(learned_spec(setup, setup.regressor, *memory, policies::ResetMethod::none));
+    memories.push_back(learned_spec(setup, regressor, m, policies::ResetMethod::none));
   }
-  memories.push_back(
-      learned_spec(setup, setup.regressor, *chosen_memory, policies::ResetMethod::reset1));
-  memories.push_back(
-      learned_spec(setup, setup.regressor, *chosen_memory, policies::ResetMethod::reset2));
-  const auto chosen = learned_spec(setup, setup.regressor, *chosen_memory, *chosen_reset);
+  memories.push_back(learned_spec(setup, regressor, chosen_memory, policies::ResetMethod::reset1));
+  memories.push_back(learned_spec(setup, regressor, chosen_memory, policies::ResetMethod::reset2));
+  const auto chosen = learned_spec(setup, regressor, chosen_memory, chosen_reset);
   auto versus = [&](const PolicySpec& learned) {
     PolicySpec renamed = learned;
     renamed.label = "learned";
-    return std::vector<PolicySpec>{renamed, static_spec("wait"), static_spec("go"),
-                                   static_spec("random")};
+    return std::vector<PolicySpec>{renamed, static_spec(PolicyKind::wait),
+                                   static_spec(PolicyKind::go), static_spec(PolicyKind::random)};
   };
   std::vector<PolicySpec> regressors;
-  for (const char* r : {"tree", "bayes", "linear"}) {
-    regressors.push_back(learned_spec(setup, r, *chosen_memory, *chosen_reset, r));
+  for (auto r : {learning::RegressorKind::tree, learning::RegressorKind::bayes,
+                 learning::RegressorKind::linear}) {
+    regressors.push_back(
+        learned_spec(setup, r, chosen_memory, chosen_reset, std::string(learning::to_string(r))));
   }
   const double proc = setup.tasks.proc_s;
   return std::vector<ExperimentDef>{
@@ -218,6 +216,12 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
     }
   }
 
+  // Every run's policy is checked here, so the workers have nothing left to refuse.
+  for (const auto& run : out.runs) {
+    auto policy = make_run_policy(run.policy, *stable);
+    if (!policy) return policy.error().prefixed(fmt::format("policy {}", run.policy.label));
+  }
+
   // Traces, shared by every run of a world.
   std::vector<world::Trace> stable_traces, changing_traces;
   for (int k = 0; k < request.traces; ++k) {
@@ -232,8 +236,7 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::atomic<std::size_t> missions{0};
-  std::atomic<bool> failed{false};
-  std::string failure;
+  std::optional<Error> failure;
   std::mutex failure_mutex;
   auto worker = [&] {
     for (std::size_t task = next++; task < total; task = next++) {
@@ -243,27 +246,21 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
       const world::World& w = run.changing_world ? *changing : *stable;
       const world::Trace& trace = run.changing_world ? changing_traces[static_cast<std::size_t>(k)]
                                                      : stable_traces[static_cast<std::size_t>(k)];
-      try {
-        std::unique_ptr<policies::Policy> policy;
-        if (run.policy.kind == "learned") {
-          policy = std::make_unique<policies::LearnedPolicy>(run.policy.learned);
-        } else {
-          auto made = policies::make_static_policy(run.policy.kind, w);
-          if (!made) throw std::runtime_error(made.error().message);
-          policy = std::move(*made);
-        }
-        sim::CampaignRequest campaign;
-        campaign.start_clock_s = run.start_clock_s;
-        campaign.trace_index = k;
-        campaign.last_day = w.day_count() - 1;
-        run.by_trace[static_cast<std::size_t>(k)] =
-            sim::run_campaign(*setups.at(run.proc_s), w, trace, *policy, campaign);
-        missions += 2 * static_cast<std::size_t>(w.day_count());
-      } catch (const std::exception& e) {
+      auto policy = make_run_policy(run.policy, w);
+      if (!policy) {
+        // Checked before the workers started; kept as a value all the same.
         std::lock_guard lock(failure_mutex);
-        failure = e.what();
-        failed = true;
+        if (!failure) failure = policy.error();
+        ++done;  // the progress loop counts every task
+        continue;
       }
+      sim::CampaignRequest campaign;
+      campaign.start_clock_s = run.start_clock_s;
+      campaign.trace_index = k;
+      campaign.last_day = w.day_count() - 1;
+      run.by_trace[static_cast<std::size_t>(k)] =
+          sim::run_campaign(*setups.at(run.proc_s), w, trace, **policy, campaign);
+      missions += 2 * static_cast<std::size_t>(w.day_count());
       ++done;
     }
   };
@@ -289,7 +286,7 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
     worker();
   }
   for (auto& t : threads) t.join();
-  if (failed) return Error{failure};
+  if (failure) return *failure;
   out.missions_flown = missions;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;

@@ -19,8 +19,8 @@ namespace staygo::experiments {
 
 struct PolicySpec {
   std::string label;  // "wait", "tree-H12-reset1", ...
-  std::string kind;   // wait | go | random | oracle | learned
-  policies::LearnedConfig learned;
+  policies::PolicyKind kind = policies::PolicyKind::wait;
+  policies::LearnerSettings learned;  // when kind is learned
 };
 
 struct ExperimentDef {

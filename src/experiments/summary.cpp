@@ -105,16 +105,19 @@ nlohmann::json summarize(const Reproduction& r) {
   const auto& setup = r.setup;
   const int last_stable = r.stable_days - 1;  // 30 in the paper setup
   const auto& scenarios = r.scenario_names;
-  const std::string chosen_h = setup.memory;
+  const std::string chosen_h = policies::memory_text(setup.learning.memory);
   auto label = [&](const std::string& h, const std::string& reset) {
-    return fmt::format("{}-H{}{}", setup.regressor, h, reset.empty() ? "" : "-" + reset);
+    return fmt::format("{}-H{}{}", learning::to_string(setup.learning.regressor), h,
+                       reset.empty() ? "" : "-" + reset);
   };
+  std::vector<std::string> memories;
+  for (const auto& m : setup.memories) memories.push_back(policies::memory_text(m));
   const double proc = setup.tasks.proc_s;
 
   if (has(r, "E1")) {
     auto& by_memory = s["ri_tree_by_memory"];
     auto& after12 = s["ri_tree_by_memory_after_day12"];
-    for (const auto& m : setup.memories) {
+    for (const auto& m : memories) {
       double all = 0, late = 0;
       for (const auto& sc : scenarios) {
         const auto ri = mean_ri_by_day(need(r, "E1", label(m, ""), sc));
@@ -223,12 +226,12 @@ nlohmann::json summarize(const Reproduction& r) {
   config["proc_time_s"] = setup.tasks.proc_s;
   config["action_time_s"] = setup.tasks.action_s;
   config["flight"] = r.flight_description;
-  config["profile"] = setup.profile;
-  config["regressor"] = setup.regressor;
-  config["memory"] = setup.memory;
-  config["reset"] = setup.reset;
-  config["op_time_s"] = setup.op_time_s;
-  config["memories"] = setup.memories;
+  config["profile"] = std::string(flight::to_string(setup.profile));
+  config["regressor"] = std::string(learning::to_string(setup.learning.regressor));
+  config["memory"] = chosen_h;
+  config["reset"] = std::string(learning::to_string(setup.learning.reset));
+  config["op_time_s"] = setup.learning.op_time_s;
+  config["memories"] = memories;
   config["proc_times_s"] = setup.proc_times_s;
   config["experiments"] = nlohmann::json::array();
   for (const auto& e : r.experiments) config["experiments"].push_back(e.id);
@@ -241,7 +244,7 @@ nlohmann::json summarize(const Reproduction& r) {
        fmt::format("trace k from SplitMix64(k), k = 0..{}",
                    r.runs.empty() ? 0 : static_cast<int>(r.runs.front().by_trace.size()) - 1)},
       {"random_policy", "SplitMix64(k * 1000003 + day + (0x5EED << 32))"},
-      {"learning_seed", setup.learning_seed}};
+      {"learning_seed", setup.learning.seed}};
   // The one field that differs between two identical runs.
   s["wall_time_s"] = round_to(r.wall_s, 3);
   s["missions_simulated"] = r.missions_flown;

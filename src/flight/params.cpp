@@ -19,35 +19,64 @@ struct ParamSpec {
   double min;
   double max;
   const char* unit;
+  const char* description;
 };
 
 constexpr std::array kSpecs{
-    ParamSpec{"WPNAV_SPEED", &FlightParams::wpnav_speed_mps, 0.01, 10, 2000, "cm/s"},
-    ParamSpec{"WPNAV_ACCEL", &FlightParams::wpnav_accel_mps2, 0.01, 50, 500, "cm/s/s"},
-    ParamSpec{"WPNAV_JERK", &FlightParams::wpnav_jerk_mps3, 1.0, 1, 20, "m/s/s/s"},
-    ParamSpec{"PSC_JERK_XY", &FlightParams::psc_jerk_xy_mps3, 1.0, 1, 20, "m/s/s/s"},
-    ParamSpec{"WPNAV_SPEED_UP", &FlightParams::wpnav_speed_up_mps, 0.01, 10, 1000, "cm/s"},
-    ParamSpec{"WPNAV_SPEED_DN", &FlightParams::wpnav_speed_dn_mps, 0.01, 10, 500, "cm/s"},
-    ParamSpec{"WPNAV_ACCEL_Z", &FlightParams::wpnav_accel_z_mps2, 0.01, 50, 500, "cm/s/s"},
-    ParamSpec{"PSC_JERK_Z", &FlightParams::psc_jerk_z_mps3, 1.0, 5, 50, "m/s/s/s"},
-    ParamSpec{"LAND_SPEED", &FlightParams::land_speed_mps, 0.01, 30, 200, "cm/s"},
-    ParamSpec{"LAND_ALT_LOW", &FlightParams::land_alt_low_m, 0.01, 100, 10000, "cm"},
-    ParamSpec{"PSC_POSXY_P", &FlightParams::psc_posxy_p, 1.0, 0.5, 2.0, "1/s"},
-    ParamSpec{"PSC_VELXY_P", &FlightParams::psc_velxy_p, 1.0, 0.1, 6.0, "1/s"},
-    ParamSpec{"PSC_VELXY_I", &FlightParams::psc_velxy_i, 1.0, 0.02, 1.0, "1/s/s"},
-    ParamSpec{"PSC_POSZ_P", &FlightParams::psc_posz_p, 1.0, 1.0, 3.0, "1/s"},
-    ParamSpec{"PSC_VELZ_P", &FlightParams::psc_velz_p, 1.0, 1.0, 8.0, "1/s"},
-    ParamSpec{"ATC_INPUT_TC", &FlightParams::atc_input_tc_s, 1.0, 0.0, 1.0, "s"},
+    ParamSpec{"WPNAV_SPEED", &FlightParams::wpnav_speed_mps, 0.01, 10, 2000, "cm/s", "horizontal speed between waypoints"},
+    ParamSpec{"WPNAV_ACCEL", &FlightParams::wpnav_accel_mps2, 0.01, 50, 500, "cm/s/s", "horizontal acceleration"},
+    ParamSpec{"WPNAV_JERK", &FlightParams::wpnav_jerk_mps3, 1.0, 1, 20, "m/s/s/s", "AUTO S-curve jerk"},
+    ParamSpec{"PSC_JERK_XY", &FlightParams::psc_jerk_xy_mps3, 1.0, 1, 20, "m/s/s/s", "GUIDED position controller horizontal jerk"},
+    ParamSpec{"WPNAV_SPEED_UP", &FlightParams::wpnav_speed_up_mps, 0.01, 10, 1000, "cm/s", "climb speed"},
+    ParamSpec{"WPNAV_SPEED_DN", &FlightParams::wpnav_speed_dn_mps, 0.01, 10, 500, "cm/s", "descent speed"},
+    ParamSpec{"WPNAV_ACCEL_Z", &FlightParams::wpnav_accel_z_mps2, 0.01, 50, 500, "cm/s/s", "vertical acceleration"},
+    ParamSpec{"PSC_JERK_Z", &FlightParams::psc_jerk_z_mps3, 1.0, 5, 50, "m/s/s/s", "position controller vertical jerk"},
+    ParamSpec{"LAND_SPEED", &FlightParams::land_speed_mps, 0.01, 30, 200, "cm/s", "final descent speed when landing"},
+    ParamSpec{"LAND_ALT_LOW", &FlightParams::land_alt_low_m, 0.01, 100, 10000, "cm", "altitude where the final descent starts"},
+    ParamSpec{"PSC_POSXY_P", &FlightParams::psc_posxy_p, 1.0, 0.5, 2.0, "1/s", "horizontal position gain"},
+    ParamSpec{"PSC_VELXY_P", &FlightParams::psc_velxy_p, 1.0, 0.1, 6.0, "1/s", "horizontal velocity gain"},
+    ParamSpec{"PSC_VELXY_I", &FlightParams::psc_velxy_i, 1.0, 0.02, 1.0, "1/s/s", "horizontal velocity integral gain"},
+    ParamSpec{"PSC_POSZ_P", &FlightParams::psc_posz_p, 1.0, 1.0, 3.0, "1/s", "vertical position gain"},
+    ParamSpec{"PSC_VELZ_P", &FlightParams::psc_velz_p, 1.0, 1.0, 8.0, "1/s", "vertical velocity gain"},
+    ParamSpec{"ATC_INPUT_TC", &FlightParams::atc_input_tc_s, 1.0, 0.0, 1.0, "s", "attitude input time constant"},
     // staygo's own settings (SI units already).
-    ParamSpec{"STAYGO_MISSION_ALT", &FlightParams::mission_alt_m, 1.0, 1.0, 1000.0, "m"},
-    ParamSpec{"STAYGO_ARRIVAL_RADIUS", &FlightParams::arrival_radius_m, 1.0, 0.05, 100.0, "m"},
-    ParamSpec{"STAYGO_ARRIVAL_SPEED", &FlightParams::arrival_speed_mps, 1.0, 0.01, 10.0, "m/s"},
-    ParamSpec{"STAYGO_ACCEL_TC", &FlightParams::accel_tc_s, 1.0, 0.0, 2.0, "s"},
-    ParamSpec{"STAYGO_TAKEOFF_DELAY", &FlightParams::takeoff_delay_s, 1.0, 0.0, 60.0, "s"},
-    ParamSpec{"STAYGO_LAND_DELAY", &FlightParams::land_detect_delay_s, 1.0, 0.0, 60.0, "s"},
+    ParamSpec{"STAYGO_MISSION_ALT", &FlightParams::mission_alt_m, 1.0, 1.0, 1000.0, "m", "mission altitude above home"},
+    ParamSpec{"STAYGO_ARRIVAL_RADIUS", &FlightParams::arrival_radius_m, 1.0, 0.05, 100.0, "m", "a POI is reached within this distance"},
+    ParamSpec{"STAYGO_ARRIVAL_SPEED", &FlightParams::arrival_speed_mps, 1.0, 0.01, 10.0, "m/s", "and below this speed"},
+    ParamSpec{"STAYGO_ACCEL_TC", &FlightParams::accel_tc_s, 1.0, 0.0, 2.0, "s", "lag from demanded to achieved acceleration"},
+    ParamSpec{"STAYGO_TAKEOFF_DELAY", &FlightParams::takeoff_delay_s, 1.0, 0.0, 60.0, "s", "from the takeoff command until the climb starts"},
+    ParamSpec{"STAYGO_LAND_DELAY", &FlightParams::land_detect_delay_s, 1.0, 0.0, 60.0, "s", "from touchdown until the land detector reports landed"},
 };
 
 }  // namespace
+
+const settings::Schema<FlightParams>& flight_param_settings() {
+  static const settings::Schema<FlightParams> schema = [] {
+    std::vector<settings::Field<FlightParams>> fields;
+    for (const auto& spec : kSpecs) {
+      settings::Info info{.name = spec.name,
+                          .unit = spec.unit,
+                          .description = spec.description,
+                          .kind = settings::Kind::number,
+                          .min = spec.min,
+                          .max = spec.max};
+      fields.push_back(
+          {info,
+           [info, field = spec.field, to_si = spec.to_si](FlightParams& p,
+                                                          const settings::Value& v) -> Status {
+             auto x = settings::check_number(info, v);
+             if (!x) return x.error();
+             p.*field = *x * to_si;
+             return Ok{};
+           },
+           [field = spec.field, to_si = spec.to_si](const FlightParams& p) {
+             return settings::Value(p.*field / to_si);
+           }});
+    }
+    return settings::Schema<FlightParams>{"flight.params", std::move(fields)};
+  }();
+  return schema;
+}
 
 Expected<ParamFileResult> parse_param_file(std::istream& in, const std::string& source,
                                            const FlightParams& defaults) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/expected.hpp"
+#include "core/settings.hpp"
 
 namespace staygo::flight {
 
@@ -41,6 +42,11 @@ struct FlightParams {
   // unwinding to its lower limit, then LAND_DETECTOR's 1 s confirmation).
   double land_detect_delay_s = 1.67;
 };
+
+// Every parameter above as a declared setting (core/settings.hpp) under its ArduPilot name, in
+// the parameter file's unit with ArduPilot's @Range; setting one converts it to SI. The setup
+// TOML's [flight.params] and the listings read through it.
+const settings::Schema<FlightParams>& flight_param_settings();
 
 struct ParamFileResult {
   FlightParams params;

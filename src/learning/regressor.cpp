@@ -71,10 +71,33 @@ Vector Regressor::predict(const Matrix& features) const {
 
 std::vector<std::string> regressor_names() { return {"linear", "tree", "bayes"}; }
 
+std::string_view to_string(RegressorKind kind) {
+  switch (kind) {
+    case RegressorKind::linear:
+      return "linear";
+    case RegressorKind::tree:
+      return "tree";
+    case RegressorKind::bayes:
+      return "bayes";
+  }
+  return "?";
+}
+
+std::unique_ptr<Regressor> make_regressor(RegressorKind kind) {
+  switch (kind) {
+    case RegressorKind::linear:
+      return make_linear_regression();
+    case RegressorKind::tree:
+      return make_decision_tree();
+    case RegressorKind::bayes:
+      return make_bayesian_ridge();
+  }
+  throw std::logic_error("make_regressor: not a RegressorKind");
+}
+
 Expected<std::unique_ptr<Regressor>> make_regressor(std::string_view name) {
-  if (name == "linear") return make_linear_regression();
-  if (name == "tree") return make_decision_tree();
-  if (name == "bayes") return make_bayesian_ridge();
+  for (auto kind : {RegressorKind::linear, RegressorKind::tree, RegressorKind::bayes})
+    if (name == to_string(kind)) return make_regressor(kind);
   return Error{fmt::format("unknown regressor '{}' (linear, tree or bayes)", name)};
 }
 

@@ -48,6 +48,12 @@ class Regressor {
   int feature_count_ = 0;
 };
 
+// The estimators: linear (LinearRegression), tree (DecisionTreeRegressor), bayes
+// (BayesianRidge), as scikit-learn fits them.
+enum class RegressorKind { linear, tree, bayes };
+std::string_view to_string(RegressorKind kind);
+std::unique_ptr<Regressor> make_regressor(RegressorKind kind);
+
 // "linear" (LinearRegression), "tree" (DecisionTreeRegressor), "bayes" (BayesianRidge).
 std::vector<std::string> regressor_names();
 Expected<std::unique_ptr<Regressor>> make_regressor(std::string_view name);

@@ -15,31 +15,29 @@
 namespace staygo::policies {
 
 Expected<std::optional<int>> parse_memory(std::string_view text) {
-  const auto t = trim(text);
-  if (t == "inf") return std::optional<int>{};
-  const auto h = parse_int(t);
-  if (!h || *h < 1 || *h > 1000000)
-    return Error{fmt::format("memory '{}' is not a whole number >= 1 or 'inf'", text)};
-  return std::optional<int>{static_cast<int>(*h)};
+  LearnerSettings s;
+  if (auto ok = learner_settings().set(s, "memory", settings::Value(std::string(text))); !ok)
+    return ok.error();
+  return s.memory;
 }
 
 namespace {
-std::unique_ptr<learning::Regressor> regressor_or_throw(const std::string& name) {
-  auto r = learning::make_regressor(name);
-  if (!r) throw std::invalid_argument(r.error().message);
-  return std::move(*r);
-}
 double clip01(double p) { return std::clamp(p, 0.0, 1.0); }
 }  // namespace
 
-LearnedPolicy::LearnedPolicy(LearnedConfig config)
-    : config_(std::move(config)),
-      memory_(config_.memory),  // throws std::logic_error for H < 1
+Expected<std::unique_ptr<LearnedPolicy>> LearnedPolicy::make(const LearnerSettings& settings) {
+  if (auto ok = learner_settings().validate(settings); !ok) return ok.error();
+  return std::unique_ptr<LearnedPolicy>(new LearnedPolicy(settings));
+}
+
+LearnedPolicy::LearnedPolicy(const LearnerSettings& settings)
+    : config_(settings),
+      memory_(config_.memory),
       detector_(config_.reset, config_.memory),
-      regressor_(regressor_or_throw(config_.regressor)) {}
+      regressor_(learning::make_regressor(config_.regressor)) {}
 
 std::string LearnedPolicy::name() const {
-  return fmt::format("learned-{}-H{}-{}", config_.regressor,
+  return fmt::format("learned-{}-H{}-{}", learning::to_string(config_.regressor),
                      config_.memory ? std::to_string(*config_.memory) : std::string("inf"),
                      learning::to_string(config_.reset));
 }

@@ -9,7 +9,7 @@
 //
 // For the onboard advisor: memory() loads and exports entries, estimate() is the current p̂,
 // detector_window()/restore_detector_window() save and restore the detector's state. The
-// detector's Isolation Forest seed is derived from (config.seed, context.stream, day), so a
+// detector's Isolation Forest seed is derived from (settings.seed, context.stream, day), so a
 // campaign's runs are deterministic and do not depend on which thread runs them.
 #include <cstdint>
 #include <memory>
@@ -24,36 +24,31 @@
 #include "learning/experience_memory.hpp"
 #include "learning/regressor.hpp"
 #include "policies/policy.hpp"
+#include "policies/policy_settings.hpp"
 
 namespace staygo::policies {
 
 using learning::parse_reset_method;
 using learning::ResetMethod;  // none | reset1 | reset2
 
-struct LearnedConfig {
-  std::string regressor = "tree";
-  std::optional<int> memory = 12;  // H; nullopt = H = inf
-  ResetMethod reset = ResetMethod::reset1;
-  double op_time_s = 1800;  // opT (paper-setup §5 choice: 30 min)
-  std::uint64_t seed = 0;
-};
+// The former name of the learned policy's settings.
+using LearnedConfig = LearnerSettings;
 
-// "12" (a whole number >= 1) or "inf".
+// "12" (a whole number >= 1) or "inf", as the [learning] memory setting reads it.
 Expected<std::optional<int>> parse_memory(std::string_view text);
 
 class LearnedPolicy final : public Policy {
  public:
-  // A bad regressor name (std::invalid_argument) or H < 1 (std::logic_error) is a broken
-  // invariant here: the command line checks them first with make_regressor() and
-  // parse_memory().
-  explicit LearnedPolicy(LearnedConfig config);
+  // Checks the settings against their declarations (policy_settings.hpp); the error names the
+  // setting ("memory: 0 is outside 1..1000000 or inf entries").
+  static Expected<std::unique_ptr<LearnedPolicy>> make(const LearnerSettings& settings);
 
   std::string name() const override;
   void begin_mission(const MissionContext& context) override;
   Decision decide(const VisitContext& visit) override;
   MissionReport end_mission(const MissionOutcome& outcome) override;
 
-  const LearnedConfig& config() const { return config_; }
+  const LearnerSettings& config() const { return config_; }
   learning::ExperienceMemory& memory() { return memory_; }
   const learning::ExperienceMemory& memory() const { return memory_; }
   // Whether this mission has a fitted model (false: no relevant experience, it waits).
@@ -70,7 +65,9 @@ class LearnedPolicy final : public Policy {
   static std::uint64_t detector_seed(std::uint64_t seed, std::uint64_t stream, int day);
 
  private:
-  LearnedConfig config_;
+  explicit LearnedPolicy(const LearnerSettings& settings);  // settings already checked
+
+  LearnerSettings config_;
   learning::ExperienceMemory memory_;
   learning::AnomalyDetector detector_;
   std::unique_ptr<learning::Regressor> regressor_;

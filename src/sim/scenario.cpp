@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/text.hpp"
 #include "policies/policy.hpp"
@@ -24,6 +25,9 @@ double expected_oracle_time_s(const MissionSetup& setup, const world::World& wor
   const auto& tasks = setup.tasks();
   double t = start_clock_s + setup.takeoff_s() + setup.first_leg_s();
   for (int poi = 1; poi <= static_cast<int>(setup.plan().poi_count()); ++poi) {
+    // A NaN or infinite time (a task time that escaped its declaration) has no hour: hour_of()
+    // would turn it into a negative index into the world's table. No finite answer exists.
+    if (!std::isfinite(t)) return std::numeric_limits<double>::quiet_NaN();
     const LegCost& leg = setup.leg_after(poi);
     const double p = world.p(day, poi, hour_of(t));
     const double d = policies::go_pays(p, leg.gain_s, leg.penalty_s) ? 1.0 : 0.0;
@@ -37,6 +41,11 @@ double expected_oracle_time_s(const MissionSetup& setup, const world::World& wor
 Expected<double> scenario_start_clock_s(const Scenario& scenario, const MissionSetup& setup,
                                         const world::World& world) {
   if (scenario.kind == Scenario::Kind::fixed_start) return scenario.clock_s;
+  if (!std::isfinite(expected_oracle_time_s(setup, world, 0, scenario.clock_s)))
+    return Error{fmt::format(
+        "scenario '{}': the oracle's expected mission time is not a finite number (a task or "
+        "flight time is not finite)",
+        scenario.name)};
   const double boundary = std::floor(scenario.clock_s);
   // Scan down second by second: T* jumps where a visit crosses an hour, so t + T*(t)/2 is not
   // monotone and bisection could miss the latest solution. A day bounds the scan.

@@ -27,7 +27,6 @@ struct Advisor::Impl {
   explicit Impl(Store s) : store(std::move(s)) {}
 
   Store store;
-  policies::LearnedConfig config;
   std::unique_ptr<policies::LearnedPolicy> learned;
   std::int64_t missions = 0;
   int last_day = -1;
@@ -109,11 +108,9 @@ mission::Plan plan_with(std::size_t poi_count) {
 }  // namespace
 
 Status Advisor::Impl::replay() {
-  try {
-    learned = std::make_unique<policies::LearnedPolicy>(config);
-  } catch (const std::exception& e) {
-    return Error{fmt::format("{}: stored settings: {}", where(), e.what())};
-  }
+  auto made = policies::LearnedPolicy::make(store.settings());
+  if (!made) return made.error().prefixed(where() + ": stored settings");
+  learned = std::move(*made);
   auto stored = store.missions();
   if (!stored) return stored.error();
   missions = 0;
@@ -124,19 +121,15 @@ Status Advisor::Impl::replay() {
   for (const auto& m : *stored) {
     auto& stub = stubs.try_emplace(m.visits.size(), plan_with(m.visits.size())).first->second;
     policies::MissionContext context{&stub, m.day, m.stream, m.start_clock_s, 0};
-    try {
-      learned->begin_mission(context);
-      const policies::MissionOutcome outcome{
-          m.day, m.start_clock_s, m.end_clock_s - m.start_clock_s, m.daily_penalty_s, m.visits};
-      const auto report = learned->end_mission(outcome);
-      if (report.memory_reset != m.reset) {
-        warnings.push_back(fmt::format(
-            "{}: mission {} (day {}) is stored with reset = {} but the detector now says {}; "
-            "the experience follows the detector",
-            where(), m.id, m.day, m.reset ? "yes" : "no", report.memory_reset ? "yes" : "no"));
-      }
-    } catch (const std::exception& e) {
-      return Error{fmt::format("{}: replaying mission {}: {}", where(), m.id, e.what())};
+    learned->begin_mission(context);
+    const policies::MissionOutcome outcome{m.day, m.start_clock_s, m.end_clock_s - m.start_clock_s,
+                                           m.daily_penalty_s, m.visits};
+    const auto report = learned->end_mission(outcome);
+    if (report.memory_reset != m.reset) {
+      warnings.push_back(fmt::format(
+          "{}: mission {} (day {}) is stored with reset = {} but the detector now says {}; "
+          "the experience follows the detector",
+          where(), m.id, m.day, m.reset ? "yes" : "no", report.memory_reset ? "yes" : "no"));
     }
     if (!fingerprint) fingerprint = m.fingerprint;
     last_day = m.day;
@@ -159,11 +152,7 @@ Status Advisor::Impl::begin(const mission::Plan& p, std::string fp, int day, std
   plan = p;
   plan_fingerprint = std::move(fp);
   context = policies::MissionContext{&plan, day, stream, start_clock_s, proc_s};
-  try {
-    learned->begin_mission(context);
-  } catch (const std::exception& e) {
-    return Error{fmt::format("{}: fitting the estimator: {}", where(), e.what())};
-  }
+  learned->begin_mission(context);
   visits.clear();
   visits.reserve(plan.poi_count());
   open = true;
@@ -182,11 +171,7 @@ Expected<MissionSummary> Advisor::Impl::close(MissionRecord record) {
   const policies::MissionOutcome outcome{record.day, record.start_clock_s,
                                          record.end_clock_s - record.start_clock_s,
                                          record.daily_penalty_s, record.visits};
-  try {
-    record.reset = learned->end_mission(outcome).memory_reset;
-  } catch (const std::exception& e) {
-    return Error{fmt::format("{}: closing the mission: {}", where(), e.what())};
-  }
+  record.reset = learned->end_mission(outcome).memory_reset;
   auto id = store.insert_mission(record);
   if (!id) {
     // The store is unchanged; rebuild the memory from it and keep the mission open.
@@ -214,10 +199,6 @@ Expected<Advisor> Advisor::open(const std::string& path, const OpenOptions& opti
   auto store = Store::open(path, options);
   if (!store) return store.error();
   auto impl = std::make_unique<Impl>(std::move(*store));
-  const Settings& s = impl->store.settings();
-  auto reset = policies::parse_reset_method(s.reset);
-  if (!reset) return Error{fmt::format("{}: stored settings: {}", path, reset.error().message)};
-  impl->config = policies::LearnedConfig{s.regressor, s.memory, *reset, s.op_time_s, s.seed};
   if (auto ok = impl->replay(); !ok) return ok.error();
   impl->adapter = std::make_unique<StorePolicy>(*impl);
   return Advisor(std::move(impl));

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <stdexcept>
+#include <variant>
 
 #include "storage/store.hpp"
 
@@ -69,22 +70,67 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   int version = user_version(db);
   if (version == 0) {
     migrate_to_v1(db);
-    SQLite::Statement insert(db,
-                             "INSERT INTO settings (id, regressor, memory_h, reset, op_time_s, "
-                             "seed) VALUES (1, ?, ?, ?, ?, ?)");
-    insert.bind(1, settings.regressor);
-    if (settings.memory)
-      insert.bind(2, *settings.memory);
-    else
-      insert.bind(2);
-    insert.bind(3, settings.reset);
-    insert.bind(4, settings.op_time_s);
-    insert.bind(5, static_cast<std::int64_t>(settings.seed));
-    insert.exec();
+    write_settings(db, settings);
     version = 1;
   }
   if (version < 2 && target >= 2) migrate_to_v2(db);
   transaction.commit();
+}
+
+namespace {
+
+// Setting name -> column of the settings table.
+std::string column_of(const std::string& setting) {
+  return setting == "memory" ? "memory_h" : setting;
+}
+
+}  // namespace
+
+void write_settings(SQLite::Database& db, const Settings& settings) {
+  const auto& fields = policies::learner_settings().fields();
+  std::string columns = "id";
+  std::string marks = "1";
+  for (const auto& f : fields) {
+    columns += ", " + column_of(f.info.name);
+    marks += ", ?";
+  }
+  SQLite::Statement insert(db, fmt::format("INSERT INTO settings ({}) VALUES ({})", columns, marks));
+  int at = 1;
+  for (const auto& f : fields) {
+    const settings::Value v = f.get(settings);
+    if (const auto* i = std::get_if<std::int64_t>(&v.data))
+      insert.bind(at, *i);
+    else if (const auto* d = std::get_if<double>(&v.data))
+      insert.bind(at, *d);
+    else if (f.info.infinite && settings::to_text(v) == "inf")
+      insert.bind(at);  // NULL: H = inf
+    else
+      insert.bind(at, settings::to_text(v));
+    ++at;
+  }
+  insert.exec();
+}
+
+Expected<Settings> read_settings(SQLite::Database& db) {
+  const auto& schema = policies::learner_settings();
+  std::string columns;
+  for (const auto& f : schema.fields())
+    columns += (columns.empty() ? "" : ", ") + column_of(f.info.name);
+  SQLite::Statement q(db, fmt::format("SELECT {} FROM settings WHERE id = 1", columns));
+  if (!q.executeStep()) return Error{ErrorCode::store_corrupt, "the store has no settings row"};
+  Settings s;
+  int at = 0;
+  for (const auto& f : schema.fields()) {
+    const auto column = q.getColumn(at++);
+    // The column as the value a TOML file or an option would give.
+    const settings::Value v = column.isNull()      ? settings::Value("inf")
+                              : column.isInteger() ? settings::Value(column.getInt64())
+                              : column.isFloat()   ? settings::Value(column.getDouble())
+                                                   : settings::Value(column.getString());
+    if (auto ok = f.set(s, v); !ok)
+      return Error{ErrorCode::store_corrupt, f.info.name + ": " + ok.error().message};
+  }
+  return s;
 }
 
 }  // namespace staygo::storage::schema

@@ -13,25 +13,6 @@
 
 namespace staygo::storage {
 
-Status validate(const Settings& settings) {
-  if (settings.regressor != "linear" && settings.regressor != "tree" &&
-      settings.regressor != "bayes")
-    return Error{fmt::format("regressor '{}' is not linear, tree or bayes", settings.regressor)};
-  if (settings.memory && *settings.memory < 1)
-    return Error{fmt::format("memory H = {} must be at least 1", *settings.memory)};
-  if (settings.reset != "none" && settings.reset != "reset1" && settings.reset != "reset2")
-    return Error{fmt::format("reset '{}' is not none, reset1 or reset2", settings.reset)};
-  if (!std::isfinite(settings.op_time_s) || settings.op_time_s < 0)
-    return Error{fmt::format("op_time_s = {} must be a time >= 0", settings.op_time_s)};
-  return Ok{};
-}
-
-std::string describe(const Settings& settings) {
-  return fmt::format("{}, H = {}, {}, opT = {} s", settings.regressor,
-                     settings.memory ? std::to_string(*settings.memory) : std::string("inf"),
-                     settings.reset, settings.op_time_s);
-}
-
 namespace {
 
 // SQLite's failure in words and as a code (not a database and corrupt are both "corrupt":
@@ -96,8 +77,8 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
   if (!in_memory && !exists && options.mode == OpenMode::must_exist)
     return Error{ErrorCode::not_found, fmt::format("{}: no such store", path)};
   if (!exists) {
-    if (auto valid = validate(options.settings_for_new); !valid)
-      return Error{fmt::format("{}: settings: {}", path, valid.error().message)};
+    if (auto valid = policies::learner_settings().validate(options.settings_for_new); !valid)
+      return valid.error().prefixed(path + ": settings");
   }
   try {
     store.db_ = std::make_unique<SQLite::Database>(
@@ -136,24 +117,9 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
     db.exec("PRAGMA foreign_keys = ON");
     if (version < kSchemaVersion) schema::migrate(db, kSchemaVersion, options.settings_for_new);
 
-    SQLite::Statement q(db,
-                        "SELECT regressor, memory_h, reset, op_time_s, seed FROM settings "
-                        "WHERE id = 1");
-    if (!q.executeStep())
-      return Error{ErrorCode::store_corrupt,
-                   fmt::format("{}: the store has no settings row", path)};
-    Settings& s = store.settings_;
-    s.regressor = q.getColumn(0).getString();
-    if (q.getColumn(1).isNull())
-      s.memory.reset();
-    else
-      s.memory = q.getColumn(1).getInt();
-    s.reset = q.getColumn(2).getString();
-    s.op_time_s = q.getColumn(3).getDouble();
-    s.seed = static_cast<std::uint64_t>(q.getColumn(4).getInt64());
-    if (auto valid = validate(s); !valid)
-      return Error{ErrorCode::store_corrupt,
-                   fmt::format("{}: stored settings: {}", path, valid.error().message)};
+    auto settings = schema::read_settings(db);
+    if (!settings) return settings.error().prefixed(path + ": stored settings");
+    store.settings_ = *settings;
   } catch (const std::exception& e) {
     return store.failure(e, "opening");
   }

@@ -19,6 +19,7 @@
 
 #include "core/expected.hpp"
 #include "policies/policy.hpp"
+#include "policies/policy_settings.hpp"
 
 namespace SQLite {
 class Database;
@@ -26,22 +27,11 @@ class Database;
 
 namespace staygo::storage {
 
-// The learned policy's configuration, fixed when a store is created (the stored missions are
-// replayed through it, so changing it later would rewrite the past). Defaults: the paper's
-// chosen configuration.
-struct Settings {
-  std::string regressor = "tree";  // linear | tree | bayes
-  std::optional<int> memory = 12;  // H: entries kept per (poi, hour); nullopt = infinite
-  std::string reset = "reset1";    // none | reset1 | reset2
-  double op_time_s = 1800;         // opT: how far past takeoff the estimates reach
-  std::uint64_t seed = 0;          // seeds reset2's Isolation Forest
-
-  bool operator==(const Settings&) const = default;
-};
-// Checks the names and ranges; errors name the field.
-Status validate(const Settings& settings);
-// "tree, H = 12, reset1, opT = 1800 s".
-std::string describe(const Settings& settings);
+// The learned policy's settings (policies/policy_settings.hpp), fixed when a store is created
+// (the stored missions are replayed through them, so changing them later would rewrite the
+// past). Written and read back through their declarations: a stored value outside its range is
+// refused with the words the setup TOML and the command line use.
+using Settings = policies::LearnerSettings;
 
 struct MissionRecord {
   std::int64_t id = 0;  // assigned by the store

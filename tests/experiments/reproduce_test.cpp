@@ -71,15 +71,15 @@ TEST(Reproduce, RunsEqualAnIndependentCampaign) {
   const auto start = *sim::scenario_start_clock_s(paper_setup().scenarios[1], setup, stable);
   EXPECT_EQ(run->start_clock_s, start);
   const auto trace = world::generate_trace(world, 2);
-  policies::LearnedConfig config;
+  policies::LearnerSettings config;
   config.memory = 8;
   config.reset = policies::ResetMethod::none;
-  policies::LearnedPolicy policy(config);
+  auto policy = std::move(*policies::LearnedPolicy::make(config));
   sim::CampaignRequest request;
   request.start_clock_s = start;
   request.trace_index = 2;
   request.last_day = world.day_count() - 1;
-  const auto rows = sim::run_campaign(setup, world, trace, policy, request);
+  const auto rows = sim::run_campaign(setup, world, trace, *policy, request);
   ASSERT_EQ(rows.size(), run->by_trace[2].size());
   for (std::size_t d = 0; d < rows.size(); ++d) {
     EXPECT_EQ(rows[d].mission_time_s, run->by_trace[2][d].mission_time_s);

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <new>
+#include <stdexcept>
 #include <vector>
 
 #include "mission/plan.hpp"
@@ -59,9 +62,17 @@ Day fly(LearnedPolicy& policy, const mission::Plan& plan, int day, const std::ve
   return d;
 }
 
+// The checked factory, for settings the test knows are valid.
+std::unique_ptr<LearnedPolicy> learned(const LearnerSettings& settings = {}) {
+  auto made = LearnedPolicy::make(settings);
+  if (!made) throw std::logic_error(made.error().message);
+  return std::move(*made);
+}
+
 TEST(LearnedPolicy, DayZeroWaitsEverywhere) {
   const auto plan = plan_with(5);
-  LearnedPolicy policy({});
+  auto owned = learned();
+  LearnedPolicy& policy = *owned;
   const Day d = fly(policy, plan, 0, std::vector<bool>(5, false));
   EXPECT_FALSE(policy.memory().empty());
   for (Decision x : d.decisions) EXPECT_EQ(x, Decision::wait);
@@ -70,19 +81,22 @@ TEST(LearnedPolicy, DayZeroWaitsEverywhere) {
 
 TEST(LearnedPolicy, GoesWhenExperienceSaysNoEvents) {
   const auto plan = plan_with(5);
-  for (const char* regressor : {"tree", "linear", "bayes"}) {
-    LearnedPolicy policy({.regressor = regressor});
+  for (auto regressor : {learning::RegressorKind::tree, learning::RegressorKind::linear,
+                         learning::RegressorKind::bayes}) {
+    auto owned = learned({.regressor = regressor});
+    LearnedPolicy& policy = *owned;
     fly(policy, plan, 0, std::vector<bool>(5, false));
     const Day d = fly(policy, plan, 1, std::vector<bool>(5, false));
     EXPECT_TRUE(policy.has_model());
-    EXPECT_EQ(policy.estimate(3, 8), 0.0) << regressor;
-    for (Decision x : d.decisions) EXPECT_EQ(x, Decision::go) << regressor;
+    EXPECT_EQ(policy.estimate(3, 8), 0.0) << learning::to_string(regressor);
+    for (Decision x : d.decisions) EXPECT_EQ(x, Decision::go) << learning::to_string(regressor);
   }
 }
 
 TEST(LearnedPolicy, WaitsWhenEventsAreLikely) {
   const auto plan = plan_with(4);
-  LearnedPolicy policy({});
+  auto owned = learned();
+  LearnedPolicy& policy = *owned;
   fly(policy, plan, 0, std::vector<bool>(4, true));
   const Day d = fly(policy, plan, 1, std::vector<bool>(4, true));
   for (Decision x : d.decisions) EXPECT_EQ(x, Decision::wait);
@@ -92,7 +106,8 @@ TEST(LearnedPolicy, ATieWaits) {
   // Half of the entries at every POI are events: the tree says p̂ = 0.5 exactly, and with
   // gain = penalty going gains nothing in expectation.
   const auto plan = plan_with(4);
-  LearnedPolicy policy({});
+  auto owned = learned();
+  LearnedPolicy& policy = *owned;
   fly(policy, plan, 0, std::vector<bool>(4, true));
   fly(policy, plan, 1, std::vector<bool>(4, false));
   const Day tie = fly(policy, plan, 2, std::vector<bool>(4, false), 0, 10, 10);
@@ -105,7 +120,8 @@ TEST(LearnedPolicy, ATieWaits) {
 
 TEST(LearnedPolicy, HourOutsideTheContextAsksTheModel) {
   const auto plan = plan_with(3);
-  LearnedPolicy policy({.regressor = "linear"});
+  auto owned = learned({.regressor = learning::RegressorKind::linear});
+  LearnedPolicy& policy = *owned;
   fly(policy, plan, 0, {true, false, false});
   fly(policy, plan, 1, {true, false, false});
   policy.begin_mission({&plan, 2, 3, kStart, 10});
@@ -117,7 +133,8 @@ TEST(LearnedPolicy, HourOutsideTheContextAsksTheModel) {
 
 TEST(LearnedPolicy, Reset1DropsAllButTheLastMission) {
   const auto plan = plan_with(3);
-  LearnedPolicy policy({.memory = 2, .reset = ResetMethod::reset1});
+  auto owned = learned({.memory = 2, .reset = ResetMethod::reset1});
+  LearnedPolicy& policy = *owned;
   EXPECT_FALSE(fly(policy, plan, 0, {true, true, true}, 30).report.memory_reset);
   EXPECT_FALSE(fly(policy, plan, 1, {true, true, true}, 10).report.memory_reset);
   EXPECT_FALSE(fly(policy, plan, 2, {true, true, true}, 30).report.memory_reset);
@@ -131,7 +148,8 @@ TEST(LearnedPolicy, Reset1DropsAllButTheLastMission) {
 
 TEST(LearnedPolicy, DecideDoesNotAllocate) {
   const auto plan = plan_with(50);
-  LearnedPolicy policy({});
+  auto owned = learned();
+  LearnedPolicy& policy = *owned;
   fly(policy, plan, 0, std::vector<bool>(50, false));
   policy.begin_mission({&plan, 1, 0, kStart, 10});
   allocations = 0;
@@ -152,10 +170,24 @@ TEST(LearnedPolicy, ParsesOptionsAndNamesItself) {
   EXPECT_FALSE(parse_memory("0"));
   EXPECT_FALSE(parse_memory("x"));
   EXPECT_EQ(*parse_reset_method("reset1"), ResetMethod::reset1);
-  EXPECT_EQ(LearnedPolicy({}).name(), "learned-tree-H12-reset1");
-  EXPECT_EQ(LearnedPolicy({.memory = std::nullopt, .reset = ResetMethod::none}).name(),
+  EXPECT_EQ(learned()->name(), "learned-tree-H12-reset1");
+  EXPECT_EQ(learned({.memory = std::nullopt, .reset = ResetMethod::none})->name(),
             "learned-tree-Hinf-none");
-  EXPECT_THROW(LearnedPolicy({.regressor = "forest"}), std::invalid_argument);
+}
+
+TEST(LearnedPolicy, TheFactoryRefusesSettingsOutsideTheirDeclarations) {
+  // H = 0 and a negative opT are refused as values naming the setting, not thrown.
+  const auto zero = LearnedPolicy::make({.memory = 0});
+  ASSERT_FALSE(zero);
+  EXPECT_EQ(zero.error().code, ErrorCode::invalid_input);
+  EXPECT_EQ(zero.error().message, "memory: 0 is outside 1..1000000 or inf entries");
+  const auto negative = LearnedPolicy::make({.op_time_s = -1});
+  ASSERT_FALSE(negative);
+  EXPECT_EQ(negative.error().message, "op_time_s: -1 is outside [0, 86400] s");
+  const auto nan = LearnedPolicy::make({.op_time_s = std::nan("")});
+  ASSERT_FALSE(nan);
+  EXPECT_NE(nan.error().message.find("not a finite number"), std::string::npos)
+      << nan.error().message;
 }
 
 TEST(LearnedPolicy, DetectorSeedDependsOnSeedStreamAndDay) {

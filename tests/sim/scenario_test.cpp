@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "core/text.hpp"
 #include "fake_flight.hpp"
@@ -64,6 +66,27 @@ TEST(Scenario, BoundaryStartIsTheLatestSecondWithHalfTheMissionBefore) {
     for (double later = t + 1; later <= s.clock_s; later += 1) {
       EXPECT_GT(later + expected_oracle_time_s(setup, w, 0, later) / 2, s.clock_s)
           << format_clock(later);
+    }
+  }
+}
+
+TEST(Scenario, ANonFiniteTaskTimeIsAnErrorNotAnIndexOutsideTheWorld) {
+  // NaN or infinite procT used to reach hour_of() (undefined for NaN, a negative hour) and then
+  // the world's table: a segfault in the out-in and in-out scenarios.
+  const testing::AffineFlight model;
+  const auto w = two_region_world(10);
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    const MissionSetup setup(grid_like(10), model, {1, bad, 5});
+    EXPECT_TRUE(std::isnan(expected_oracle_time_s(setup, w, 0, 8 * 3600.0)));
+    for (const auto& s : kScenarios) {
+      const auto start = scenario_start_clock_s(s, setup, w);
+      if (s.kind == Scenario::Kind::fixed_start) {
+        EXPECT_TRUE(start);
+        continue;
+      }
+      ASSERT_FALSE(start) << s.name;
+      EXPECT_NE(start.error().message.find("not a finite number"), std::string::npos)
+          << start.error().message;
     }
   }
 }

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
+#include <stdexcept>
 
 #include "core/splitmix64.hpp"
 #include "core/text.hpp"
@@ -33,8 +35,10 @@ struct PaperSetup {
   sim::MissionSetup setup{plan, *model, mission::TaskTimes{}};
 };
 
-policies::LearnedConfig config_of(const Settings& s) {
-  return {s.regressor, s.memory, *policies::parse_reset_method(s.reset), s.op_time_s, s.seed};
+std::unique_ptr<policies::LearnedPolicy> learned(const Settings& s) {
+  auto made = policies::LearnedPolicy::make(s);
+  if (!made) throw std::logic_error(made.error().message);
+  return std::move(*made);
 }
 
 void expect_same_p(double advisor_p, double policy_p, const std::string& where) {
@@ -45,7 +49,7 @@ void expect_same_p(double advisor_p, double policy_p, const std::string& where) 
   }
 }
 
-class AdvisorMatchesLearnedPolicy : public ::testing::TestWithParam<std::string> {};
+class AdvisorMatchesLearnedPolicy : public ::testing::TestWithParam<learning::ResetMethod> {};
 
 TEST_P(AdvisorMatchesLearnedPolicy, DecisionsEstimatesResetsAndMemory) {
   TempDir dir;
@@ -60,7 +64,8 @@ TEST_P(AdvisorMatchesLearnedPolicy, DecisionsEstimatesResetsAndMemory) {
   options.settings_for_new.seed = 77;
   auto advisor = Advisor::open(path, options);
   ASSERT_TRUE(advisor) << advisor.error().message;
-  policies::LearnedPolicy reference(config_of(advisor->settings()));
+  auto owned_reference = learned(advisor->settings());
+  policies::LearnedPolicy& reference = *owned_reference;
 
   int resets = 0;
   int goes = 0;
@@ -117,7 +122,8 @@ TEST_P(AdvisorMatchesLearnedPolicy, DecisionsEstimatesResetsAndMemory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Resets, AdvisorMatchesLearnedPolicy,
-                         ::testing::Values("reset1", "reset2"));
+                         ::testing::Values(learning::ResetMethod::reset1,
+                                           learning::ResetMethod::reset2));
 
 TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
   TempDir dir;
@@ -127,7 +133,8 @@ TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
   const auto trace = world::generate_trace(*world, 5);
   const sim::CampaignRequest request{8 * 3600.0, 5, world->day_count() - 1, {}};
 
-  policies::LearnedPolicy reference(policies::LearnedConfig{});
+  auto owned_reference = learned(Settings{});
+  policies::LearnedPolicy& reference = *owned_reference;
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
   auto advisor = Advisor::open(dir.file("run.db"));
   ASSERT_TRUE(advisor);
@@ -161,7 +168,7 @@ TEST(AdvisorEstimates, TreeEstimatesAreTheFrequenciesOfTheLastHEntries) {
   const sim::MissionSetup setup(plan, *model, mission::TaskTimes{});
   OpenOptions options;
   options.settings_for_new.memory = 3;
-  options.settings_for_new.reset = "none";
+  options.settings_for_new.reset = learning::ResetMethod::none;
   auto advisor = Advisor::open(dir.file("freq.db"), options);
   ASSERT_TRUE(advisor);
 

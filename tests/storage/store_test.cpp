@@ -26,11 +26,11 @@ std::string file_bytes(const std::string& path) {
 TEST(Store, RoundTripKeepsEveryField) {
   TempDir dir;
   Settings settings;
-  settings.regressor = "bayes";
+  settings.regressor = learning::RegressorKind::bayes;
   settings.memory.reset();
-  settings.reset = "reset2";
+  settings.reset = learning::ResetMethod::reset2;
   settings.op_time_s = 900;
-  settings.seed = 0xFFFFFFFFFFFFFFF0ULL;  // survives the int64 column
+  settings.seed = 0x7FFFFFFFFFFFFFF0ULL;  // the largest seeds fit the int64 column
   OpenOptions options;
   options.settings_for_new = settings;
   auto store = Store::open(dir.file("a.db"), options);
@@ -271,11 +271,35 @@ TEST(Store, MustExistDoesNotCreate) {
 TEST(Store, RejectsBadSettingsForANewStore) {
   TempDir dir;
   OpenOptions options;
-  options.settings_for_new.regressor = "forest";
+  options.settings_for_new.memory = 0;
   auto store = Store::open(dir.file("s.db"), options);
   ASSERT_FALSE(store);
-  EXPECT_NE(store.error().message.find("regressor 'forest'"), std::string::npos);
+  EXPECT_EQ(store.error().message,
+            dir.file("s.db") + ": settings: memory: 0 is outside 1..1000000 or inf entries");
   EXPECT_FALSE(std::filesystem::exists(dir.file("s.db")));
+}
+
+TEST(Store, RefusesStoredSettingsOutsideTheirDeclarations) {
+  TempDir dir;
+  const auto path = dir.file("edited.db");
+  ASSERT_TRUE(Store::open(path));
+  for (const auto& [edit, message] : std::vector<std::pair<std::string, std::string>>{
+           {"UPDATE settings SET memory_h = 0", "memory: 0 is outside 1..1000000 or inf entries"},
+           {"UPDATE settings SET regressor = 'tre'",
+            "regressor: 'tre' is not one of linear | tree | bayes (did you mean 'tree'?)"},
+           {"UPDATE settings SET op_time_s = -5", "op_time_s: -5 is outside [0, 86400] s"},
+           {"UPDATE settings SET memory_h = 2.5",
+            "memory: 2.5 is not a whole number (expected 1..1000000 or inf entries)"}}) {
+    {
+      SQLite::Database db(path, SQLite::OPEN_READWRITE);
+      db.exec("UPDATE settings SET regressor = 'tree', memory_h = 12, op_time_s = 1800");
+      db.exec(edit);
+    }
+    auto store = Store::open(path);
+    ASSERT_FALSE(store) << edit;
+    EXPECT_EQ(store.error().code, ErrorCode::store_corrupt) << edit;
+    EXPECT_EQ(store.error().message, path + ": stored settings: " + message) << edit;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,63 @@
+#pragma once
+// Command-line options for declared settings (core/settings.hpp): the option's name, its
+// --help line (description, unit, range, default) and its check all come from the
+// declaration, so an option reads and refuses a value exactly as the setup TOML and the
+// experience store do ("--memory: 0 is outside 1..1000000 or inf entries", exit status 2).
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "core/settings.hpp"
+
+namespace staygo::cli {
+
+// Adds the setting's option (info.option) to `app`, writing into `target` when given. The
+// default shown is target's value when the option is added (the command's own default).
+// `target` and `schema` must outlive the parse.
+template <typename S>
+CLI::Option* add_setting(CLI::App& app, const settings::Schema<S>& schema, S& target,
+                         std::string_view name) {
+  const auto* field = schema.find(name);
+  if (!field || field->info.option.empty())
+    throw std::logic_error("add_setting: no option for setting '" + std::string(name) + "'");
+  settings::Info shown = field->info;
+  shown.default_text = settings::to_text(field->get(target));
+  const std::string option = field->info.option;
+  auto* opt = app.add_option_function<std::string>(
+      option,
+      [&schema, &target, key = std::string(name), option](const std::string& text) {
+        if (auto ok = schema.set(target, key, settings::Value(text)); !ok)
+          throw CLI::ValidationError(option, ok.error().message);
+      },
+      shown.help());
+  opt->type_name(field->info.kind == settings::Kind::choice ? "CHOICE"
+                 : field->info.kind == settings::Kind::text ? "TEXT"
+                                                            : "VALUE");
+  return opt;
+}
+
+// A setting whose struct is only known after parsing (reproduce's --traces over the setup
+// file's): the option's text is checked at once against the declaration and kept in `text`,
+// to be applied later with Schema::set (which then cannot fail).
+template <typename S>
+CLI::Option* add_setting_override(CLI::App& app, const settings::Schema<S>& schema,
+                                  std::string_view name, std::optional<std::string>& text) {
+  const auto* field = schema.find(name);
+  if (!field || field->info.option.empty())
+    throw std::logic_error("add_setting_override: no option for '" + std::string(name) + "'");
+  const std::string option = field->info.option;
+  return app.add_option_function<std::string>(
+      option,
+      [&schema, &text, key = std::string(name), option](const std::string& given) {
+        S scratch{};
+        if (auto ok = schema.set(scratch, key, settings::Value(given)); !ok)
+          throw CLI::ValidationError(option, ok.error().message);
+        text = given;
+      },
+      field->info.help());
+}
+
+}  // namespace staygo::cli

@@ -1,0 +1,48 @@
+#pragma once
+// The policies' settings, declared once (core/settings.hpp): which policy flies, and the
+// learned policy's configuration (paper §V, paper-setup §5). The simulator, the reproduction,
+// the onboard advisor and its store, the setup TOML and the command line all hold these
+// structs and read them through these schemas.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/settings.hpp"
+#include "learning/anomaly_detector.hpp"
+#include "learning/regressor.hpp"
+
+namespace staygo::policies {
+
+// The learned policy's configuration. Defaults: the paper's chosen configuration (tree,
+// H = 12, reset1, opT 30 min).
+struct LearnerSettings {
+  learning::RegressorKind regressor = learning::RegressorKind::tree;
+  std::optional<int> memory = 12;  // H: entries kept per (POI, hour); nullopt: H = inf
+  learning::ResetMethod reset = learning::ResetMethod::reset1;
+  double op_time_s = 1800;  // opT (paper-setup §5 choice: 30 min)
+  std::uint64_t seed = 0;   // seeds reset2's Isolation Forest
+
+  bool operator==(const LearnerSettings&) const = default;
+};
+
+// [learning]: regressor, memory, reset, op_time_s, seed.
+const settings::Schema<LearnerSettings>& learner_settings();
+// "tree, H = 12, reset1, opT = 1800 s".
+std::string describe(const LearnerSettings& settings);
+// "H12" or "Hinf".
+std::string memory_label(const std::optional<int>& memory);
+// "12" or "inf", as the memory setting is written.
+std::string memory_text(const std::optional<int>& memory);
+
+enum class PolicyKind { wait, go, random, oracle, learned };
+std::string_view to_string(PolicyKind kind);
+
+// The policy a command flies: its kind, and the learner's settings when it is learned.
+struct PolicySettings {
+  PolicyKind policy = PolicyKind::wait;
+  LearnerSettings learner;
+};
+// policy, then the learner's settings under their own names.
+const settings::Schema<PolicySettings>& policy_settings();
+
+}  // namespace staygo::policies

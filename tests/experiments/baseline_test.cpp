@@ -1,0 +1,61 @@
+// `staygo reproduce` is byte-identical to the output before the settings-model refactor
+// (issue 13): the experiments' CSVs, summary.json (but its wall time), the V1/V2 rows of the
+// report and the validation timelines. A change of results must be on purpose: update these
+// hashes in the commit that explains why.
+//
+// Expected hashes: produced by main at commit 2cb4c55b416e77955fabe2b0fb1039a3929cd6f3 (before
+// the refactor), `staygo reproduce --out DIR` and `staygo validate v1|v2 --json`, hashed with
+// sha256sum (summary.json without its "wall_time_s" line; report.md's lines starting "| V1" or
+// "| V2").
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace {
+
+// The first word sha256sum prints for the output of `command` (run by /bin/sh).
+std::string sha256_of_output(const std::string& command) {
+  std::FILE* pipe = ::popen((command + " | sha256sum").c_str(), "r");
+  if (!pipe) return "popen failed";
+  char buffer[128] = {};
+  std::string out;
+  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  const int rc = ::pclose(pipe);
+  if (rc != 0) return "exit status " + std::to_string(rc);
+  return out.substr(0, out.find(' '));
+}
+
+TEST(Baseline, ReproduceIsByteIdenticalToThePreRefactorOutput) {
+  const auto out = (std::filesystem::temp_directory_path() / "staygo_baseline_test").string();
+  std::filesystem::remove_all(out);
+  const std::string staygo = STAYGO_BINARY;
+  ASSERT_EQ(std::system((staygo + " reproduce --quiet --jobs 2 --out " + out).c_str()), 0);
+  const std::map<std::string, std::string> expected{
+      {"E1.csv", "a4117a5935df7fbe2e45528003a7ee2f19b6c9251809c5d392c449da92b8b668"},
+      {"E2.csv", "a4c8027e03772a7fe4e56d6ba8fee3b4431597e7de0741747c64b633f58d2401"},
+      {"E3.csv", "70ca52ea62f29d0dd444be506e346dbe92b5f454697eea91b76d53ef15a91f38"},
+      {"E4.csv", "d74d8bfa0b61365f7b241e43c2d1e3ba41062da6fabeffad6c5806752ebe98d2"},
+      {"E5.csv", "b3037af9021d434a50d53be7253858b94f135f9662d241eff0755a08473ab55e"},
+  };
+  for (const auto& [file, hash] : expected)
+    EXPECT_EQ(sha256_of_output("cat " + out + "/" + file), hash) << file;
+  EXPECT_EQ(sha256_of_output("grep -v '\"wall_time_s\"' " + out + "/summary.json"),
+            "1ba7d80361661028cda3a6c204f70f9250bd914d2baffd72f3ebeb80753413f7");
+  EXPECT_EQ(sha256_of_output("grep '^| V[12]' " + out + "/report.md"),
+            "3a315466f6d8e07c6987d8cd48daebde37b2571244cdbba57560f9ccf0cf929c");
+  std::filesystem::remove_all(out);
+}
+
+TEST(Baseline, ValidationTimelinesAreByteIdenticalToThePreRefactorOutput) {
+  const std::string staygo = STAYGO_BINARY;
+  EXPECT_EQ(sha256_of_output(staygo + " validate v1 --json"),
+            "36bd86eb46c2f6124a1145cd2e4a8b7ddaf23d99bbbf2ab028bc692a62aa9793");
+  EXPECT_EQ(sha256_of_output(staygo + " validate v2 --json"),
+            "321c84e29a42aa3269aea3e8c866aaa05c267fcbe24e4249c9f1f8e5e7e69a0c");
+}
+
+}  // namespace
