@@ -19,13 +19,14 @@ struct AdviseOptions {
   SetupOptions setup;
   std::string db;
   std::string start;
+  std::string policy;  // empty: the store's (a store not created yet: learned)
   bool json = false;
 };
 
-// Every declared learner setting under its name, as a JSON number or string.
+// Every declared store setting under its name, as a JSON number or string.
 nlohmann::json settings_json(const storage::Settings& s) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& f : policies::learner_settings().fields()) {
+  for (const auto& f : storage::store_settings().fields()) {
     const auto v = f.get(s);
     if (const auto* i = std::get_if<std::int64_t>(&v.data))
       out[f.info.name] = *i;
@@ -45,8 +46,18 @@ int run_advise(const AdviseOptions& o) {
   // Advice never creates a store: without one there is simply no experience yet.
   std::error_code ec;
   const bool exists = std::filesystem::exists(o.db, ec);
-  auto advisor = storage::Advisor::open(exists ? o.db : ":memory:");
+  storage::OpenOptions open;
+  if (!o.policy.empty()) {
+    if (auto ok = storage::store_settings().set(open.settings_for_new, "policy",
+                                                settings::Value(o.policy));
+        !ok)
+      return input_error("--policy: " + ok.error().message);
+  }
+  auto advisor = storage::Advisor::open(exists ? o.db : ":memory:", open);
   if (!advisor) return input_error(advisor.error().message);
+  if (!o.policy.empty() && advisor->settings().policy != open.settings_for_new.policy)
+    return input_error(fmt::format("--policy {}: {} was created with the {} policy", o.policy, o.db,
+                                   policies::to_string(advisor->settings().policy)));
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   auto estimates = advisor->begin_mission(*setup->mission, *start);
   if (!estimates) return input_error(estimates.error().message);
@@ -71,7 +82,7 @@ int run_advise(const AdviseOptions& o) {
     return 0;
   }
   fmt::print("store {}: {} missions; {}\n", exists ? o.db : o.db + " (not created yet)",
-             estimates->missions, policies::describe(advisor->settings()));
+             estimates->missions, storage::describe(advisor->settings()));
   if (!estimates->has_experience) {
     fmt::print(
         "no experience for this plan and these hours yet: the drone will wait at every POI\n");
@@ -93,6 +104,8 @@ const Registration registration{
           ->required();
       o->setup.add_to(app, /*with_world=*/false, /*with_scenario=*/false);
       app.add_option("--start", o->start, "Mission start clock HH:MM[:SS]")->required();
+      app.add_option("--policy", o->policy,
+                     "learned or adaptive; default: the store's (a new store: learned)");
       app.add_flag("--json", o->json, "Write JSON instead of a table");
       return [o] { return run_advise(*o); };
     },

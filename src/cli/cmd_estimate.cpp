@@ -13,11 +13,11 @@
 #include <utility>
 
 #include "cli/command.hpp"
+#include "cli/settings_options.hpp"
 #include "core/text.hpp"
 #include "learning/experience_csv.hpp"
 #include "learning/experience_memory.hpp"
 #include "learning/regressor.hpp"
-#include "cli/settings_options.hpp"
 #include "policies/learned_policy.hpp"
 
 namespace {

@@ -20,7 +20,7 @@ namespace {
 struct ReproduceOptions {
   std::string out_dir = "results";
   std::optional<std::string> traces;  // experiments.traces over the setup's
-  int jobs = 0;    // 0: every core
+  int jobs = 0;                       // 0: every core
   std::vector<std::string> only;
   bool quiet = false;
   bool no_figures = false;

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "cli/command.hpp"
-#include "cli/setup_options.hpp"
 #include "cli/settings_options.hpp"
+#include "cli/setup_options.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
 
@@ -94,7 +94,7 @@ int run(const Options& opt) {
   };
   nlohmann::json out;
   out["profile"] = calibration_file.empty() ? std::string(flight::to_string(*profile))
-                                                : std::string("calibration");
+                                            : std::string("calibration");
   out["model"] = model->describe();
   out["params"] = params_json(params);
   out["takeoff_s"] = value([&] { return model->takeoff_time_s(); });

@@ -75,10 +75,10 @@ std::string Info::range_text() const {
       return fmt::format("[{}, {}]{}", num(min), num(max), u);
     case Kind::count:
     case Kind::counts:
-      return fmt::format("{}..{}{}{}", static_cast<std::int64_t>(min),
-                         max >= 9.2e18 ? std::numeric_limits<std::int64_t>::max()
-                                       : static_cast<std::int64_t>(max),
-                         infinite ? " or inf" : "", u);
+      return fmt::format(
+          "{}..{}{}{}", static_cast<std::int64_t>(min),
+          max >= 9.2e18 ? std::numeric_limits<std::int64_t>::max() : static_cast<std::int64_t>(max),
+          infinite ? " or inf" : "", u);
     case Kind::choice: {
       std::string out;
       for (const auto& c : choices) out += (out.empty() ? "" : " | ") + c;

@@ -33,10 +33,10 @@ struct Value {
   using List = std::vector<Value>;
   std::variant<bool, std::int64_t, double, std::string, List> data;
 
-  Value(std::string text) : data(std::move(text)) {}       // NOLINT(google-explicit-constructor)
-  Value(const char* text) : data(std::string(text)) {}     // NOLINT(google-explicit-constructor)
-  Value(std::int64_t number) : data(number) {}             // NOLINT(google-explicit-constructor)
-  Value(double number) : data(number) {}                   // NOLINT(google-explicit-constructor)
+  Value(std::string text) : data(std::move(text)) {}    // NOLINT(google-explicit-constructor)
+  Value(const char* text) : data(std::string(text)) {}  // NOLINT(google-explicit-constructor)
+  Value(std::int64_t number) : data(number) {}          // NOLINT(google-explicit-constructor)
+  Value(double number) : data(number) {}                // NOLINT(google-explicit-constructor)
   explicit Value(bool flag) : data(flag) {}
   explicit Value(List items) : data(std::move(items)) {}
 };
@@ -60,7 +60,7 @@ struct Info {
   Kind kind = Kind::number;
   double min = 0;
   double max = 0;
-  bool infinite = false;             // count: "inf" allowed (read as nullopt)
+  bool infinite = false;               // count: "inf" allowed (read as nullopt)
   std::vector<std::string> choices{};  // choice
   std::string default_text{};          // filled from the struct's initialiser
 
@@ -82,7 +82,8 @@ Expected<Value::List> check_list(const Info& info, const Value& value);
 
 // The candidate closest to `name` when it is close enough to be a typo (edit distance at most
 // 2, and less than half the name); for "did you mean".
-std::optional<std::string> closest(std::string_view name, const std::vector<std::string>& candidates);
+std::optional<std::string> closest(std::string_view name,
+                                   const std::vector<std::string>& candidates);
 // " (did you mean 'memory'?)" or "".
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 

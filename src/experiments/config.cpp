@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "core/text.hpp"
-#include "mission/task_settings.hpp"
 #include "experiments/paper_setup_text.hpp"
+#include "mission/task_settings.hpp"
 
 namespace staygo::experiments {
 
@@ -42,7 +42,7 @@ std::optional<st::Value> value_of(const toml::node& node) {
 }
 
 std::vector<st::Field<SetupConfig>> plus(std::vector<st::Field<SetupConfig>> a,
-                                          std::vector<st::Field<SetupConfig>> b) {
+                                         std::vector<st::Field<SetupConfig>> b) {
   for (auto& f : b) a.push_back(std::move(f));
   return a;
 }
@@ -60,12 +60,13 @@ std::vector<st::Schema<SetupConfig>> make_setup_settings() {
   sections.emplace_back(
       "flight",
       std::vector<st::Field<SetupConfig>>{
-          st::choice(st::Info{.name = "profile",
-                              .option = "--profile",
-                              .description = "Flight profile: guided (GUIDED position targets) or "
-                                             "auto (AUTO S-curves)"},
-                     &SetupConfig::profile,
-                     {{"guided", flight::Profile::guided}, {"auto", flight::Profile::auto_mission}}),
+          st::choice(
+              st::Info{.name = "profile",
+                       .option = "--profile",
+                       .description = "Flight profile: guided (GUIDED position targets) or "
+                                      "auto (AUTO S-curves)"},
+              &SetupConfig::profile,
+              {{"guided", flight::Profile::guided}, {"auto", flight::Profile::auto_mission}}),
           st::text(st::Info{.name = "calibration",
                             .option = "--calibration",
                             .description = "Calibration table CSV (kind,leg_m,proc_s,time_s) "
@@ -169,7 +170,8 @@ class SetupReader {
       const auto name = (*s)["name"].value<std::string>();
       if (!name || name->empty()) return at(&item, "a [[scenario]] needs a name (text)");
       for (const auto& known : c.scenarios)
-        if (known.name == *name) return at((*s).get("name"), fmt::format("scenario {} is given twice", *name));
+        if (known.name == *name)
+          return at((*s).get("name"), fmt::format("scenario {} is given twice", *name));
       const auto start = (*s)["start"].value<std::string>();
       const auto boundary = (*s)["boundary"].value<std::string>();
       if (start.has_value() == boundary.has_value())
@@ -183,7 +185,8 @@ class SetupReader {
                                           start ? "start" : "boundary", clock.error().message));
       sim::Scenario scenario;
       scenario.name = *name;
-      scenario.kind = start ? sim::Scenario::Kind::fixed_start : sim::Scenario::Kind::half_at_boundary;
+      scenario.kind =
+          start ? sim::Scenario::Kind::fixed_start : sim::Scenario::Kind::half_at_boundary;
       scenario.clock_s = *clock;
       c.scenarios.push_back(scenario);
     }

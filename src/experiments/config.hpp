@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/expected.hpp"
-#include "flight/flight_model.hpp"
 #include "core/settings.hpp"
+#include "flight/flight_model.hpp"
 #include "flight/params.hpp"
 #include "mission/plan.hpp"
 #include "policies/policy_settings.hpp"

@@ -12,13 +12,14 @@ const st::Schema<LearnerSettings>& learner_settings() {
   static const st::Schema<LearnerSettings> schema{
       "learning",
       {
-          st::choice(st::Info{.name = "regressor",
-                              .option = "--regressor",
-                              .description = "Learned policy: the estimator of p (as scikit-learn)"},
-                     &LearnerSettings::regressor,
-                     {{"linear", RegressorKind::linear},
-                      {"tree", RegressorKind::tree},
-                      {"bayes", RegressorKind::bayes}}),
+          st::choice(
+              st::Info{.name = "regressor",
+                       .option = "--regressor",
+                       .description = "Learned policy: the estimator of p (as scikit-learn)"},
+              &LearnerSettings::regressor,
+              {{"linear", RegressorKind::linear},
+               {"tree", RegressorKind::tree},
+               {"bayes", RegressorKind::bayes}}),
           // 10^6 entries per (POI, hour) is decades of daily missions; more is a typo.
           st::count_or_inf(st::Info{.name = "memory",
                                     .option = "--memory",
@@ -82,6 +83,8 @@ std::string_view to_string(PolicyKind kind) {
       return "oracle";
     case PolicyKind::learned:
       return "learned";
+    case PolicyKind::adaptive:
+      return "adaptive";
   }
   return "?";
 }
@@ -89,13 +92,15 @@ std::string_view to_string(PolicyKind kind) {
 const st::Schema<PolicySettings>& policy_settings() {
   static const st::Schema<PolicySettings> schema = [] {
     std::vector<st::Field<PolicySettings>> fields{st::choice(
-        st::Info{.name = "policy", .option = "--policy", .description = "Policy deciding at each POI"},
+        st::Info{
+            .name = "policy", .option = "--policy", .description = "Policy deciding at each POI"},
         &PolicySettings::policy,
         {{"wait", PolicyKind::wait},
          {"go", PolicyKind::go},
          {"random", PolicyKind::random},
          {"oracle", PolicyKind::oracle},
-         {"learned", PolicyKind::learned}})};
+         {"learned", PolicyKind::learned},
+         {"adaptive", PolicyKind::adaptive}})};
     for (auto& f : st::nest(learner_settings(), &PolicySettings::learner))
       fields.push_back(std::move(f));
     return st::Schema<PolicySettings>{"policy", std::move(fields)};

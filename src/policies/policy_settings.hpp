@@ -34,7 +34,7 @@ std::string memory_label(const std::optional<int>& memory);
 // "12" or "inf", as the memory setting is written.
 std::string memory_text(const std::optional<int>& memory);
 
-enum class PolicyKind { wait, go, random, oracle, learned };
+enum class PolicyKind { wait, go, random, oracle, learned, adaptive };
 std::string_view to_string(PolicyKind kind);
 
 // The policy a command flies: its kind, and the learner's settings when it is learned.

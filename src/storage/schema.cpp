@@ -61,6 +61,16 @@ void migrate_to_v2(SQLite::Database& db) {
   db.exec("PRAGMA user_version = 2");
 }
 
+void migrate_to_v3(SQLite::Database& db) {
+  // Which policy the store's missions are replayed through: the paper's learned policy (every
+  // store before version 3) or the adaptive one (src/policies/README.md).
+  db.exec(R"sql(
+    ALTER TABLE settings ADD COLUMN policy TEXT NOT NULL DEFAULT 'learned'
+      CHECK (policy IN ('learned', 'adaptive'));
+  )sql");
+  db.exec("PRAGMA user_version = 3");
+}
+
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (target < 1 || target > kSchemaVersion)
     throw std::logic_error(fmt::format("no schema version {}", target));
@@ -68,12 +78,19 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   // a new store at once do not both create it.
   SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
   int version = user_version(db);
+  const bool created = version == 0;
   if (version == 0) {
     migrate_to_v1(db);
     write_settings(db, settings);
     version = 1;
   }
   if (version < 2 && target >= 2) migrate_to_v2(db);
+  if (version < 3 && target >= 3) migrate_to_v3(db);
+  if (created && target >= 3) {
+    SQLite::Statement policy(db, "UPDATE settings SET policy = ? WHERE id = 1");
+    policy.bind(1, *store_settings().text(settings, "policy"));
+    policy.exec();
+  }
   transaction.commit();
 }
 
@@ -87,14 +104,18 @@ std::string column_of(const std::string& setting) {
 }  // namespace
 
 void write_settings(SQLite::Database& db, const Settings& settings) {
-  const auto& fields = policies::learner_settings().fields();
+  // The version-1 columns: the policy column comes with version 3 (migrate() sets it).
+  std::vector<settings::Field<Settings>> fields;
+  for (const auto& f : store_settings().fields())
+    if (f.info.name != "policy") fields.push_back(f);
   std::string columns = "id";
   std::string marks = "1";
   for (const auto& f : fields) {
     columns += ", " + column_of(f.info.name);
     marks += ", ?";
   }
-  SQLite::Statement insert(db, fmt::format("INSERT INTO settings ({}) VALUES ({})", columns, marks));
+  SQLite::Statement insert(db,
+                           fmt::format("INSERT INTO settings ({}) VALUES ({})", columns, marks));
   int at = 1;
   for (const auto& f : fields) {
     const settings::Value v = f.get(settings);
@@ -112,7 +133,7 @@ void write_settings(SQLite::Database& db, const Settings& settings) {
 }
 
 Expected<Settings> read_settings(SQLite::Database& db) {
-  const auto& schema = policies::learner_settings();
+  const auto& schema = store_settings();
   std::string columns;
   for (const auto& f : schema.fields())
     columns += (columns.empty() ? "" : ", ") + column_of(f.info.name);

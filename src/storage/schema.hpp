@@ -9,10 +9,8 @@ namespace SQLite {
 class Database;
 }
 
-#include "policies/policy_settings.hpp"
-
 namespace staygo::storage {
-using Settings = policies::LearnerSettings;
+struct Settings;
 }
 
 namespace staygo::storage::schema {
@@ -28,16 +26,18 @@ int user_version(SQLite::Database& db);
 // back on failure, so a store is never left between versions.
 void migrate(SQLite::Database& db, int target, const Settings& settings);
 
-// The settings row: each setting under its declared name, but the memory H in column
-// memory_h (NULL: H = inf), the name schema version 1 gave it.
+// The settings row: each setting under its declared name (store_settings()), but the memory H
+// in column memory_h (NULL: H = inf), the name schema version 1 gave it. Writes the version-1
+// columns (every setting but the policy).
 void write_settings(SQLite::Database& db, const Settings& settings);
 // Reads the row back through the declarations; an error names the setting and says what is
 // wrong with the value in the words of core/settings.hpp ("memory: 0 is outside ...").
 // Throws SQLite::Exception for SQLite failures; no row is an error.
-Expected<Settings> read_settings(SQLite::Database& db);
+Expected<Settings> read_settings(SQLite::Database& db);  // every column, policy included
 
 // Single steps, for migrate() and the tests: version n-1 -> n.
 void migrate_to_v1(SQLite::Database& db);
 void migrate_to_v2(SQLite::Database& db);
+void migrate_to_v3(SQLite::Database& db);
 
 }  // namespace staygo::storage::schema

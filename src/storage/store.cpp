@@ -13,6 +13,33 @@
 
 namespace staygo::storage {
 
+const settings::Schema<Settings>& store_settings() {
+  static const settings::Schema<Settings> schema = [] {
+    using policies::PolicyKind;
+    std::vector<settings::Field<Settings>> fields{settings::choice(
+        settings::Info{.name = "policy",
+                       .description = "The policy the store's missions are replayed through"},
+        &Settings::policy, {{"learned", PolicyKind::learned}, {"adaptive", PolicyKind::adaptive}})};
+    // The learner's own declarations, reached through the base.
+    for (const auto& f : policies::learner_settings().fields()) {
+      fields.push_back({f.info,
+                        [set = f.set](Settings& s, const settings::Value& v) {
+                          return set(static_cast<policies::LearnerSettings&>(s), v);
+                        },
+                        [get = f.get](const Settings& s) {
+                          return get(static_cast<const policies::LearnerSettings&>(s));
+                        }});
+    }
+    return settings::Schema<Settings>{"store", std::move(fields)};
+  }();
+  return schema;
+}
+
+std::string describe(const Settings& settings) {
+  if (settings.policy == policies::PolicyKind::adaptive) return "adaptive";
+  return policies::describe(settings);
+}
+
 namespace {
 
 // SQLite's failure in words and as a code (not a database and corrupt are both "corrupt":
@@ -77,7 +104,7 @@ Expected<Store> Store::open(const std::string& path, const OpenOptions& options)
   if (!in_memory && !exists && options.mode == OpenMode::must_exist)
     return Error{ErrorCode::not_found, fmt::format("{}: no such store", path)};
   if (!exists) {
-    if (auto valid = policies::learner_settings().validate(options.settings_for_new); !valid)
+    if (auto valid = store_settings().validate(options.settings_for_new); !valid)
       return valid.error().prefixed(path + ": settings");
   }
   try {

@@ -27,11 +27,21 @@ class Database;
 
 namespace staygo::storage {
 
-// The learned policy's settings (policies/policy_settings.hpp), fixed when a store is created
-// (the stored missions are replayed through them, so changing them later would rewrite the
-// past). Written and read back through their declarations: a stored value outside its range is
-// refused with the words the setup TOML and the command line use.
-using Settings = policies::LearnerSettings;
+// The settings a store is created with and keeps (the stored missions are replayed through
+// them, so changing them later would rewrite the past): which learning policy, and the learned
+// policy's settings (policies/policy_settings.hpp). Written and read back through their
+// declarations (store_settings()): a stored value outside its range is refused with the words
+// the setup TOML and the command line use.
+struct Settings : policies::LearnerSettings {
+  // learned | adaptive: the policies that learn from a store (schema version 3 on).
+  policies::PolicyKind policy = policies::PolicyKind::learned;
+
+  bool operator==(const Settings&) const = default;
+};
+// policy (learned or adaptive), then the learner's settings.
+const settings::Schema<Settings>& store_settings();
+// "tree, H = 12, reset1, opT = 1800 s", or "adaptive".
+std::string describe(const Settings& settings);
 
 struct MissionRecord {
   std::int64_t id = 0;  // assigned by the store
@@ -50,8 +60,9 @@ struct MissionRecord {
 // Schema versions this build knows: 1 (missions, visits, settings) and 2 (adds
 // missions.visit_count, so a half-written mission is detectable, missions.stream, and a unique
 // index on
-// (fingerprint, day, start_clock_s), so a mission cannot be stored twice).
-inline constexpr int kSchemaVersion = 2;
+// (fingerprint, day, start_clock_s), so a mission cannot be stored twice) and 3 (adds
+// settings.policy: learned for every older store).
+inline constexpr int kSchemaVersion = 3;
 
 enum class OpenMode { create_if_missing, must_exist };
 

@@ -27,8 +27,7 @@ struct Run {
 
 Run staygo(const TempDir& dir, const std::string& args) {
   const auto err = dir.file("stderr.txt");
-  const std::string command =
-      fmt::format("'{}' {} > /dev/null 2> '{}'", STAYGO_BINARY, args, err);
+  const std::string command = fmt::format("'{}' {} > /dev/null 2> '{}'", STAYGO_BINARY, args, err);
   const int raw = std::system(command.c_str());
   Run r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -63,12 +62,12 @@ int line_of(const std::string& path, const std::string& prefix) {
 }
 
 struct Case {
-  std::string key;       // the setting (TOML key, store column but memory_h)
-  std::string option;    // its option
-  std::string text;      // the bad value as text (CLI)
-  std::string toml;      // ... as TOML
-  std::string sql;       // ... as SQL
-  std::string message;   // the words every front end uses
+  std::string key;      // the setting (TOML key, store column but memory_h)
+  std::string option;   // its option
+  std::string text;     // the bad value as text (CLI)
+  std::string toml;     // ... as TOML
+  std::string sql;      // ... as SQL
+  std::string message;  // the words every front end uses
 };
 
 TEST(SettingsFrontEnds, TomlCliAndStoreRefuseABadValueWithTheSameMessage) {
@@ -90,8 +89,8 @@ TEST(SettingsFrontEnds, TomlCliAndStoreRefuseABadValueWithTheSameMessage) {
                                          line_of(toml, c.key + " "), c.key, c.message));
 
     // Command line: the option.
-    const auto from_cli = staygo(dir, "run --policy learned --traces 0-0 --days 0-0 " + c.option +
-                                          "='" + c.text + "'");
+    const auto from_cli = staygo(
+        dir, "run --policy learned --traces 0-0 --days 0-0 " + c.option + "='" + c.text + "'");
     EXPECT_EQ(from_cli.status, 2) << c.key;
     EXPECT_EQ(from_cli.err, fmt::format("staygo: {}: {}\n", c.option, c.message));
 
