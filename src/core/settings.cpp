@@ -60,7 +60,10 @@ std::string to_text(const Value& value) {
           return v;
         } else {
           std::string out;
-          for (const auto& item : v) out += (out.empty() ? "" : ",") + to_text(item);
+          for (const auto& item : v) {
+            if (!out.empty()) out += ',';
+            out += to_text(item);
+          }
           return out;
         }
       },
@@ -81,7 +84,10 @@ std::string Info::range_text() const {
           infinite ? " or inf" : "", u);
     case Kind::choice: {
       std::string out;
-      for (const auto& c : choices) out += (out.empty() ? "" : " | ") + c;
+      for (const auto& c : choices) {
+        if (!out.empty()) out += " | ";
+        out += c;
+      }
       return out;
     }
     case Kind::text:

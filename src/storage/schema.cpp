@@ -135,8 +135,10 @@ void write_settings(SQLite::Database& db, const Settings& settings) {
 Expected<Settings> read_settings(SQLite::Database& db) {
   const auto& schema = store_settings();
   std::string columns;
-  for (const auto& f : schema.fields())
-    columns += (columns.empty() ? "" : ", ") + column_of(f.info.name);
+  for (const auto& f : schema.fields()) {
+    if (!columns.empty()) columns += ", ";
+    columns += column_of(f.info.name);
+  }
   SQLite::Statement q(db, fmt::format("SELECT {} FROM settings WHERE id = 1", columns));
   if (!q.executeStep()) return Error{ErrorCode::store_corrupt, "the store has no settings row"};
   Settings s;
