@@ -61,7 +61,7 @@ int run_run(const RunOptions& o) {
     if (traces->size() != 1)
       return input_error("--db: one store holds one campaign: give one trace");
     auto opened = open_store_advisor(o.db_file, o.policy);
-    if (!opened) return input_error(opened.error().message);
+    if (!opened) return store_error(opened.error());
     advisor.emplace(std::move(*opened));
     auto stored = advisor->missions();
     if (!stored) return input_error(stored.error().message);
@@ -89,7 +89,7 @@ int run_run(const RunOptions& o) {
     for (const auto& row : rows) {
       if (row.day < days->first) continue;
       fmt::print(out, "{},{},{},{},{},{},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{}\n",
-                 (*policy)->name(), w.name(), o.setup.scenario, o.setup.tasks().proc_s, row.trace,
+                 flown.name(), w.name(), o.setup.scenario, o.setup.tasks().proc_s, row.trace,
                  row.day, row.start_clock_s, row.mission_time_s, row.oracle_time_s, row.ri_percent,
                  row.daily_penalty_s, row.reset ? 1 : 0, row.go_count, row.event_count);
     }

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "core/expected.hpp"
+
 namespace staygo::cli {
 
 using Runner = std::function<int()>;
@@ -35,5 +37,10 @@ struct Registration {
 
 // Prints "staygo: <message>" to stderr and returns 2: the one exit path for bad input.
 int input_error(const std::string& message);
+
+// A store's failure (locked, corrupt, not a store, refused): printed as input_error does,
+// exit status 2. The one place where a locked store will get its own status once Error
+// carries an error code.
+int store_error(const staygo::Error& error);
 
 }  // namespace staygo::cli

@@ -5,6 +5,7 @@
 #include "cli/settings_options.hpp"
 #include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
+#include "policies/perceptron_policy.hpp"
 #include "policies/static_policies.hpp"
 
 namespace staygo::cli {
@@ -12,7 +13,63 @@ namespace staygo::cli {
 void PolicyOptions::add_to(CLI::App& app, policies::PolicyKind default_policy) {
   settings.policy = default_policy;
   const auto& schema = policies::policy_settings();
-  for (const auto& field : schema.fields()) add_setting(app, schema, settings, field.info.name);
+  for (const auto& field : schema.fields())
+    if (!field.info.option.empty())
+      added[field.info.name] = add_setting(app, schema, settings, field.info.name);
+}
+
+void PolicyOptions::add_learned_to(CLI::App& app) {
+  const auto& schema = policies::policy_settings();
+  for (const auto& field : policies::learner_settings().fields())
+    added[field.info.name] = add_setting(app, schema, settings, field.info.name);
+}
+
+bool PolicyOptions::given(const std::string& name) const {
+  const auto at = added.find(name);
+  return at != added.end() && at->second != nullptr && at->second->count() > 0;
+}
+
+namespace {
+
+// The store's settings as a command line would give them (the policies a store cannot hold
+// keep their defaults: a store's adaptive policy is always flown with them).
+policies::PolicySettings as_policy_settings(const storage::Settings& stored) {
+  policies::PolicySettings out;
+  out.policy = stored.policy;
+  out.learner = stored;
+  return out;
+}
+
+}  // namespace
+
+Status check_store_settings(const PolicyOptions& o, const storage::Settings& stored,
+                            const std::string& db) {
+  const auto& schema = policies::policy_settings();
+  const auto from_store = as_policy_settings(stored);
+  // The settings of the store's policy: the learner's, or the adaptive policy's.
+  const auto& relevant = stored.policy == policies::PolicyKind::adaptive
+                             ? policies::adaptive_settings().names()
+                             : policies::learner_settings().names();
+  std::string differing;
+  for (const auto& name : relevant) {
+    if (!o.given(name)) continue;
+    const auto asked = schema.text(o.settings, name);
+    if (asked != schema.text(from_store, name))
+      differing += fmt::format(" {} {}", schema.find(name)->info.option, *asked);
+  }
+  if (differing.empty()) return Ok{};
+  return Error{fmt::format(
+      "the command line asks for{} but the store {} was made with {}; leave those options out "
+      "to use the store's settings, or use another store",
+      differing, db, storage::describe(stored))};
+}
+
+storage::Settings new_store_settings(const PolicyOptions& o) {
+  storage::Settings settings;
+  static_cast<policies::LearnerSettings&>(settings) = o.learner();
+  settings.policy = o.policy() == policies::PolicyKind::adaptive ? policies::PolicyKind::adaptive
+                                                                 : policies::PolicyKind::learned;
+  return settings;
 }
 
 Expected<storage::Advisor> open_store_advisor(const std::string& path,
@@ -20,27 +77,47 @@ Expected<storage::Advisor> open_store_advisor(const std::string& path,
   using policies::PolicyKind;
   if (options.policy() != PolicyKind::learned && options.policy() != PolicyKind::adaptive)
     return Error{"--db needs --policy learned or adaptive"};
+  if (options.policy() == PolicyKind::adaptive) {
+    // A store replays its adaptive policy with the declared defaults (it does not hold them).
+    if (auto ok = check_store_settings(options, new_store_settings(options), path); !ok)
+      return ok.error();
+  }
   storage::OpenOptions open;
-  static_cast<policies::LearnerSettings&>(open.settings_for_new) = options.learner();
-  open.settings_for_new.policy = options.policy();
+  open.settings_for_new = new_store_settings(options);
   auto opened = storage::Advisor::open(path, open);
   if (!opened) return opened.error();
   if (opened->settings().policy != options.policy())
     return Error{fmt::format("--policy {}: {} was created with the {} policy",
                              policies::to_string(options.policy()), path,
                              policies::to_string(opened->settings().policy))};
+  if (auto same = check_store_settings(options, opened->settings(), path); !same)
+    return same.error();
   return opened;
 }
 
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world) {
-  if (options.policy() == policies::PolicyKind::learned) {
-    auto made = policies::LearnedPolicy::make(options.learner());
-    if (!made) return made.error();
-    return std::unique_ptr<policies::Policy>(std::move(*made));
+  using policies::PolicyKind;
+  switch (options.policy()) {
+    case PolicyKind::learned: {
+      auto made = policies::LearnedPolicy::make(options.learner());
+      if (!made) return made.error();
+      return std::unique_ptr<policies::Policy>(std::move(*made));
+    }
+    case PolicyKind::perceptron:
+      // Every value was checked against its declaration when the option was read.
+      return std::unique_ptr<policies::Policy>(
+          std::make_unique<policies::PerceptronPolicy>(options.settings.perceptron));
+    case PolicyKind::adaptive: {
+      // The options were checked one by one; this is the rule across two of them.
+      if (auto ok = policies::check(options.settings.adaptive); !ok)
+        return ok.error().prefixed("--low-prior-mean, --high-prior-mean");
+      return std::unique_ptr<policies::Policy>(
+          std::make_unique<policies::AdaptivePolicy>(options.settings.adaptive));
+    }
+    default:
+      break;
   }
-  if (options.policy() == policies::PolicyKind::adaptive)
-    return std::unique_ptr<policies::Policy>(std::make_unique<policies::AdaptivePolicy>());
   auto made = policies::make_static_policy(policies::to_string(options.policy()), world);
   if (!made) return made.error().prefixed("--policy");
   return made;

@@ -1,8 +1,9 @@
 #pragma once
-// The --policy option and the learned policy's settings, alike in every command: options
-// generated from the declarations in policies/policy_settings.hpp.
+// The --policy option and every policy's settings, alike in every command: options generated
+// from the declarations in policies/policy_settings.hpp.
 #include <CLI/CLI.hpp>
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "policies/policy.hpp"
 #include "policies/policy_settings.hpp"
 #include "storage/advisor.hpp"
+#include "storage/store.hpp"
 
 namespace staygo::world {
 class World;
@@ -19,12 +21,25 @@ namespace staygo::cli {
 
 struct PolicyOptions {
   policies::PolicySettings settings;
+  // The options added, by setting name: which were given on the command line.
+  std::map<std::string, CLI::Option*> added;
 
   policies::PolicyKind policy() const { return settings.policy; }
   const policies::LearnerSettings& learner() const { return settings.learner; }
-  // --policy, --regressor, --memory, --reset, --op-time, --learning-seed.
+  // --policy and every policy setting that has an option (learned, perceptron, adaptive).
   void add_to(CLI::App& app, policies::PolicyKind default_policy = policies::PolicyKind::wait);
+  // The learned policy's options only (advise: the policy is the store's).
+  void add_learned_to(CLI::App& app);
+  bool given(const std::string& name) const;
 };
+
+// A store keeps the settings it was created with (its missions replay through them). The
+// policy options given on the command line must agree with them: one that differs is refused
+// with one line naming both; options left out take the store's settings.
+Status check_store_settings(const PolicyOptions& options, const storage::Settings& stored,
+                            const std::string& db);
+// The settings of a store created by this command (learned unless --policy adaptive).
+storage::Settings new_store_settings(const PolicyOptions& options);
 
 // Opens (or creates) a store for --policy learned or adaptive; an existing store keeps the policy
 // it was created with, and a different --policy is refused.

@@ -1,6 +1,7 @@
 #include "cli/setup_options.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <fstream>
 
@@ -8,6 +9,7 @@
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "mission/plan_io.hpp"
+#include "world/world.hpp"
 
 namespace staygo::cli {
 
@@ -22,7 +24,9 @@ void add_flight_model_options(CLI::App& app, experiments::SetupConfig& config) {
 void SetupOptions::add_to(CLI::App& app, bool with_world, bool with_scenario) {
   add_setting(app, *experiments::setup_section("mission"), config, "plan");
   if (with_world) {
-    app.add_option("--world", world, "World: 'stable', 'changing', or a TOML world file")
+    app.add_option("--world", world,
+                   fmt::format("World: a built-in one ({}) or a TOML world file",
+                               fmt::join(world::builtin_world_names(), ", ")))
         ->capture_default_str();
   }
   app.add_option("--params", params_file, "ArduPilot parameter file (NAME,VALUE or NAME VALUE)");

@@ -75,7 +75,8 @@ std::string Info::range_text() const {
   switch (kind) {
     case Kind::number:
     case Kind::numbers:
-      return fmt::format("[{}, {}]{}", num(min), num(max), u);
+      return fmt::format("{}{}, {}{}{}", min_open ? '(' : '[', num(min), num(max),
+                         max_open ? ')' : ']', u);
     case Kind::count:
     case Kind::counts:
       return fmt::format(
@@ -122,7 +123,8 @@ Expected<double> check_number(const Info& info, const Value& value) {
   }
   if (!std::isfinite(x))
     return Error{fmt::format("{} is not a finite number (expected {})", num(x), info.range_text())};
-  if (x < info.min || x > info.max)
+  if (x < info.min || x > info.max || (info.min_open && x == info.min) ||
+      (info.max_open && x == info.max))
     return Error{fmt::format("{} is outside {}", num(x), info.range_text())};
   return x;
 }

@@ -60,13 +60,15 @@ struct Info {
   Kind kind = Kind::number;
   double min = 0;
   double max = 0;
+  bool min_open = false;  // number: min itself is outside ("(0, 1)": a probability never 0)
+  bool max_open = false;  // number: max itself is outside
   bool infinite = false;               // count: "inf" allowed (read as nullopt)
   std::vector<std::string> choices{};  // choice
   std::string default_text{};          // filled from the struct's initialiser
 
   // "Experience memory H per (POI, hour) [entries; 1..1000000 or inf; default 12]".
   std::string help() const;
-  // "1..1000000 or inf", "[0, 86400] s", "linear | tree | bayes", "text".
+  // "1..1000000 or inf", "[0, 86400] s", "(0, 1)", "linear | tree | bayes", "text".
   std::string range_text() const;
 };
 

@@ -39,6 +39,8 @@ constexpr std::array kSpecs{
               "vertical acceleration"},
     ParamSpec{"PSC_JERK_Z", &FlightParams::psc_jerk_z_mps3, 1.0, 5, 50, "m/s/s/s",
               "position controller vertical jerk"},
+    ParamSpec{"WPNAV_RADIUS", &FlightParams::wpnav_radius_m, 0.01, 5, 1000, "cm",
+              "AUTO: a waypoint counts as reached within this distance"},
     ParamSpec{"LAND_SPEED", &FlightParams::land_speed_mps, 0.01, 30, 200, "cm/s",
               "final descent speed when landing"},
     ParamSpec{"LAND_ALT_LOW", &FlightParams::land_alt_low_m, 0.01, 100, 10000, "cm",
@@ -68,6 +70,8 @@ constexpr std::array kSpecs{
               "from the takeoff command until the climb starts"},
     ParamSpec{"STAYGO_LAND_DELAY", &FlightParams::land_detect_delay_s, 1.0, 0.0, 60.0, "s",
               "from touchdown until the land detector reports landed"},
+    ParamSpec{"STAYGO_AUTO_START_DELAY", &FlightParams::auto_start_delay_s, 1.0, 0.0, 60.0, "s",
+              "AUTO: from the mode command until the first leg starts"},
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mission/plan.hpp"
+#include "policies/policy_settings.hpp"
 
 namespace staygo::policies {
 
@@ -22,14 +23,9 @@ double logistic(double log_odds) {
 }  // namespace
 
 AdaptivePolicy::AdaptivePolicy(AdaptiveConfig config) : config_(config) {
-  const auto in01 = [](double v) { return v > 0 && v < 1; };
-  if (!(config_.cell_switch >= 0 && config_.cell_switch < 0.5) || !in01(config_.neighbour_switch) ||
-      !in01(config_.change_hazard_mission) || !in01(config_.change_hazard_visit) ||
-      !in01(config_.change_persistence) || !in01(config_.declare_threshold) ||
-      !(config_.level_discount > 0 && config_.level_discount <= 1) ||
-      !in01(config_.low_prior_mean) || !in01(config_.high_prior_mean) ||
-      !(config_.low_prior_mean < config_.high_prior_mean) || !(config_.level_prior_count > 0))
-    throw std::invalid_argument("AdaptivePolicy: a setting is out of its range");
+  // The declarations are the one check (policy_settings.cpp).
+  if (auto ok = check(config_); !ok)
+    throw std::invalid_argument("AdaptivePolicy: " + ok.error().message);
   double keep = 1;
   for (double& k : keep_) {
     k = keep;
@@ -192,8 +188,12 @@ void AdaptivePolicy::observe(const VisitOutcome& visit) {
       const double h = prior * emission_[c];
       f = h / (h + (1 - prior) * (1 - emission_[c]));
     }
-    const double h = f * (visit.event ? mu_high_ : 1 - mu_high_);
-    today_forward_ = h / (h + (1 - f) * (visit.event ? mu_low_ : 1 - mu_low_));
+    // The result is evidence about the cell's class as the history knows it: under a change
+    // (probability `posterior`) it speaks for the other class.
+    const double if_high = visit.event ? mu_high_ : 1 - mu_high_;
+    const double if_low = visit.event ? mu_low_ : 1 - mu_low_;
+    const double h = f * ((1 - posterior) * if_high + posterior * if_low);
+    today_forward_ = h / (h + (1 - f) * ((1 - posterior) * if_low + posterior * if_high));
     today_poi_ = visit.poi;
     today_hour_ = visit.hour;
   } else {

@@ -57,6 +57,129 @@ const st::Schema<LearnerSettings>& learner_settings() {
   return schema;
 }
 
+const st::Schema<PerceptronConfig>& perceptron_settings() {
+  // Upper bounds: far past any mission (a 1000 km neighbourhood, an hour-long threshold), so
+  // only typos and non-numbers are refused.
+  static const st::Schema<PerceptronConfig> schema{
+      "perceptron",
+      {
+          st::number(st::Info{.name = "neighbourhood_m",
+                              .option = "--neighbourhood",
+                              .unit = "m",
+                              .description = "Perceptron: neighbourhood D (POIs within D feed a "
+                                             "POI's perceptron)",
+                              .min = 0,
+                              .max = 1e6},
+                     &PerceptronConfig::neighbourhood_m),
+          st::count(st::Info{.name = "history",
+                             .option = "--history",
+                             .unit = "missions",
+                             .description = "Perceptron: history H, the missions remembered per "
+                                            "POI",
+                             .min = 1,
+                             .max = 1000},
+                    &PerceptronConfig::history),
+          st::number(st::Info{.name = "threshold_s",
+                              .option = "--threshold",
+                              .unit = "s",
+                              .description = "Perceptron: training threshold theta (train when "
+                                             "|y| <= theta)",
+                              .min = 0,
+                              .max = 3600},
+                     &PerceptronConfig::threshold_s),
+          st::number(st::Info{.name = "learning_rate",
+                              .option = "--learning-rate",
+                              .description = "Perceptron: learning rate eta, the weight step",
+                              .min = 0,
+                              .max = 1e6},
+                     &PerceptronConfig::learning_rate),
+          st::number(st::Info{.name = "bias_s",
+                              .unit = "s",
+                              .description = "Perceptron: bias B toward staying",
+                              .min = -3600,
+                              .max = 3600},
+                     &PerceptronConfig::bias_s),
+      }};
+  return schema;
+}
+
+const st::Schema<AdaptiveConfig>& adaptive_settings() {
+  // Probabilities strictly inside (0, 1): 0 or 1 would make a log-odds infinite.
+  const auto probability = [](std::string name, std::string option, std::string description) {
+    return st::Info{.name = std::move(name),
+                    .option = std::move(option),
+                    .description = std::move(description),
+                    .min = 0,
+                    .max = 1,
+                    .min_open = true,
+                    .max_open = true};
+  };
+  static const st::Schema<AdaptiveConfig> schema{
+      "adaptive",
+      {
+          // Below 0.5: a swap probability of 1/2 or more would forget everything at once.
+          st::number(st::Info{.name = "cell_switch",
+                              .option = "--cell-switch",
+                              .description = "Adaptive: probability that a cell's class swaps "
+                                             "between two missions",
+                              .min = 0,
+                              .max = 0.5,
+                              .max_open = true},
+                     &AdaptiveConfig::cell_switch),
+          st::number(probability("neighbour_switch", "--neighbour-switch",
+                                 "Adaptive: prior probability that consecutive POIs differ in "
+                                 "class"),
+                     &AdaptiveConfig::neighbour_switch),
+          st::number(probability("change_hazard_mission", "--change-hazard-mission",
+                                 "Adaptive: prior probability of a change at a mission's first "
+                                 "POI"),
+                     &AdaptiveConfig::change_hazard_mission),
+          st::number(probability("change_hazard_visit", "--change-hazard-visit",
+                                 "Adaptive: prior probability that a change starts at a POI"),
+                     &AdaptiveConfig::change_hazard_visit),
+          st::number(probability("change_persistence", "--change-persistence",
+                                 "Adaptive: probability that the POI after a changed one changed "
+                                 "too"),
+                     &AdaptiveConfig::change_persistence),
+          st::number(probability("declare_threshold", "--declare-threshold",
+                                 "Adaptive: smoothed P(changed) at which a mission declares a "
+                                 "change"),
+                     &AdaptiveConfig::declare_threshold),
+          st::number(st::Info{.name = "level_discount",
+                              .option = "--level-discount",
+                              .description = "Adaptive: lambda, the levels' evidence weighs "
+                                             "lambda^k after k missions",
+                              .min = 0,
+                              .max = 1,
+                              .min_open = true},
+                     &AdaptiveConfig::level_discount),
+          st::number(probability("low_prior_mean", "--low-prior-mean",
+                                 "Adaptive: prior mean of the low level (below the high one)"),
+                     &AdaptiveConfig::low_prior_mean),
+          st::number(probability("high_prior_mean", "--high-prior-mean",
+                                 "Adaptive: prior mean of the high level"),
+                     &AdaptiveConfig::high_prior_mean),
+          st::number(st::Info{.name = "level_prior_count",
+                              .option = "--level-prior-count",
+                              .unit = "visits",
+                              .description = "Adaptive: strength of the levels' Beta priors "
+                                             "(pseudo-visits)",
+                              .min = 0,
+                              .max = 1e6,
+                              .min_open = true},
+                     &AdaptiveConfig::level_prior_count),
+      }};
+  return schema;
+}
+
+Status check(const AdaptiveConfig& config) {
+  if (auto ok = adaptive_settings().validate(config); !ok) return ok;
+  if (!(config.low_prior_mean < config.high_prior_mean))
+    return Error{fmt::format("low_prior_mean {} is not below high_prior_mean {}",
+                             config.low_prior_mean, config.high_prior_mean)};
+  return Ok{};
+}
+
 std::string memory_label(const std::optional<int>& memory) {
   return memory ? fmt::format("H{}", *memory) : std::string("Hinf");
 }
@@ -83,6 +206,8 @@ std::string_view to_string(PolicyKind kind) {
       return "oracle";
     case PolicyKind::learned:
       return "learned";
+    case PolicyKind::perceptron:
+      return "perceptron";
     case PolicyKind::adaptive:
       return "adaptive";
   }
@@ -100,8 +225,13 @@ const st::Schema<PolicySettings>& policy_settings() {
          {"random", PolicyKind::random},
          {"oracle", PolicyKind::oracle},
          {"learned", PolicyKind::learned},
+         {"perceptron", PolicyKind::perceptron},
          {"adaptive", PolicyKind::adaptive}})};
     for (auto& f : st::nest(learner_settings(), &PolicySettings::learner))
+      fields.push_back(std::move(f));
+    for (auto& f : st::nest(perceptron_settings(), &PolicySettings::perceptron))
+      fields.push_back(std::move(f));
+    for (auto& f : st::nest(adaptive_settings(), &PolicySettings::adaptive))
       fields.push_back(std::move(f));
     return st::Schema<PolicySettings>{"policy", std::move(fields)};
   }();

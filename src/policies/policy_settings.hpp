@@ -10,6 +10,8 @@
 #include "core/settings.hpp"
 #include "learning/anomaly_detector.hpp"
 #include "learning/regressor.hpp"
+#include "policies/adaptive_policy.hpp"
+#include "policies/perceptron_policy.hpp"
 
 namespace staygo::policies {
 
@@ -34,15 +36,28 @@ std::string memory_label(const std::optional<int>& memory);
 // "12" or "inf", as the memory setting is written.
 std::string memory_text(const std::optional<int>& memory);
 
-enum class PolicyKind { wait, go, random, oracle, learned, adaptive };
+// [perceptron]: neighbourhood_m, history, threshold_s, learning_rate, bias_s (P25).
+const settings::Schema<PerceptronConfig>& perceptron_settings();
+// [adaptive]: the adaptive policy's priors and thresholds (src/policies/README.md). The one
+// rule across settings (low_prior_mean < high_prior_mean) is checked by check(AdaptiveConfig).
+const settings::Schema<AdaptiveConfig>& adaptive_settings();
+// Every adaptive setting within its declaration, and the low level's prior below the high's.
+Status check(const AdaptiveConfig& config);
+
+// The closed set of policies, in the registry's order (policies/registry.hpp).
+enum class PolicyKind { wait, go, random, oracle, learned, perceptron, adaptive };
 std::string_view to_string(PolicyKind kind);
 
-// The policy a command flies: its kind, and the learner's settings when it is learned.
+// The policy a command flies: its kind and every configurable policy's settings (only the
+// chosen policy's are used).
 struct PolicySettings {
   PolicyKind policy = PolicyKind::wait;
   LearnerSettings learner;
+  PerceptronConfig perceptron;
+  AdaptiveConfig adaptive;
 };
-// policy, then the learner's settings under their own names.
+// policy, then the learner's, the perceptron's and the adaptive policy's settings under their
+// own names (the names are unique across the three).
 const settings::Schema<PolicySettings>& policy_settings();
 
 }  // namespace staygo::policies

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "storage/rows.hpp"
 #include "storage/store.hpp"
 
 namespace staygo::storage::schema {
@@ -71,6 +72,30 @@ void migrate_to_v3(SQLite::Database& db) {
   db.exec("PRAGMA user_version = 3");
 }
 
+void migrate_to_v4(SQLite::Database& db) {
+  // Checksums: of each mission's row and visits, and of the settings (storage/rows.hpp), so a
+  // change SQLite cannot see (a byte flipped inside a page) is found on open. Existing rows get
+  // theirs now: the migration vouches for what the store holds at that moment.
+  db.exec(R"sql(
+    ALTER TABLE missions ADD COLUMN checksum INTEGER;
+    ALTER TABLE settings ADD COLUMN checksum INTEGER;
+  )sql");
+  const auto stored = rows::read_rows(db, 3);
+  SQLite::Statement update(db, "UPDATE missions SET checksum = ? WHERE id = ?");
+  for (const auto& m : stored.missions) {
+    update.bind(1, static_cast<std::int64_t>(rows::checksum(m)));
+    update.bind(2, m.id);
+    update.exec();
+    update.reset();
+  }
+  if (const auto settings = rows::read_settings(db, 3)) {
+    SQLite::Statement set(db, "UPDATE settings SET checksum = ? WHERE id = 1");
+    set.bind(1, static_cast<std::int64_t>(rows::checksum(*settings)));
+    set.exec();
+  }
+  db.exec("PRAGMA user_version = 4");
+}
+
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (target < 1 || target > kSchemaVersion)
     throw std::logic_error(fmt::format("no schema version {}", target));
@@ -84,13 +109,16 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
     write_settings(db, settings);
     version = 1;
   }
+  // One function per version, applied in order.
   if (version < 2 && target >= 2) migrate_to_v2(db);
   if (version < 3 && target >= 3) migrate_to_v3(db);
+  // A new store's policy, before the checksums of version 4 are computed over the settings.
   if (created && target >= 3) {
     SQLite::Statement policy(db, "UPDATE settings SET policy = ? WHERE id = 1");
     policy.bind(1, *store_settings().text(settings, "policy"));
     policy.exec();
   }
+  if (version < 4 && target >= 4) migrate_to_v4(db);
   transaction.commit();
 }
 
@@ -130,30 +158,6 @@ void write_settings(SQLite::Database& db, const Settings& settings) {
     ++at;
   }
   insert.exec();
-}
-
-Expected<Settings> read_settings(SQLite::Database& db) {
-  const auto& schema = store_settings();
-  std::string columns;
-  for (const auto& f : schema.fields()) {
-    if (!columns.empty()) columns += ", ";
-    columns += column_of(f.info.name);
-  }
-  SQLite::Statement q(db, fmt::format("SELECT {} FROM settings WHERE id = 1", columns));
-  if (!q.executeStep()) return Error{ErrorCode::store_corrupt, "the store has no settings row"};
-  Settings s;
-  int at = 0;
-  for (const auto& f : schema.fields()) {
-    const auto column = q.getColumn(at++);
-    // The column as the value a TOML file or an option would give.
-    const settings::Value v = column.isNull()      ? settings::Value("inf")
-                              : column.isInteger() ? settings::Value(column.getInt64())
-                              : column.isFloat()   ? settings::Value(column.getDouble())
-                                                   : settings::Value(column.getString());
-    if (auto ok = f.set(s, v); !ok)
-      return Error{ErrorCode::store_corrupt, f.info.name + ": " + ok.error().message};
-  }
-  return s;
 }
 
 }  // namespace staygo::storage::schema

@@ -145,6 +145,7 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
   ASSERT_TRUE(store) << store.error().message;
   EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().memory, std::optional<int>(8));
+  EXPECT_TRUE(store->problems().empty());
   EXPECT_EQ(store->settings().policy, policies::PolicyKind::learned);
   auto missions = store->missions();
   ASSERT_TRUE(missions);
@@ -189,7 +190,7 @@ TEST(Store, MigratesAVersion2StoreToTheLearnedPolicyAndKeepsItsMissions) {
   }
   auto store = Store::open(path);
   ASSERT_TRUE(store) << store.error().message;
-  EXPECT_EQ(store->schema_version(), 3);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().policy, policies::PolicyKind::learned);
   EXPECT_EQ(store->settings().reset, learning::ResetMethod::reset2);
   auto missions = store->missions();
@@ -230,14 +231,18 @@ TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
     db.exec(fmt::format("PRAGMA user_version = {}", kSchemaVersion + 1));
   }
   const auto bytes = file_bytes(path);
-  auto store = Store::open(path);
-  ASSERT_FALSE(store);
-  EXPECT_NE(
-      store.error().message.find(fmt::format("schema version {} is newer", kSchemaVersion + 1)),
-      std::string::npos)
-      << store.error().message;
-  EXPECT_EQ(store.error().code, ErrorCode::store_newer);
-  EXPECT_EQ(file_bytes(path), bytes);
+  for (const auto mode : {OpenMode::create_if_missing, OpenMode::read_only}) {
+    OpenOptions options;
+    options.mode = mode;
+    auto store = Store::open(path, options);
+    ASSERT_FALSE(store);
+    EXPECT_NE(
+        store.error().message.find(fmt::format("schema version {} is newer", kSchemaVersion + 1)),
+        std::string::npos)
+        << store.error().message;
+    EXPECT_EQ(store.error().code, ErrorCode::store_newer);
+    EXPECT_EQ(file_bytes(path), bytes);
+  }
 }
 
 TEST(Store, RefusesFilesThatAreNotStoresAndNeverOverwritesThem) {
