@@ -30,7 +30,7 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
 
   auto plan = mission::load_plan(setup.plan);
   if (!plan) return plan.error();
-  auto model = experiments::make_flight_model(setup, setup.params_file, setup.calibration_file);
+  auto model = experiments::make_flight_model(setup, request.params_file, setup.calibration_file);
   if (!model) return model.error();
 
   std::vector<std::string> world_names = request.worlds;
@@ -102,7 +102,7 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
       const auto k = task % trace_count;
       const world::World& w = worlds[cell.world];
       try {
-        const auto policy = kinds[cell.policy]->make({&w, setup.learning_seed});
+        const auto policy = kinds[cell.policy]->make({&w, setup.learning.seed});
         sim::CampaignRequest campaign;
         campaign.start_clock_s = cell.start_clock_s;
         campaign.trace_index = static_cast<int>(k);

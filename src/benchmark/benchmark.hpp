@@ -14,6 +14,7 @@ namespace staygo::benchmark {
 
 struct BenchRequest {
   experiments::SetupConfig setup;     // plan, flight model, task times, scenarios, seeds
+  std::string params_file;            // an ArduPilot parameter file over setup.params
   std::vector<std::string> worlds;    // names or TOML files; empty: every built-in world
   std::vector<std::string> policies;  // registered names; empty: every benchmarked policy
   int traces = 20;                    // trace k from seed k (paper-setup §4)

@@ -41,7 +41,7 @@ int run_bench(const BenchOptions& o) {
     request.setup = *parsed;
   }
   if (!o.plan.empty()) request.setup.plan = o.plan;
-  if (!o.params_file.empty()) request.setup.params_file = o.params_file;
+  if (!o.params_file.empty()) request.params_file = o.params_file;
   if (!o.calibration_file.empty()) request.setup.calibration_file = o.calibration_file;
   request.worlds = o.worlds;
   request.policies = o.policies;

@@ -62,7 +62,7 @@ struct Info {
   double max = 0;
   bool min_open = false;  // number: min itself is outside ("(0, 1)": a probability never 0)
   bool max_open = false;  // number: max itself is outside
-  bool infinite = false;               // count: "inf" allowed (read as nullopt)
+  bool infinite = false;  // count: "inf" allowed (read as nullopt)
   std::vector<std::string> choices{};  // choice
   std::string default_text{};          // filled from the struct's initialiser
 
@@ -212,6 +212,9 @@ Field<S> choice(Info info, E S::*member, std::vector<std::pair<std::string, E>> 
           [member, choices](const S& s) {
             for (const auto& c : choices)
               if (c.second == s.*member) return Value(c.first);
+            // A value outside this declaration's subset (a store's policy 'wait'): its own name.
+            if constexpr (requires(E e) { to_string(e); })
+              return Value(std::string(to_string(s.*member)));
             return Value("?");
           }};
 }

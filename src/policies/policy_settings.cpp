@@ -165,7 +165,7 @@ const st::Schema<AdaptiveConfig>& adaptive_settings() {
                               .description = "Adaptive: strength of the levels' Beta priors "
                                              "(pseudo-visits)",
                               .min = 0,
-                              .max = 1e6,
+                              .max = 1e15,  // the tests pin the levels with 1e13
                               .min_open = true},
                      &AdaptiveConfig::level_prior_count),
       }};

@@ -38,7 +38,7 @@ std::optional<SettingsRow> read_settings(SQLite::Database& db, int version) {
     row.values.emplace_back(f.info.name, column.isNull()      ? settings::Value("inf")
                                          : column.isInteger() ? settings::Value(column.getInt64())
                                          : column.isFloat()   ? settings::Value(column.getDouble())
-                                                              : settings::Value(column.getString()));
+                                                            : settings::Value(column.getString()));
   }
   if (!q.getColumn(at).isNull()) row.checksum = q.getColumn(at).getInt64();
   return row;

@@ -115,7 +115,8 @@ Status check_header(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     return foreign_error(fmt::format("{}: a directory, not a staygo store", path));
   const auto size = std::filesystem::file_size(path, ec);
-  if (ec) return Error{ErrorCode::io_error, fmt::format("{}: cannot read ({})", path, ec.message())};
+  if (ec)
+    return Error{ErrorCode::io_error, fmt::format("{}: cannot read ({})", path, ec.message())};
   if (size == 0)
     return foreign_error(
         fmt::format("{}: an empty file, not a staygo store; left untouched", path));

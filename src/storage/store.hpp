@@ -158,8 +158,8 @@ class Store {
   int version_ = 0;
   bool read_only_ = false;
   std::optional<std::int64_t> settings_checksum_;  // as stored
-  std::uint32_t settings_row_checksum_ = 0;         // of the settings row as read
-  std::vector<std::string> settings_problems_;      // stored values outside their declarations
+  std::uint32_t settings_row_checksum_ = 0;        // of the settings row as read
+  std::vector<std::string> settings_problems_;     // stored values outside their declarations
   std::vector<Problem> problems_;
   std::unique_ptr<SQLite::Database> db_;
 };

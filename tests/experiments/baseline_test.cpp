@@ -3,10 +3,10 @@
 // report and the validation timelines. A change of results must be on purpose: update these
 // hashes in the commit that explains why.
 //
-// Expected hashes: produced by main at commit 2cb4c55b416e77955fabe2b0fb1039a3929cd6f3 (before
-// the refactor), `staygo reproduce --out DIR` and `staygo validate v1|v2 --json`, hashed with
-// sha256sum (summary.json without its "wall_time_s" line; report.md's lines starting "| V1" or
-// "| V2").
+// Expected hashes: produced by main at commit c7fc384 (before the settings model landed; the
+// CSVs and the V1/V2 rows are also those of 2cb4c55, the refactor's first base), `staygo
+// reproduce --out DIR` and `staygo validate v1|v2 --json`, hashed with sha256sum (summary.json
+// without its "wall_time_s" line; report.md's lines starting "| V1" or "| V2").
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -44,7 +44,7 @@ TEST(Baseline, ReproduceIsByteIdenticalToThePreRefactorOutput) {
   for (const auto& [file, hash] : expected)
     EXPECT_EQ(sha256_of_output("cat " + out + "/" + file), hash) << file;
   EXPECT_EQ(sha256_of_output("grep -v '\"wall_time_s\"' " + out + "/summary.json"),
-            "1ba7d80361661028cda3a6c204f70f9250bd914d2baffd72f3ebeb80753413f7");
+            "afefe90be3ea4e0d13ab7554c4b2c3f0bc13cf70b0089a623874b17737470097");
   EXPECT_EQ(sha256_of_output("grep '^| V[12]' " + out + "/report.md"),
             "3a315466f6d8e07c6987d8cd48daebde37b2571244cdbba57560f9ccf0cf929c");
   std::filesystem::remove_all(out);

@@ -217,7 +217,9 @@ TEST(StoreMeaning, SettingsOutOfRangeAreReportedAndCannotBeRepairedByDropping) {
   const auto before = file_bytes(path);
   auto r = staygo(dir, fmt::format("history --check --db '{}'", path));
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("settings: memory H = 0 must be at least 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("settings: memory: 0 is outside 1..1000000 or inf entries"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("settings: they do not match their checksum"), std::string::npos) << r.out;
   r = staygo(dir, fmt::format("repair --db '{}'", path));
   EXPECT_EQ(r.status, 2);

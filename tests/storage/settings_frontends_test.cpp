@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -22,19 +23,26 @@ using testing::fixtures::TempDir;
 
 struct Run {
   int status = -1;
+  std::string out;
   std::string err;
 };
 
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 Run staygo(const TempDir& dir, const std::string& args) {
+  const auto out = dir.file("stdout.txt");
   const auto err = dir.file("stderr.txt");
-  const std::string command = fmt::format("'{}' {} > /dev/null 2> '{}'", STAYGO_BINARY, args, err);
+  const std::string command = fmt::format("'{}' {} > '{}' 2> '{}'", STAYGO_BINARY, args, out, err);
   const int raw = std::system(command.c_str());
   Run r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(err);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.err = s.str();
+  r.out = text_of(out);
+  r.err = text_of(err);
   return r;
 }
 
@@ -105,10 +113,21 @@ TEST(SettingsFrontEnds, TomlCliAndStoreRefuseABadValueWithTheSameMessage) {
       raw.exec(fmt::format("UPDATE settings SET {} = {}", c.key == "memory" ? "memory_h" : c.key,
                            c.sql));
     }
-    const auto from_store = staygo(dir, "history --db '" + db + "'");
+    // The store's check lists it as a problem of the settings (exit status 1: problems)...
+    const auto check = staygo(dir, "history --check --db '" + db + "'");
+    EXPECT_EQ(check.status, 1) << c.key;
+    EXPECT_NE(check.out.find(fmt::format("{}: settings: {}: {}\n", db, c.key, c.message)),
+              std::string::npos)
+        << check.out;
+    // ... and a command that would write refuses the store in one line, exit status 2.
+    const auto from_store = staygo(
+        dir, "run --policy learned --traces 0-0 --days 1-1 --csv /dev/null --db '" + db + "'");
     EXPECT_EQ(from_store.status, 2) << c.key;
-    EXPECT_EQ(from_store.err,
-              fmt::format("staygo: {}: stored settings: {}: {}\n", db, c.key, c.message));
+    EXPECT_EQ(std::count(from_store.err.begin(), from_store.err.end(), '\n'), 1) << from_store.err;
+    EXPECT_NE(from_store.err.find(fmt::format("staygo: {}: 2 problems (settings: {}: {}; ...)", db,
+                                              c.key, c.message)),
+              std::string::npos)
+        << from_store.err;
   }
 }
 

@@ -357,10 +357,21 @@ TEST(Store, RefusesStoredSettingsOutsideTheirDeclarations) {
       db.exec("UPDATE settings SET regressor = 'tree', memory_h = 12, op_time_s = 1800");
       db.exec(edit);
     }
+    // Refused for writing, with the declaration's words; read-only, it is a problem of meaning.
     auto store = Store::open(path);
     ASSERT_FALSE(store) << edit;
     EXPECT_EQ(store.error().code, ErrorCode::store_corrupt) << edit;
-    EXPECT_EQ(store.error().message, path + ": stored settings: " + message) << edit;
+    EXPECT_NE(store.error().message.find(path + ": 2 problems (settings: " + message + "; ...)"),
+              std::string::npos)
+        << store.error().message;
+    OpenOptions read_only;
+    read_only.mode = OpenMode::read_only;
+    auto read = Store::open(path, read_only);
+    ASSERT_TRUE(read) << read.error().message;
+    ASSERT_EQ(read->problems().size(), 2u) << edit;
+    EXPECT_EQ(read->problems()[0].message(), "settings: " + message);
+    EXPECT_EQ(read->problems()[1].message(),
+              "settings: they do not match their checksum (changed outside staygo)");
   }
 }
 
