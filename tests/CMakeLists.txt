@@ -26,12 +26,13 @@ foreach(dir ${module_dirs})
   staygo_warnings(test_${module})
   staygo_sanitize(test_${module})
   add_dependencies(test_${module} staygo)
-  # The executor's tests fly against the emulator in real time (speeded up), so a test run beside
-  # them can stretch an interval past their 0.1 s tolerance: run them alone until the executor
-  # and emulator take an injectable clock (issue 13).
-  set(serial "")
-  if(module STREQUAL "executor")
-    set(serial RUN_SERIAL TRUE)
-  endif()
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${serial})
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The adversarial sweep: several hundred malformed files and options, each refused with exit
+# status 2 and one line naming the file or option (tests/cli/adversarial_inputs.py).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME cli.adversarial_inputs
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/adversarial_inputs.py
+                 $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.adversarial_inputs PROPERTIES TIMEOUT 3000)

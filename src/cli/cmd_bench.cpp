@@ -7,7 +7,9 @@
 
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
+#include "core/limits.hpp"
 #include "experiments/config.hpp"
 
 namespace staygo::cli {
@@ -84,12 +86,12 @@ const Registration registration{
           ->delimiter(',');
       app.add_option("--traces", o->traces, "Number of traces")
           ->capture_default_str()
-          ->check(CLI::PositiveNumber);
+          ->check(whole_number(1, 100000));
       app.add_option("--days", o->days, "Days flown, 0..days-1 (a shorter world holds its last)")
           ->capture_default_str()
-          ->check(CLI::Range(2, 100000));
+          ->check(whole_number(2, limits::kMaxDays));
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
-          ->check(CLI::PositiveNumber);
+          ->check(whole_number(1, 1024));
       app.add_flag("--quiet", o->quiet, "Print nothing");
       app.add_flag("--no-figures", o->no_figures,
                    "bench.csv and bench.json only: no gnuplot, no report");

@@ -8,17 +8,18 @@
 #include <memory>
 #include <optional>
 
+#include "advisor/advisor.hpp"
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/option_checks.hpp"
 #include "cli/policy_options.hpp"
 #include "cli/setup_options.hpp"
+#include "cli/vehicle_connection.hpp"
 #include "core/text.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/processing.hpp"
-#include "mavlink/transport.hpp"
 #include "sim/mission_log.hpp"
-#include "storage/advisor.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::cli {
@@ -47,14 +48,14 @@ struct EventsSpec {
 };
 
 Expected<EventsSpec> parse_events(const std::string& text) {
-  const auto bad = Error{fmt::format("--events {}: expected trace:K:DAY", text)};
+  const auto bad = Error{fmt::format("--events {}: expected trace:K:DAY", quote_value(text))};
   if (!text.starts_with("trace:")) return bad;
   const std::string rest = text.substr(6);
   const auto colon = rest.find(':');
   if (colon == std::string::npos) return bad;
   const auto k = parse_int(rest.substr(0, colon));
   const auto d = parse_int(rest.substr(colon + 1));
-  if (!k || !d || *k < 0 || *d < 0) return bad;
+  if (!k || !d || *k < 0 || *d < 0 || *k > kIntMax || *d > kIntMax) return bad;
   return EventsSpec{static_cast<int>(*k), static_cast<int>(*d)};
 }
 
@@ -105,8 +106,7 @@ int run_fly(const FlyOptions& o) {
                                      o.events, e->day, trace->day_count() - 1));
   }
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
-  auto endpoint = mavlink::parse_endpoint(o.connect);
-  if (!endpoint) return input_error("--connect " + endpoint.error().message);
+  if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
 
   // The policy: the store's advisor with --db, else a fresh one (learned: no experience).
   std::unique_ptr<policies::Policy> own_policy;
@@ -150,27 +150,20 @@ int run_fly(const FlyOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo fly: {}\n", line);
   };
-  auto link = mavlink::open_link(*endpoint, mavlink::LinkMode::connect);
-  if (!link) {
-    log(link.error().message);
-    return 1;
+  flight::FlightParams params;
+  if (!o.setup.params_file.empty()) {
+    if (auto p = flight::load_param_file(o.setup.params_file)) params = p->params;
   }
-  mavlink::Connection connection(std::move(*link), static_cast<uint8_t>(o.sysid), 190);
   executor::LinkOptions link_options;
   link_options.heartbeat_timeout_s = o.link_timeout_s;
   link_options.connect_timeout_s = o.connect_timeout_s;
-  executor::VehicleLink vehicle(connection, link_options, log);
-  log(fmt::format("waiting up to {:g} s for the vehicle's HEARTBEAT on {}", o.connect_timeout_s,
-                  connection.link().describe()));
-  if (auto s = vehicle.wait_heartbeat(); !s) {
-    log(s.error().message);
+  auto session =
+      connect_vehicle(o.connect, static_cast<uint8_t>(o.sysid), link_options, params, log);
+  if (!session) {
+    log(session.error().message);
     return 1;
   }
-  flight::FlightParams params;
-  if (!o.setup.params_file.empty()) {
-    std::ifstream in(o.setup.params_file);
-    if (auto p = flight::parse_param_file(in, o.setup.params_file)) params = p->params;
-  }
+  executor::VehicleLink& vehicle = *session->link;
   auto options = executor::ExecutorOptions::from(params);
   options.telemetry_hz = o.telemetry_hz;
   options.process_timeout_s = o.process_timeout_s;
@@ -235,7 +228,8 @@ const Registration registration{
     [](CLI::App& app) -> Runner {
       auto o = std::make_shared<FlyOptions>();
       app.add_option("--connect", o->connect,
-                     "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT or serial:/dev/ttyX:BAUD")
+                     "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT, serial:/dev/ttyX:BAUD, or "
+                     "'emulator' (the built-in emulated ArduCopter, in simulated time)")
           ->required();
       o->policy.add_to(app, policies::PolicyKind::learned);
       o->setup.add_to(app);
@@ -253,7 +247,8 @@ const Registration registration{
                      "Write the mission log (for 'staygo record') to this CSV");
       app.add_flag("--json", o->json, "Print JSON (as 'staygo simulate --json') instead of text");
       app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(whole_number(1, 255));
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
           ->capture_default_str()
           ->check(finite_positive(1000, "Hz"));

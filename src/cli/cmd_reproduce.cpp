@@ -7,12 +7,13 @@
 #include <iostream>
 #include <thread>
 
+#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/settings_options.hpp"
 #include "experiments/config.hpp"
-#include "experiments/report.hpp"
 #include "experiments/reproduce.hpp"
-#include "experiments/summary.hpp"
+#include "report/report.hpp"
+#include "report/summary.hpp"
 
 namespace staygo::cli {
 namespace {
@@ -129,7 +130,7 @@ const Registration registration{
       app.add_option("--out", o->out_dir, "Output folder")->capture_default_str();
       add_setting_override(app, *experiments::setup_section("experiments"), "traces", o->traces);
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
-          ->check(CLI::PositiveNumber);
+          ->check(whole_number(1, 1024));
       app.add_option("--only", o->only, "Only these experiments, e.g. E1,E3")->delimiter(',');
       app.add_flag("--quiet", o->quiet, "Print nothing (no progress bar, no summary)");
       app.add_flag("--no-figures", o->no_figures, "CSV and JSON only: skip gnuplot and the report");

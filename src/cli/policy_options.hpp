@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
+#include "advisor/advisor.hpp"
 #include "core/expected.hpp"
 #include "policies/policy.hpp"
 #include "policies/policy_settings.hpp"
-#include "storage/advisor.hpp"
 #include "storage/store.hpp"
 
 namespace staygo::world {

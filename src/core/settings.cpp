@@ -29,21 +29,6 @@ bool all_digits(std::string_view t) {
   return !t.empty() && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 }  // namespace
 
 std::string to_text(const Value& value) {
@@ -202,22 +187,8 @@ Expected<Value::List> check_list(const Info& info, const Value& value) {
   return out;
 }
 
-std::optional<std::string> closest(std::string_view name,
-                                   const std::vector<std::string>& candidates) {
-  std::optional<std::string> best;
-  std::size_t best_distance = 3;  // at most 2 edits
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(name, c);
-    if (d < best_distance && 2 * d < std::max<std::size_t>(name.size(), 2)) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  return best;
-}
-
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {
-  const auto c = closest(name, candidates);
+  const auto c = closest_name(name, candidates);
   return c ? fmt::format(" (did you mean '{}'?)", *c) : std::string();
 }
 

@@ -82,11 +82,8 @@ Expected<std::string> check_text(const Info& info, const Value& value);
 // An element list: a TOML array, or comma-separated text.
 Expected<Value::List> check_list(const Info& info, const Value& value);
 
-// The candidate closest to `name` when it is close enough to be a typo (edit distance at most
-// 2, and less than half the name); for "did you mean".
-std::optional<std::string> closest(std::string_view name,
-                                   const std::vector<std::string>& candidates);
-// " (did you mean 'memory'?)" or "".
+// " (did you mean 'memory'?)" or "": core/text.hpp's closest_name, the one did-you-mean every
+// reader uses (world TOML, setup TOML, options, commands).
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 
 // One declared setting bound to a member of S.

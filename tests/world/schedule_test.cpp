@@ -1,6 +1,7 @@
 // Worlds that change over days: the built-in benchmark worlds against the formulas of their
 // definition (written out again here, independently of the TOML files), the schedule's
 // interpolation on small hand-checked worlds, and its errors.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -235,6 +236,54 @@ TEST(DaySchedule, ErrorsNameTheLineAndKey) {
               HasSubstr("s.toml:6: keyframes[0].rules[0].days: not allowed"));
   EXPECT_THAT(msg("days = 9\n[[keyframes]]\nday = 0\ncolour = 1\n"),
               HasSubstr("s.toml:4: keyframes[0].colour: unknown key"));
+}
+
+TEST(DaySchedule, BadSchedulesAreRefusedLikeEveryWorldKey) {
+  auto msg = [](const std::string& text) {
+    const auto w = parse(text);
+    return w ? std::string("(parsed)") : w.error().message;
+  };
+  // Misspelt keys, sections and values: the closest name.
+  EXPECT_THAT(msg("days = 9\n[schedul]\n[[keyframes]]\nday = 0\n"),
+              HasSubstr("s.toml:2: schedul: unknown key (did you mean 'schedule'?)"));
+  EXPECT_THAT(msg("days = 9\n[schedule]\ninterpolaton = \"step\"\n[[keyframes]]\nday = 0\n"),
+              HasSubstr("s.toml:3: schedule.interpolaton: unknown key (did you mean "
+                        "'interpolation'?)"));
+  EXPECT_THAT(msg("days = 9\n[schedule]\ninterpolation = \"cosin\"\n[[keyframes]]\nday = 0\n"),
+              HasSubstr("s.toml:3: schedule.interpolation: unknown interpolation 'cosin' (did "
+                        "you mean 'cosine'?)"));
+  EXPECT_THAT(msg("days = 9\n[[keyframe]]\nday = 0\n"),
+              HasSubstr("keyframe: unknown key (did you mean 'keyframes'?)"));
+  // Not whole numbers, not finite, wrapping at 2^32.
+  EXPECT_THAT(msg("days = 9\n[[keyframes]]\nday = 2.5\n"),
+              HasSubstr("s.toml:3: keyframes[0].day: expected a day 0..8"));
+  EXPECT_THAT(msg("days = 9\n[[keyframes]]\nday = 4294967297\n"),
+              HasSubstr("s.toml:3: keyframes[0].day: expected a day 0..8"));
+  EXPECT_THAT(msg("days = 9\n[schedule]\nperiod_days = 4294967303\n[[keyframes]]\nday = 0\n"),
+              HasSubstr("s.toml:3: schedule.period_days: expected a whole number of days"));
+  EXPECT_THAT(msg("days = 9\n[[keyframes]]\nday = 0\nrules = [{ probability = nan }]\n"),
+              HasSubstr("s.toml:4: keyframes[0].rules[0].probability"));
+  EXPECT_THAT(msg("days = 9\n[[keyframes]]\nday = 0\nrules = [{ pois = \"1-4294967297\", "
+                  "probability = 1 }]\n"),
+              HasSubstr("s.toml:4: keyframes[0].rules[0].pois"));
+  EXPECT_THAT(msg("days = 9\n[[keyframes]]\nday = 0\nrules = [{ region = \"red\", "
+                  "probability = 1 }]\n"),
+              HasSubstr("s.toml:4: keyframes[0].rules[0].region: unknown region 'red'"));
+}
+
+TEST(DaySchedule, KeyframesAreBoundedByTheWorldCellLimit) {
+  // Each keyframe holds a whole day's table: 10 000 POIs x 24 hours = 240 000 cells, so the
+  // 50 000 000-cell limit of a world allows 208 keyframes, and the 209th is refused.
+  mission::Plan plan;
+  for (int i = 0; i < 10000; ++i) plan.pois.push_back({(i % 100) * 10.0, (i / 100) * 10.0});
+  std::string text = "days = 2\n[schedule]\nperiod_days = 1000\n";
+  for (int day = 0; day < 209; ++day) text += fmt::format("[[keyframes]]\nday = {}\n", day);
+  std::istringstream in(text);
+  const auto w = parse_world_toml(in, "big.toml", plan);
+  ASSERT_FALSE(w);
+  EXPECT_THAT(w.error().message,
+              HasSubstr("big.toml:420: keyframes[208]: 209 keyframes x 10000 POIs x 24 hours is "
+                        "more than the 50000000 probabilities"));
 }
 
 TEST(World, ExtendedHoldsTheLastDayAndKeepsTheTracePrefix) {

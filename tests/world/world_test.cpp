@@ -148,6 +148,9 @@ TEST(WorldToml, ErrorsNameTheLineAndKey) {
   EXPECT_THAT(msg("days = 2\n[regions]\nr = { x_min_m = 900, x_max_m = 901, y_min_m = 0, "
                   "y_max_m = 1 }\n"),
               HasSubstr("w.toml:3: regions.r: the rectangle contains no POI"));
+  EXPECT_THAT(msg("days = 2\n[regions]\nr = { x_min_m = 0, x_max_m = inf, y_min_m = 0, "
+                  "y_max_m = 1 }\n"),
+              HasSubstr("w.toml:3: regions.r.x_max_m: inf is not a finite number of metres"));
   EXPECT_THAT(msg("days = 2\n[[rules]]\nhours = 3\n"), HasSubstr("probability: missing"));
   EXPECT_THAT(msg("[[rules]]\nprobability = 0.1\n"), HasSubstr("w.toml: days: missing"));
   EXPECT_THAT(msg("days = 2\n\n[[rules]\n"), HasSubstr("w.toml:3:"));  // TOML syntax error
@@ -169,6 +172,47 @@ TEST(World, SetPChecksItsArguments) {
   EXPECT_THROW(w.set_p(0, 0, 0, 0.1), std::logic_error);
   EXPECT_THROW(w.set_p(0, 1, 24, 0.1), std::logic_error);
   EXPECT_THROW(w.set_p(0, 1, 0, 1.1), std::logic_error);
+}
+
+TEST(WorldToml, RangesThatWouldWrapAt32BitsAreRefused) {
+  // "4294967297-4294967298" wrapped to POIs 1-2 before; hours 4294967296 to 0.
+  for (const char* rule : {"pois = \"4294967297-4294967298\"", "pois = 4294967297",
+                           "hours = \"4294967296-4294967297\"", "hours = 4294967296",
+                           "pois = \"1-99999999999999999999\""}) {
+    auto w = parse(std::string("days = 2\n[[rules]]\n") + rule + "\nprobability = 0.5\n");
+    ASSERT_FALSE(w) << rule;
+    EXPECT_THAT(w.error().message, ::testing::HasSubstr("w.toml:3:")) << rule;
+    EXPECT_THAT(w.error().message, ::testing::HasSubstr("is outside")) << rule;
+  }
+}
+
+TEST(WorldToml, UnknownKeysSayDidYouMean) {
+  auto key = parse("days = 2\ndefault_probabilty = 0.1\n");
+  ASSERT_FALSE(key);
+  EXPECT_EQ(key.error().message,
+            "w.toml:2: default_probabilty: unknown key (did you mean 'default_probability'?)");
+  auto region = parse(
+      "days = 2\n[regions]\nred = { pois = \"1-3\" }\n[[rules]]\nregion = \"rde\"\n"
+      "probability = 0.5\n");
+  ASSERT_FALSE(region);
+  EXPECT_THAT(region.error().message, ::testing::HasSubstr("(did you mean 'red'?)"));
+  auto far = parse("days = 2\nzzzzzzzz = 1\n");
+  ASSERT_FALSE(far);
+  EXPECT_THAT(far.error().message, ::testing::HasSubstr("expected one of: name, days"));
+}
+
+TEST(WorldToml, SizeLimitAndByteOrderMark) {
+  auto huge = parse("days = 100000\n", [] {
+    mission::Plan p;
+    p.pois.resize(10000);
+    return p;
+  }());
+  ASSERT_FALSE(huge);
+  EXPECT_THAT(huge.error().message,
+              ::testing::HasSubstr("w.toml:1: days: 100000 days x 10000 POIs"));
+  EXPECT_TRUE(
+      parse("\xEF\xBB\xBF"
+            "days = 2\n"));
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "../storage/store_fixtures.hpp"
+#include "advisor/advisor.hpp"
 #include "core/splitmix64.hpp"
 #include "core/text.hpp"
 #include "flight/flight_model.hpp"
@@ -19,8 +21,6 @@
 #include "sim/campaign.hpp"
 #include "sim/mission_setup.hpp"
 #include "sim/simulator.hpp"
-#include "storage/advisor.hpp"
-#include "store_fixtures.hpp"
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
@@ -132,7 +132,7 @@ TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
   auto world = world::builtin_world("changing");
   ASSERT_TRUE(world);
   const auto trace = world::generate_trace(*world, 5);
-  const sim::CampaignRequest request{8 * 3600.0, 5, world->day_count() - 1, 0, {}};
+  const sim::CampaignRequest request{8 * 3600.0, 5, world->day_count() - 1, 0};
 
   auto owned_reference = learned(Settings{});
   policies::LearnedPolicy& reference = *owned_reference;
@@ -227,7 +227,7 @@ TEST(AdvisorAdaptive, ACampaignThroughTheStoreMatchesTheAdaptivePolicy) {
   auto world = world::builtin_world("changing");
   ASSERT_TRUE(world);
   const auto trace = world::generate_trace(*world, 6);
-  const sim::CampaignRequest request{8 * 3600.0, 6, world->day_count() - 1, 0, {}};
+  const sim::CampaignRequest request{8 * 3600.0, 6, world->day_count() - 1, 0};
   policies::AdaptivePolicy reference;
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
   OpenOptions options;
