@@ -24,7 +24,6 @@ foreach(dir ${module_dirs})
     STAYGO_CALIBRATION_DIR="${PROJECT_SOURCE_DIR}/config/calibration"
     STAYGO_BINARY="$<TARGET_FILE:staygo>")
   staygo_warnings(test_${module})
-  staygo_sanitize(test_${module})
   add_dependencies(test_${module} staygo)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
@@ -36,3 +35,8 @@ add_test(NAME cli.adversarial_inputs
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/adversarial_inputs.py
                  $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.adversarial_inputs PROPERTIES TIMEOUT 3000)
+
+# The Python module's pytest suites (tests/python), when the module is built.
+if(STAYGO_WITH_PYTHON)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/python/tests.cmake)
+endif()

@@ -18,7 +18,8 @@ Expected<std::string> read_input_file(const std::string& path, const std::string
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status))
-    return Error{fmt::format("{}: cannot open the {} file (no such file)", path, what)};
+    return Error{ErrorCode::not_found,
+                 fmt::format("{}: cannot open the {} file (no such file)", path, what)};
   if (std::filesystem::is_directory(status))
     return Error{fmt::format("{}: is a directory, not a {} file", path, what)};
   if (std::filesystem::is_regular_file(status)) {
@@ -28,7 +29,8 @@ Expected<std::string> read_input_file(const std::string& path, const std::string
                                what, limits::kMaxTextFileBytes >> 20)};
   }
   std::ifstream file(path, std::ios::binary);
-  if (!file) return Error{fmt::format("{}: cannot open the {} file", path, what)};
+  if (!file)
+    return Error{ErrorCode::io_error, fmt::format("{}: cannot open the {} file", path, what)};
   std::string text;
   // Read in chunks, so a pipe or device is bounded too.
   char buffer[65536];

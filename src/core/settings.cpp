@@ -145,8 +145,9 @@ Expected<std::optional<std::int64_t>> check_count(const Info& info, const Value&
 }
 
 Expected<std::size_t> check_choice(const Info& info, const Value& value) {
+  // Exactly a choice: 'learned ' is a typo, as the CLI's choices always refused it.
   const auto* t = std::get_if<std::string>(&value.data);
-  const std::string given = t ? std::string(trim(*t)) : to_text(value);
+  const std::string given = t ? *t : to_text(value);
   for (std::size_t i = 0; i < info.choices.size(); ++i)
     if (info.choices[i] == given) return i;
   return Error{fmt::format("'{}' is not one of {}{}", given, info.range_text(),

@@ -88,13 +88,13 @@ std::vector<st::Schema<SetupConfig>> make_setup_settings() {
   sections.emplace_back(
       "experiments",
       std::vector<st::Field<SetupConfig>>{
-          // Trace k is generated from seed k; 10 000 traces is hours of computing already.
+          // Trace k is generated from seed k; 100 000 traces is days of computing already.
           st::count(st::Info{.name = "traces",
                              .option = "--traces",
                              .unit = "traces",
                              .description = "Traces per configuration (trace k from seed k)",
                              .min = 1,
-                             .max = 10000},
+                             .max = 100000},
                     &SetupConfig::traces),
           st::counts_or_inf(st::Info{.name = "memories",
                                      .unit = "entries",

@@ -82,10 +82,10 @@ TEST(SetupToml, ValuesAreCheckedBeforeAnyConversion) {
   const int traces_line = line_of("traces = 20");
   EXPECT_EQ(refusal("traces = 20", "traces = 2.5"),
             fmt::format("my.toml:{}: experiments.traces: 2.5 is not a whole number (expected "
-                        "1..10000 traces)",
+                        "1..100000 traces)",
                         traces_line));
   EXPECT_EQ(refusal("traces = 20", "traces = 4294967297"),
-            fmt::format("my.toml:{}: experiments.traces: 4294967297 is outside 1..10000 traces",
+            fmt::format("my.toml:{}: experiments.traces: 4294967297 is outside 1..100000 traces",
                         traces_line));
   EXPECT_EQ(refusal("proc_time_s = 10.0", "proc_time_s = nan"),
             fmt::format("my.toml:{}: mission.proc_time_s: nan is not a finite number (expected "

@@ -86,6 +86,9 @@ TEST(SettingsFrontEnds, TomlCliAndStoreRefuseABadValueWithTheSameMessage) {
        "'tre' is not one of linear | tree | bayes (did you mean 'tree'?)"},
       {"reset", "--reset", "reset3", "\"reset3\"", "'reset3'",
        "'reset3' is not one of none | reset1 | reset2 (did you mean 'reset1'?)"},
+      // A choice is exact: a trailing space is a typo, not 'tree' (CLI11's IsMember refused it).
+      {"regressor", "--regressor", "tree ", "\"tree \"", "'tree '",
+       "'tree ' is not one of linear | tree | bayes (did you mean 'tree'?)"},
   };
   for (const auto& c : cases) {
     TempDir dir;
@@ -146,14 +149,18 @@ TEST(SettingsFrontEnds, NonFiniteAndWrappingNumbersAreRefusedOnTheCommandLine) {
   }
   const auto wrap = staygo(dir, "reproduce --quiet --no-figures --traces 4294967297");
   EXPECT_EQ(wrap.status, 2);
-  EXPECT_EQ(wrap.err, "staygo: --traces: 4294967297 is outside 1..10000 traces\n");
+  EXPECT_EQ(wrap.err, "staygo: --traces: 4294967297 is outside 1..100000 traces\n");
   const auto huge = staygo(dir, "reproduce --quiet --no-figures --traces 99999999999999999999");
   EXPECT_EQ(huge.status, 2);
-  EXPECT_EQ(huge.err, "staygo: --traces: 99999999999999999999 is outside 1..10000 traces\n");
+  EXPECT_EQ(huge.err, "staygo: --traces: 99999999999999999999 is outside 1..100000 traces\n");
+  // The CLI's bound before the settings model (1..100000), kept by the declaration.
+  const auto above = staygo(dir, "reproduce --quiet --no-figures --traces 100001");
+  EXPECT_EQ(above.status, 2);
+  EXPECT_EQ(above.err, "staygo: --traces: 100001 is outside 1..100000 traces\n");
   const auto fraction = staygo(dir, "reproduce --quiet --no-figures --traces 2.5");
   EXPECT_EQ(fraction.status, 2);
   EXPECT_EQ(fraction.err,
-            "staygo: --traces: '2.5' is not a whole number (expected 1..10000 traces)\n");
+            "staygo: --traces: '2.5' is not a whole number (expected 1..100000 traces)\n");
 }
 
 }  // namespace
