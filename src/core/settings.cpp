@@ -188,6 +188,36 @@ Expected<Value::List> check_list(const Info& info, const Value& value) {
   return out;
 }
 
+Status check_type(const Info& info, const Value& value) {
+  const auto* text = std::get_if<std::string>(&value.data);
+  switch (info.kind) {
+    case Kind::number:
+    case Kind::count:
+      if (text && !info.infinite)
+        return Error{fmt::format("'{}' is text, not a {} (write it without quotes; expected {})",
+                                 *text, info.kind == Kind::number ? "number" : "whole number",
+                                 info.range_text())};
+      return Ok{};
+    case Kind::numbers:
+    case Kind::counts: {
+      const auto* list = std::get_if<Value::List>(&value.data);
+      if (!list)
+        return Error{fmt::format("{} is not a list (write [a, b, ...]; items {})", quoted(value),
+                                 info.range_text())};
+      Info item = info;
+      item.kind = info.kind == Kind::numbers ? Kind::number : Kind::count;
+      for (std::size_t i = 0; i < list->size(); ++i)
+        if (auto ok = check_type(item, (*list)[i]); !ok)
+          return ok.error().prefixed(fmt::format("item {}", i + 1));
+      return Ok{};
+    }
+    case Kind::choice:
+    case Kind::text:
+      return Ok{};  // their checks refuse anything but text
+  }
+  return Ok{};
+}
+
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {
   const auto c = closest_name(name, candidates);
   return c ? fmt::format(" (did you mean '{}'?)", *c) : std::string();

@@ -82,6 +82,12 @@ Expected<std::string> check_text(const Info& info, const Value& value);
 // An element list: a TOML array, or comma-separated text.
 Expected<Value::List> check_list(const Info& info, const Value& value);
 
+// For a typed front end (TOML): the value's type is the setting's. A number or a count given
+// as text ("10" in quotes) is refused, but a count that may be "inf" is text too ("12",
+// "inf", as config/paper.toml writes memory); a list must be an array, its items typed alike.
+// The command line has only text: it does not call this.
+Status check_type(const Info& info, const Value& value);
+
 // " (did you mean 'memory'?)" or "": core/text.hpp's closest_name, the one did-you-mean every
 // reader uses (world TOML, setup TOML, options, commands).
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);

@@ -147,8 +147,12 @@ class SetupReader {
       const auto value = value_of(node);
       const std::string qualified = schema.section() + "." + name;
       if (!value) return at(&node, fmt::format("{}: a table is not a value", qualified));
+      // TOML is typed: traces = "20" is a mistake the command line's text cannot make.
+      if (auto ok = st::check_type(field->info, *value); !ok)
+        return at(&node, fmt::format("{}: {}", qualified, ok.error().message));
       if (auto ok = field->set(c, *value); !ok)
         return at(&node, fmt::format("{}: {}", qualified, ok.error().message));
+      c.origins[qualified] = {at(&node, "").message, *schema.text(c, name)};
     }
     return Ok{};
   }
@@ -227,6 +231,17 @@ Status set_setting(SetupConfig& setup, std::string_view qualified_name, std::str
   return Ok{};
 }
 
+Error at_setting(const SetupConfig& setup, std::string_view qualified_name, const Error& error) {
+  const auto origin = setup.origins.find(qualified_name);
+  if (origin == setup.origins.end()) return error;
+  const auto dot = qualified_name.rfind('.');
+  const auto* schema = setup_section(qualified_name.substr(0, dot));
+  if (!schema || schema->text(setup, qualified_name.substr(dot + 1)) != origin->second.text)
+    return error;
+  // origin->second.where ends in ": " (SetupReader::at with no text).
+  return error.prefixed(origin->second.where + std::string(qualified_name));
+}
+
 Expected<SetupConfig> parse_setup_toml(std::istream& in, const std::string& source) {
   toml::table root;
   try {
@@ -266,7 +281,10 @@ Expected<std::unique_ptr<flight::FlightModel>> make_flight_model(
     const SetupConfig& setup, const std::string& params_file, const std::string& calibration_file) {
   const std::string table = calibration_file.empty() ? setup.calibration_file : calibration_file;
   if (!table.empty()) {
-    return flight::load_calibration_table(table);
+    auto loaded = flight::load_calibration_table(table);
+    if (!loaded && calibration_file.empty())
+      return at_setting(setup, "flight.calibration", loaded.error());
+    return loaded;
   }
   flight::FlightParams resolved = setup.params;
   if (!params_file.empty()) {

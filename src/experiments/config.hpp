@@ -1,7 +1,9 @@
 #pragma once
 // The experiment setup as data: config/paper.toml is compiled in as the built-in "paper setup";
 // a user's file of the same shape replaces it. Nothing here flies anything.
+#include <functional>
 #include <iosfwd>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,7 +43,19 @@ struct SetupConfig {
   std::vector<double> proc_times_s;          // E5's procT values
   double convergence_ri_percent = 1.0;
   std::string source;  // where it was read from
+  // Where each setting read from a file was written: "my.toml:3" and the value's text there,
+  // by "section.name" (a file it names that cannot be read is reported at that line).
+  struct Origin {
+    std::string where;
+    std::string text;
+  };
+  std::map<std::string, Origin, std::less<>> origins;
 };
+
+// `error` (loading a file a setting names, e.g. mission.plan) behind where the setting was
+// written, "my.toml:3: mission.plan: ", while the setting still holds the value read there (an
+// override from the command line is not the file's).
+Error at_setting(const SetupConfig& setup, std::string_view qualified_name, const Error& error);
 
 // The setup's sections, each a schema over SetupConfig: mission, flight, flight.params,
 // worlds, learning, experiments. For listings, sweeps and bindings: every setting's Info, and

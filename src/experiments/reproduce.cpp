@@ -129,7 +129,9 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   // The environment: plan, flight model, worlds, traces.
   auto plan =
       mission::load_plan(request.plan_override.empty() ? setup.plan : request.plan_override);
-  if (!plan) return plan.error();
+  if (!plan)
+    return request.plan_override.empty() ? at_setting(setup, "mission.plan", plan.error())
+                                         : plan.error();
   auto made_model = make_flight_model(setup, request.params_file, request.calibration_file);
   if (!made_model) return made_model.error();
   std::unique_ptr<flight::FlightModel> model = std::move(*made_model);
@@ -148,17 +150,21 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   for (const auto& e : out.experiments) need_changing |= e.changing_world;
   auto stable = world::load_world(
       request.world_override.empty() ? setup.stable_world : request.world_override, *plan);
-  if (!stable) return stable.error();
+  if (!stable)
+    return request.world_override.empty() ? at_setting(setup, "worlds.stable", stable.error())
+                                          : stable.error();
   std::optional<world::World> changing;
   if (need_changing) {
     auto w = world::load_world(
         request.changing_override.empty() ? setup.changing_world : request.changing_override,
         *plan);
     if (!w) {
-      return Error{
-          fmt::format("the changing world for E2/E4: {} (give one, or leave E2 and E4 out "
-                      "with --only)",
-                      w.error().message)};
+      const Error error{w.error().code,
+                        fmt::format("the changing world for E2/E4: {} (give one, or leave E2 "
+                                    "and E4 out with --only)",
+                                    w.error().message)};
+      return request.changing_override.empty() ? at_setting(setup, "worlds.changing", error)
+                                               : error;
     }
     changing = std::move(*w);
     out.change_day = changing->change_day();

@@ -118,6 +118,57 @@ TEST(SetupToml, ValuesAreCheckedBeforeAnyConversion) {
   EXPECT_EQ(numeric->learning.memory, std::optional<int>(16));
 }
 
+TEST(SetupToml, TomlIsTypedANumberInQuotesOrAScalarForAListIsRefused) {
+  EXPECT_EQ(refusal("proc_time_s = 10.0", "proc_time_s = \"10\""),
+            fmt::format("my.toml:{}: mission.proc_time_s: '10' is text, not a number (write it "
+                        "without quotes; expected [0, 86400] s)",
+                        line_of("proc_time_s = 10.0")));
+  EXPECT_EQ(refusal("traces = 20", "traces = \"20\""),
+            fmt::format("my.toml:{}: experiments.traces: '20' is text, not a whole number (write "
+                        "it without quotes; expected 1..100000 traces)",
+                        line_of("traces = 20")));
+  EXPECT_EQ(refusal("WPNAV_SPEED = 400", "WPNAV_SPEED = \"400\""),
+            fmt::format("my.toml:{}: flight.params.WPNAV_SPEED: '400' is text, not a number "
+                        "(write it without quotes; expected [10, 2000] cm/s)",
+                        line_of("WPNAV_SPEED =")));
+  const int lists = line_of("proc_times_s = ");
+  EXPECT_EQ(refusal("proc_times_s = [2, 4, 6, 8, 10, 12]", "proc_times_s = 2"),
+            fmt::format("my.toml:{}: experiments.proc_times_s: 2 is not a list (write [a, b, "
+                        "...]; items [0, 86400] s)",
+                        lists));
+  EXPECT_EQ(refusal("proc_times_s = [2, 4, 6, 8, 10, 12]", "proc_times_s = [2, \"4\"]"),
+            fmt::format("my.toml:{}: experiments.proc_times_s: item 2: '4' is text, not a number "
+                        "(write it without quotes; expected [0, 86400] s)",
+                        lists));
+  EXPECT_EQ(refusal("memories = [\"8\", \"12\", \"16\", \"20\", \"inf\"]", "memories = \"8\""),
+            fmt::format("my.toml:{}: experiments.memories: '8' is not a list (write [a, b, ...]; "
+                        "items 1..1000000 or inf entries)",
+                        line_of("memories = ")));
+  // A memory may be "inf", so it is text or a whole number alike (paper.toml writes "12").
+  auto whole = paper_with("memory = \"12\"", "memory = 16");
+  ASSERT_TRUE(whole) << whole.error().message;
+  EXPECT_EQ(whole->learning.memory, std::optional<int>(16));
+  auto mixed = paper_with("memories = [\"8\", \"12\"", "memories = [8, \"12\"");
+  ASSERT_TRUE(mixed) << mixed.error().message;
+  EXPECT_EQ(mixed->memories, paper_setup().memories);
+}
+
+TEST(SetupToml, AFileASettingNamesIsReportedAtThatSetting) {
+  auto setup = paper_with("plan = \"paper\"", "plan = \"no-such-plan.csv\"");
+  ASSERT_TRUE(setup) << setup.error().message;  // a file is read when the setup is used
+  const Error missing{ErrorCode::not_found, "no-such-plan.csv: cannot open the plan file"};
+  const auto at = at_setting(*setup, "mission.plan", missing);
+  EXPECT_EQ(at.message, fmt::format("my.toml:{}: mission.plan: no-such-plan.csv: cannot open the "
+                                    "plan file",
+                                    line_of("plan = \"paper\"")));
+  EXPECT_EQ(at.code, ErrorCode::not_found);
+  // Changed since (a command line's --plan): the file's line is not where it came from.
+  setup->plan = "other.csv";
+  EXPECT_EQ(at_setting(*setup, "mission.plan", missing).message, missing.message);
+  // A setup built in code was read from no file.
+  EXPECT_EQ(at_setting(SetupConfig{}, "mission.plan", missing).message, missing.message);
+}
+
 TEST(SettingsModel, EverySettingIsListedOnceWithItsDeclaration) {
   std::set<std::string> names;
   for (const auto& section : setup_settings()) {
