@@ -163,5 +163,32 @@ TEST(SettingsFrontEnds, NonFiniteAndWrappingNumbersAreRefusedOnTheCommandLine) {
             "staygo: --traces: '2.5' is not a whole number (expected 1..100000 traces)\n");
 }
 
+// Not a setting, but the same front end's promise: a store another process is writing is one
+// line naming it, exit status 2, and the store keeps exactly what it had.
+TEST(StoreFrontEnd, ALockedStoreIsOneLineAndExitTwo) {
+  TempDir dir;
+  const auto db = dir.file("locked.db");
+  ASSERT_EQ(
+      staygo(dir, "run --policy learned --traces 0-0 --days 0-0 --csv /dev/null --db '" + db + "'")
+          .status,
+      0);
+  const auto before = staygo(dir, "history --db '" + db + "'");
+  ASSERT_EQ(before.status, 0);
+  SQLite::Database holder(db, SQLite::OPEN_READWRITE);
+  holder.exec("BEGIN IMMEDIATE");  // another writer holds the write lock
+  const auto locked =
+      staygo(dir, "run --policy learned --traces 0-0 --days 1-1 --csv /dev/null --db '" + db + "'");
+  EXPECT_EQ(locked.status, 2);
+  EXPECT_EQ(std::count(locked.err.begin(), locked.err.end(), '\n'), 1) << locked.err;
+  EXPECT_EQ(
+      locked.err.rfind(fmt::format("staygo: {}: the store is locked by another process", db), 0),
+      0u)
+      << locked.err;
+  holder.exec("ROLLBACK");
+  const auto after = staygo(dir, "history --db '" + db + "'");
+  EXPECT_EQ(after.out, before.out);
+  EXPECT_EQ(staygo(dir, "history --check --db '" + db + "'").status, 0);
+}
+
 }  // namespace
 }  // namespace staygo::storage
