@@ -59,12 +59,9 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   }
   for (const auto* k : kinds) out.policies.emplace_back(k->name);
 
-  std::unique_ptr<sim::MissionSetup> mission_setup;
-  try {
-    mission_setup = std::make_unique<sim::MissionSetup>(*plan, **model, setup.tasks);
-  } catch (const std::out_of_range& e) {
-    return Error{e.what()};
-  }
+  auto made = sim::MissionSetup::make(*plan, **model, setup.tasks);
+  if (!made) return made.error();
+  std::unique_ptr<sim::MissionSetup> mission_setup = std::move(*made);
   for (const auto& s : setup.scenarios) out.scenarios.push_back(s.name);
 
   // Cells, world-major; each scenario's start clock from day 0 of its world (its first phase).

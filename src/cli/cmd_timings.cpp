@@ -80,27 +80,26 @@ int run(const Options& opt) {
     model = flight::make_kinematic_model(params, *profile);
   }
 
-  const auto value = [](auto&& f) -> nlohmann::json {
-    // A calibration table answers only inside its range: null outside.
-    try {
-      return f();
-    } catch (const std::out_of_range&) {
-      return nullptr;
-    }
+  // A calibration table answers only inside its range: null outside.
+  const auto value = [](const Status& answers, auto&& f) -> nlohmann::json {
+    if (!answers) return nullptr;
+    return f();
   };
   nlohmann::json out;
   out["profile"] = calibration_file.empty() ? std::string(flight::to_string(*profile))
                                             : std::string("calibration");
   out["model"] = model->describe();
   out["params"] = params_json(params);
-  out["takeoff_s"] = value([&] { return model->takeoff_time_s(); });
-  out["land_s"] = value([&] { return model->land_time_s(); });
+  out["takeoff_s"] = value(model->check_takeoff(), [&] { return model->takeoff_time_s(); });
+  out["land_s"] = value(model->check_land(), [&] { return model->land_time_s(); });
   out["leg_s"] = nlohmann::json::object();
-  for (double d : kLegs_m) out["leg_s"][key(d)] = value([&] { return model->leg_time_s(d); });
+  for (double d : kLegs_m)
+    out["leg_s"][key(d)] = value(model->check_leg(d), [&] { return model->leg_time_s(d); });
   out["penalty_leg_m"] = kPenaltyLeg_m;
   out["penalty_s"] = nlohmann::json::object();
   for (double p : kProcs_s) {
-    out["penalty_s"][key(p)] = value([&] { return model->penalty_time_s(kPenaltyLeg_m, p); });
+    out["penalty_s"][key(p)] = value(model->check_penalty(kPenaltyLeg_m, p),
+                                     [&] { return model->penalty_time_s(kPenaltyLeg_m, p); });
   }
   if (opt.json) {
     fmt::print("{}\n", out.dump(2));

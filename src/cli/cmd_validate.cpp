@@ -35,16 +35,16 @@ int run_validate(const ValidateOptions& o) {
   auto model = load_flight_model(o.params_file, o.flight);
   if (!model) return input_error(model.error().message);
   std::vector<sim::ValidationRun> runs;
-  try {
-    if (o.scenario == "v1") {
-      runs = sim::run_v1(**model, o.proc_s.empty() ? std::vector<double>{8, 10, 12} : o.proc_s);
-    } else {
-      mission::TaskTimes tasks;
-      if (!o.proc_s.empty()) tasks.proc_s = o.proc_s.front();
-      runs.push_back(sim::run_v2(**model, tasks));
-    }
-  } catch (const std::out_of_range& e) {
-    return input_error(e.what());
+  if (o.scenario == "v1") {
+    auto v1 = sim::run_v1(**model, o.proc_s.empty() ? std::vector<double>{8, 10, 12} : o.proc_s);
+    if (!v1) return input_error(v1.error().message);
+    runs = std::move(*v1);
+  } else {
+    mission::TaskTimes tasks;
+    if (!o.proc_s.empty()) tasks.proc_s = o.proc_s.front();
+    auto v2 = sim::run_v2(**model, tasks);
+    if (!v2) return input_error(v2.error().message);
+    runs.push_back(std::move(*v2));
   }
   if (!o.timeline_file.empty()) {
     std::ofstream out(o.timeline_file);

@@ -57,11 +57,9 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bo
   if (!model) return model.error();
   setup.flight = std::move(*model);
   const mission::TaskTimes& tasks = options.config.tasks;
-  try {
-    setup.mission = std::make_unique<sim::MissionSetup>(setup.plan, *setup.flight, tasks);
-  } catch (const std::out_of_range& e) {  // a calibration table asked outside its range
-    return Error{e.what()};
-  }
+  auto mission = sim::MissionSetup::make(setup.plan, *setup.flight, tasks);
+  if (!mission) return mission.error();
+  setup.mission = std::move(*mission);
   if (with_world) {
     auto world = world::load_world(options.world, setup.plan);
     if (!world) return world.error();

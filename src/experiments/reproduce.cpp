@@ -136,14 +136,15 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   if (!made_model) return made_model.error();
   std::unique_ptr<flight::FlightModel> model = std::move(*made_model);
   out.flight_description = model->describe();
-  try {
-    if (wanted("V1")) out.v1 = sim::run_v1(*model, {8, 10, 12});
-    if (wanted("V2")) {
-      mission::TaskTimes tasks = setup.tasks;
-      out.v2.push_back(sim::run_v2(*model, tasks));
-    }
-  } catch (const std::out_of_range& e) {
-    return Error{e.what()};
+  if (wanted("V1")) {
+    auto v1 = sim::run_v1(*model, {8, 10, 12});
+    if (!v1) return v1.error();
+    out.v1 = std::move(*v1);
+  }
+  if (wanted("V2")) {
+    auto v2 = sim::run_v2(*model, setup.tasks);
+    if (!v2) return v2.error();
+    out.v2.push_back(std::move(*v2));
   }
 
   bool need_changing = false;
@@ -175,22 +176,20 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   // Mission setups per procT, start clocks per (scenario, procT) from the first phase.
   std::map<double, std::unique_ptr<sim::MissionSetup>> setups;
   std::map<std::pair<std::string, double>, double> starts;
-  try {
-    for (const auto& e : out.experiments) {
-      for (double proc : e.proc_times_s) {
-        if (setups.count(proc)) continue;
-        auto tasks = setup.tasks;
-        tasks.proc_s = proc;
-        setups[proc] = std::make_unique<sim::MissionSetup>(*plan, *model, tasks);
-        for (const auto& s : setup.scenarios) {
-          auto start = sim::scenario_start_clock_s(s, *setups[proc], *stable);
-          if (!start) return start.error();
-          starts[{s.name, proc}] = *start;
-        }
+  for (const auto& e : out.experiments) {
+    for (double proc : e.proc_times_s) {
+      if (setups.count(proc)) continue;
+      auto tasks = setup.tasks;
+      tasks.proc_s = proc;
+      auto made = sim::MissionSetup::make(*plan, *model, tasks);
+      if (!made) return made.error();
+      setups[proc] = std::move(*made);
+      for (const auto& s : setup.scenarios) {
+        auto start = sim::scenario_start_clock_s(s, *setups[proc], *stable);
+        if (!start) return start.error();
+        starts[{s.name, proc}] = *start;
       }
     }
-  } catch (const std::out_of_range& e) {
-    return Error{e.what()};
   }
   for (const auto& s : setup.scenarios) out.scenario_names.push_back(s.name);
 

@@ -20,14 +20,13 @@ using Curve = std::map<double, double>;  // x -> time_s, sorted
 
 constexpr double kMaxTime_s = 1e6;  // 11.6 days: no flight manoeuvre takes longer
 
-double interpolate(const Curve& curve, double x, const std::string& what) {
-  if (curve.empty()) throw std::out_of_range(what + ": the table has no such rows");
+Expected<double> interpolate(const Curve& curve, double x, const std::string& what) {
+  if (curve.empty()) return Error{what + ": the table has no such rows"};
   const double lo = curve.begin()->first;
   const double hi = curve.rbegin()->first;
-  if (!(x >= lo && x <= hi)) {
-    throw std::out_of_range(
-        fmt::format("{} = {:g} is outside the table's range [{:g}, {:g}]", what, x, lo, hi));
-  }
+  if (!(x >= lo && x <= hi))
+    return Error{
+        fmt::format("{} = {:g} is outside the table's range [{:g}, {:g}]", what, x, lo, hi)};
   const auto upper = curve.lower_bound(x);
   if (upper->first == x) return upper->second;
   const auto lower = std::prev(upper);
@@ -35,34 +34,59 @@ double interpolate(const Curve& curve, double x, const std::string& what) {
   return lower->second + f * (upper->second - lower->second);
 }
 
+// A timing the caller checked first (FlightModel's check_*): a refusal here is a bug there.
+double checked(const Expected<double>& answer) {
+  if (!answer) throw std::logic_error(answer.error().message + " (asked without its check)");
+  return *answer;
+}
+
+Status status_of(const Expected<double>& answer) {
+  if (!answer) return answer.error();
+  return Ok{};
+}
+
 class CalibrationTable final : public FlightModel {
  public:
   explicit CalibrationTable(std::string source) : source_(std::move(source)) {}
 
-  double takeoff_time_s() const override { return single(takeoff_, "takeoff"); }
-  double land_time_s() const override { return single(land_, "land"); }
-  double leg_time_s(double distance_m) const override {
+  double takeoff_time_s() const override { return checked(single(takeoff_, "takeoff")); }
+  double land_time_s() const override { return checked(single(land_, "land")); }
+  double leg_time_s(double distance_m) const override { return checked(leg(distance_m)); }
+  double penalty_time_s(double leg_m, double proc_s) const override {
+    return checked(penalty(leg_m, proc_s));
+  }
+  std::string describe() const override { return "calibration table " + source_; }
+
+  Status check_takeoff() const override { return status_of(single(takeoff_, "takeoff")); }
+  Status check_land() const override { return status_of(single(land_, "land")); }
+  Status check_leg(double distance_m) const override { return status_of(leg(distance_m)); }
+  Status check_penalty(double leg_m, double proc_s) const override {
+    return status_of(penalty(leg_m, proc_s));
+  }
+
+  std::optional<double> takeoff_;
+  std::optional<double> land_;
+  Curve legs_;
+  std::map<double, Curve> penalties_;  // leg_m -> (proc_s -> time_s)
+
+ private:
+  Expected<double> leg(double distance_m) const {
     return interpolate(legs_, distance_m, "calibration table " + source_ + ": leg_m");
   }
-  double penalty_time_s(double leg_m, double proc_s) const override {
+  Expected<double> penalty(double leg_m, double proc_s) const {
     const std::string table = "calibration table " + source_;
     // Past arrival the return starts from a hover there (FlightModel's contract).
-    if (!legs_.empty() && leg_m >= legs_.begin()->first && leg_m <= legs_.rbegin()->first &&
-        proc_s >= leg_time_s(leg_m)) {
-      return leg_time_s(leg_m);
+    if (!legs_.empty() && leg_m >= legs_.begin()->first && leg_m <= legs_.rbegin()->first) {
+      auto flight = leg(leg_m);
+      if (flight && proc_s >= *flight) return flight;
     }
-    if (penalties_.empty()) throw std::out_of_range(table + ": no penalty rows");
+    if (penalties_.empty()) return Error{table + ": no penalty rows"};
     // Interpolate by procT on the two measured leg lengths around leg_m, then by leg_m.
-    Curve by_leg;
-    for (const auto& [leg, curve] : penalties_) {
-      by_leg[leg] = 0.0;
-    }
     const double lo = penalties_.begin()->first;
     const double hi = penalties_.rbegin()->first;
     if (!(leg_m >= lo && leg_m <= hi)) {
-      throw std::out_of_range(
-          fmt::format("{}: penalty leg_m = {:g} is outside the table's range [{:g}, {:g}]", table,
-                      leg_m, lo, hi));
+      return Error{fmt::format("{}: penalty leg_m = {:g} is outside the table's range [{:g}, {:g}]",
+                               table, leg_m, lo, hi)};
     }
     auto upper = penalties_.lower_bound(leg_m);
     const auto at = [&](const auto& it) {
@@ -71,20 +95,15 @@ class CalibrationTable final : public FlightModel {
     };
     if (upper->first == leg_m) return at(upper);
     const auto lower = std::prev(upper);
+    const auto low = at(lower);
+    if (!low) return low;
+    const auto high = at(upper);
+    if (!high) return high;
     const double f = (leg_m - lower->first) / (upper->first - lower->first);
-    return at(lower) + f * (at(upper) - at(lower));
+    return *low + f * (*high - *low);
   }
-  std::string describe() const override { return "calibration table " + source_; }
-
-  std::optional<double> takeoff_;
-  std::optional<double> land_;
-  Curve legs_;
-  std::map<double, Curve> penalties_;  // leg_m -> (proc_s -> time_s)
-
- private:
-  double single(const std::optional<double>& value, const char* kind) const {
-    if (!value)
-      throw std::out_of_range(fmt::format("calibration table {}: no {} row", source_, kind));
+  Expected<double> single(const std::optional<double>& value, const char* kind) const {
+    if (!value) return Error{fmt::format("calibration table {}: no {} row", source_, kind)};
     return *value;
   }
   std::string source_;

@@ -43,14 +43,31 @@ class FlightModel {
 
   // Short human description, e.g. "guided profile, WPNAV_SPEED 4 m/s".
   virtual std::string describe() const = 0;
+
+  // Whether the model answers these questions: the kinematic model answers every one, a
+  // calibration table only with the rows it has and inside its measured range. Callers check
+  // first (sim::MissionSetup::make does), so a timing itself never fails; asking what a check
+  // refused is a broken invariant (std::logic_error).
+  virtual Status check_takeoff() const { return Ok{}; }
+  virtual Status check_land() const { return Ok{}; }
+  virtual Status check_leg(double distance_m) const {
+    (void)distance_m;
+    return Ok{};
+  }
+  virtual Status check_penalty(double leg_m, double proc_s) const {
+    (void)leg_m;
+    (void)proc_s;
+    return Ok{};
+  }
 };
 
 // The kinematic model of paper-setup §2 for the given parameters and profile.
 std::unique_ptr<FlightModel> make_kinematic_model(const FlightParams& params, Profile profile);
 
 // A calibration table, CSV with header kind,leg_m,proc_s,time_s (kind: takeoff, land, leg,
-// penalty), interpolated; asking outside its range throws std::out_of_range with a message
-// that names the table and the range. `source` names the file in error messages.
+// penalty), interpolated. Its rows are checked when it is parsed (file:line: the field and its
+// range); its check_* name the table and the range a question falls outside. `source` names
+// the file in error messages.
 Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
                                                                const std::string& source);
 // The same from a file (a directory, a missing or unreadable file: an error naming it).

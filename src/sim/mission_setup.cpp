@@ -7,6 +7,23 @@
 
 namespace staygo::sim {
 
+Expected<std::unique_ptr<MissionSetup>> MissionSetup::make(mission::Plan plan,
+                                                           const flight::FlightModel& model,
+                                                           mission::TaskTimes tasks) {
+  if (auto ok = model.check_takeoff(); !ok) return ok.error();
+  if (auto ok = model.check_land(); !ok) return ok.error();
+  // The legs the constructor asks for: the first, and each POI's to the next waypoint (with
+  // its penalty); a zero-length leg is not asked.
+  for (std::size_t i = 0; i <= plan.poi_count(); ++i) {
+    const double leg_m = plan.leg_m(i);
+    if (leg_m > 0)
+      if (auto ok = model.check_leg(leg_m); !ok) return ok.error();
+    if (i > 0)
+      if (auto ok = model.check_penalty(leg_m, tasks.proc_s); !ok) return ok.error();
+  }
+  return std::make_unique<MissionSetup>(std::move(plan), model, tasks);
+}
+
 MissionSetup::MissionSetup(mission::Plan plan, const flight::FlightModel& model,
                            mission::TaskTimes tasks)
     : plan_(std::move(plan)), tasks_(tasks) {

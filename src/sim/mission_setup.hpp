@@ -2,8 +2,10 @@
 // A plan flown with one flight model and one set of task times, with every flight timing the
 // simulator needs computed once: the flight model may integrate trajectories, the simulator
 // must not, since a sweep flies millions of visits.
+#include <memory>
 #include <vector>
 
+#include "core/expected.hpp"
 #include "mission/plan.hpp"
 
 namespace staygo::flight {
@@ -24,6 +26,13 @@ struct LegCost {
 
 class MissionSetup {
  public:
+  // Checks first that the model answers every timing the plan needs (a calibration table only
+  // inside its measured range): the error names the table and the range, no exception.
+  static Expected<std::unique_ptr<MissionSetup>> make(mission::Plan plan,
+                                                      const flight::FlightModel& model,
+                                                      mission::TaskTimes tasks);
+  // For a model that answers everything (the kinematic model) or was checked: asking a
+  // calibration table outside its range here is a broken invariant (std::logic_error).
   MissionSetup(mission::Plan plan, const flight::FlightModel& model, mission::TaskTimes tasks);
 
   const mission::Plan& plan() const { return plan_; }

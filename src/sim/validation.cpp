@@ -10,19 +10,21 @@ using policies::Decision;
 
 namespace {
 
-ValidationRun fly(ValidationRun run, const flight::FlightModel& model) {
-  const MissionSetup setup(run.plan, model, run.tasks);
+Expected<ValidationRun> fly(ValidationRun run, const flight::FlightModel& model) {
+  auto setup = MissionSetup::make(run.plan, model, run.tasks);
+  if (!setup) return setup.error();
   policies::ScriptedPolicy policy(run.decisions);
   const FixedEvents events(run.events);
-  fly_mission(setup, policy, events, MissionRequest{0.0, 0, 0, true}, run.result);
-  run.penalty_s = setup.leg_after(1).penalty_s;
+  fly_mission(**setup, policy, events, MissionRequest{0.0, 0, 0, true}, run.result);
+  run.penalty_s = (*setup)->leg_after(1).penalty_s;
   return run;
 }
 
 }  // namespace
 
-std::vector<ValidationRun> run_v1(const flight::FlightModel& model,
-                                  const std::vector<double>& proc_s, const V1Settings& settings) {
+Expected<std::vector<ValidationRun>> run_v1(const flight::FlightModel& model,
+                                            const std::vector<double>& proc_s,
+                                            const V1Settings& settings) {
   std::vector<ValidationRun> runs;
   for (const double proc : proc_s) {
     ValidationRun run;
@@ -38,12 +40,14 @@ std::vector<ValidationRun> run_v1(const flight::FlightModel& model,
       run.events.push_back(false);
     }
     run.tasks = {settings.sense_s, proc, settings.action_s};
-    runs.push_back(fly(std::move(run), model));
+    auto flown = fly(std::move(run), model);
+    if (!flown) return flown.error();
+    runs.push_back(std::move(*flown));
   }
   return runs;
 }
 
-ValidationRun run_v2(const flight::FlightModel& model, const mission::TaskTimes& tasks) {
+Expected<ValidationRun> run_v2(const flight::FlightModel& model, const mission::TaskTimes& tasks) {
   // The plan built whole, then moved in: GCC 12 at -O3 misreads assigning a short literal to
   // a member of a member as a read of uninitialised memory (-Wmaybe-uninitialized).
   mission::Plan plan{"v2", {-50, 0}, {}};

@@ -6,6 +6,7 @@
 //      2 wrong waits), procT 10 s: the full event timeline.
 #include <string>
 #include <vector>
+#include "core/expected.hpp"
 
 #include "sim/simulator.hpp"
 
@@ -32,9 +33,11 @@ struct V1Settings {
   double action_s = 0;  // the field test only flew back
 };
 
-std::vector<ValidationRun> run_v1(const flight::FlightModel& model,
-                                  const std::vector<double>& proc_s,
-                                  const V1Settings& settings = {});
-ValidationRun run_v2(const flight::FlightModel& model, const mission::TaskTimes& tasks = {});
+// A calibration table that does not cover a run's legs: the error names the table and range.
+Expected<std::vector<ValidationRun>> run_v1(const flight::FlightModel& model,
+                                            const std::vector<double>& proc_s,
+                                            const V1Settings& settings = {});
+Expected<ValidationRun> run_v2(const flight::FlightModel& model,
+                               const mission::TaskTimes& tasks = {});
 
 }  // namespace staygo::sim

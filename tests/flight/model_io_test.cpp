@@ -150,15 +150,28 @@ TEST(CalibrationTable, ExactAtNodesLinearBetweenAndRangeErrors) {
   EXPECT_DOUBLE_EQ(t->penalty_time_s(75, 6), 0.5 * (10 + 12));
   // procT past the leg time: the whole leg back.
   EXPECT_DOUBLE_EQ(t->penalty_time_s(60, 30), 16);
-  try {
-    (void)t->leg_time_s(150);
-    FAIL();
-  } catch (const std::out_of_range& e) {
-    EXPECT_NE(std::string(e.what()).find("t.csv"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("[20, 100]"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW((void)t->penalty_time_s(50, 2), std::out_of_range);
-  EXPECT_THROW((void)t->penalty_time_s(30, 6), std::out_of_range);
+  // Outside the measured range: the checks say so as values, before anything is asked.
+  EXPECT_TRUE(t->check_takeoff());
+  EXPECT_TRUE(t->check_land());
+  EXPECT_TRUE(t->check_leg(60));
+  EXPECT_TRUE(t->check_penalty(75, 6));
+  EXPECT_TRUE(t->check_penalty(60, 30));  // past arrival: the leg's range is enough
+  const auto far = t->check_leg(150);
+  ASSERT_FALSE(far);
+  EXPECT_EQ(far.error().message,
+            "calibration table t.csv: leg_m = 150 is outside the table's range [20, 100]");
+  const auto early = t->check_penalty(50, 2);
+  ASSERT_FALSE(early);
+  EXPECT_EQ(early.error().message,
+            "calibration table t.csv: penalty proc_s (leg_m 50) = 2 is outside the table's "
+            "range [4, 8]");
+  const auto short_leg = t->check_penalty(30, 6);
+  ASSERT_FALSE(short_leg);
+  EXPECT_EQ(short_leg.error().message,
+            "calibration table t.csv: penalty leg_m = 30 is outside the table's range [50, 100]");
+  // Asking what a check refused is a bug in the caller, not bad input.
+  EXPECT_THROW((void)t->leg_time_s(150), std::logic_error);
+  EXPECT_THROW((void)t->penalty_time_s(50, 2), std::logic_error);
 }
 
 TEST(CalibrationTable, BadRowsNameFileAndLine) {

@@ -144,6 +144,32 @@ TEST(Cli, BadInputIsOneLineAndStatusTwo) {
   }
 }
 
+// A calibration table that does not cover the paper plan's 50 m legs: every command that would
+// fly it says so in one line naming the table and its range (checked before any mission).
+TEST(Cli, ACalibrationTableTooSmallForThePlanIsOneLine) {
+  const std::string table = "/tmp/staygo_cli_test_small." + std::to_string(getpid()) + ".csv";
+  {
+    std::ofstream out(table);
+    out << "kind,leg_m,proc_s,time_s\ntakeoff,10,,10\nland,10,,20\nleg,10,,5\nleg,20,,8\n"
+           "penalty,10,0,1\npenalty,20,20,30\n";
+  }
+  const std::string expected =
+      "staygo: calibration table " + table + ": leg_m = 50 is outside the table's range [10, 20]\n";
+  for (const std::string command : {"simulate", "run --traces 0-0", "validate v1",
+                                    "reproduce --quiet --no-figures --out /tmp"}) {
+    const auto out = run(command + " --calibration " + table);
+    EXPECT_EQ(out.status, 2) << command;
+    EXPECT_EQ(last_stderr(), expected) << command;
+  }
+  // timings answers what the table covers and prints null for the rest.
+  const auto timings = run("timings --json --calibration " + table);
+  ASSERT_EQ(timings.status, 0) << last_stderr();
+  const auto j = nlohmann::json::parse(timings.out);
+  EXPECT_EQ(j["takeoff_s"], 10);
+  EXPECT_TRUE(j["leg_s"]["50"].is_null()) << j.dump();
+  std::remove(table.c_str());
+}
+
 // Found by tests/cli/adversarial_heldout.py: each was accepted, or refused without naming what.
 TEST(Cli, HeldOutSweepFindsAreRefusedNamingTheOptionOrCommand) {
   const std::pair<const char*, const char*> cases[] = {
