@@ -28,6 +28,7 @@ from ._staygo import (  # noqa: F401  (re-exported)
     load_plan,
     load_world,
     policy_names,
+    settings,
     trace_from_csv,
 )
 
@@ -35,7 +36,7 @@ __all__ = [
     "Advisor", "Mission", "Outcome", "Setup", "Simulator", "Visit", "World", "bench",
     "builtin_worlds",
     "flight_timings", "load_plan", "load_world", "policy_names", "reproduce", "run",
-    "simulate", "trace", "trace_from_csv",
+    "settings", "simulate", "trace", "trace_from_csv",
 ]
 
 

@@ -28,8 +28,6 @@ struct Advisor::Impl {
   explicit Impl(Store s) : store(std::move(s)) {}
 
   Store store;
-  policies::LearnedConfig config;
-  bool use_adaptive = false;  // the store's settings.policy
   // Exactly one of the two is made by replay(): the simulator's own policy objects.
   std::unique_ptr<policies::LearnedPolicy> learned;
   std::unique_ptr<policies::AdaptivePolicy> adaptive;
@@ -42,7 +40,7 @@ struct Advisor::Impl {
     return adaptive ? adaptive->estimate(poi, hour) : learned->estimate(poi, hour);
   }
   std::vector<int> context_hours() const {
-    return adaptive ? learning::context_hours(context.start_clock_s, config.op_time_s)
+    return adaptive ? learning::context_hours(context.start_clock_s, store.settings().op_time_s)
                     : learned->context_hours();
   }
   std::int64_t missions = 0;
@@ -125,15 +123,14 @@ mission::Plan plan_with(std::size_t poi_count) {
 }  // namespace
 
 Status Advisor::Impl::replay() {
-  try {
-    learned.reset();
-    adaptive.reset();
-    if (use_adaptive)
-      adaptive = std::make_unique<policies::AdaptivePolicy>();
-    else
-      learned = std::make_unique<policies::LearnedPolicy>(config);
-  } catch (const std::exception& e) {
-    return Error{fmt::format("{}: stored settings: {}", where(), e.what())};
+  learned.reset();
+  adaptive.reset();
+  if (store.settings().policy == policies::PolicyKind::adaptive) {
+    adaptive = std::make_unique<policies::AdaptivePolicy>();
+  } else {
+    auto made = policies::LearnedPolicy::make(store.settings());
+    if (!made) return made.error().prefixed(where() + ": stored settings");
+    learned = std::move(*made);
   }
   auto stored = store.missions();
   if (!stored) return stored.error();
@@ -145,22 +142,18 @@ Status Advisor::Impl::replay() {
   for (const auto& m : *stored) {
     auto& stub = stubs.try_emplace(m.visits.size(), plan_with(m.visits.size())).first->second;
     policies::MissionContext context{&stub, m.day, m.stream, m.start_clock_s, 0};
-    try {
-      // As the mission was flown: every result observed in visiting order, then the close.
-      policies::Policy& policy = active();
-      policy.begin_mission(context);
-      for (const auto& visit : m.visits) policy.observe(visit);
-      const policies::MissionOutcome outcome{
-          m.day, m.start_clock_s, m.end_clock_s - m.start_clock_s, m.daily_penalty_s, m.visits};
-      const auto report = policy.end_mission(outcome);
-      if (report.memory_reset != m.reset) {
-        warnings.push_back(fmt::format(
-            "{}: mission {} (day {}) is stored with reset = {} but the policy now says {}; "
-            "the experience follows the policy",
-            where(), m.id, m.day, m.reset ? "yes" : "no", report.memory_reset ? "yes" : "no"));
-      }
-    } catch (const std::exception& e) {
-      return Error{fmt::format("{}: replaying mission {}: {}", where(), m.id, e.what())};
+    // As the mission was flown: every result observed in visiting order, then the close.
+    policies::Policy& policy = active();
+    policy.begin_mission(context);
+    for (const auto& visit : m.visits) policy.observe(visit);
+    const policies::MissionOutcome outcome{m.day, m.start_clock_s, m.end_clock_s - m.start_clock_s,
+                                           m.daily_penalty_s, m.visits};
+    const auto report = policy.end_mission(outcome);
+    if (report.memory_reset != m.reset) {
+      warnings.push_back(fmt::format(
+          "{}: mission {} (day {}) is stored with reset = {} but the policy now says {}; "
+          "the experience follows the policy",
+          where(), m.id, m.day, m.reset ? "yes" : "no", report.memory_reset ? "yes" : "no"));
     }
     if (!fingerprint) fingerprint = m.fingerprint;
     last_day = m.day;
@@ -183,11 +176,7 @@ Status Advisor::Impl::begin(const mission::Plan& p, std::string fp, int day, std
   plan = p;
   plan_fingerprint = std::move(fp);
   context = policies::MissionContext{&plan, day, stream, start_clock_s, proc_s};
-  try {
-    active().begin_mission(context);
-  } catch (const std::exception& e) {
-    return Error{fmt::format("{}: fitting the estimator: {}", where(), e.what())};
-  }
+  active().begin_mission(context);
   visits.clear();
   visits.reserve(plan.poi_count());
   open = true;
@@ -206,11 +195,7 @@ Expected<MissionSummary> Advisor::Impl::close(MissionRecord record) {
   const policies::MissionOutcome outcome{record.day, record.start_clock_s,
                                          record.end_clock_s - record.start_clock_s,
                                          record.daily_penalty_s, record.visits};
-  try {
-    record.reset = active().end_mission(outcome).memory_reset;
-  } catch (const std::exception& e) {
-    return Error{fmt::format("{}: closing the mission: {}", where(), e.what())};
-  }
+  record.reset = active().end_mission(outcome).memory_reset;
   auto id = store.insert_mission(record);
   if (!id) {
     // The store is unchanged; rebuild the memory from it and keep the mission open.
@@ -242,11 +227,6 @@ Expected<Advisor> Advisor::open(const std::string& path, const OpenOptions& opti
   // A store with problems (opened read-only) would replay missions it cannot vouch for.
   if (!store->problems().empty()) return Error{store->problem_summary()};
   auto impl = std::make_unique<Impl>(std::move(*store));
-  const Settings& s = impl->store.settings();
-  auto reset = policies::parse_reset_method(s.reset);
-  if (!reset) return Error{fmt::format("{}: stored settings: {}", path, reset.error().message)};
-  impl->config = policies::LearnedConfig{s.regressor, s.memory, *reset, s.op_time_s, s.seed};
-  impl->use_adaptive = s.policy == "adaptive";
   if (auto ok = impl->replay(); !ok) return ok.error();
   impl->adapter = std::make_unique<StorePolicy>(*impl);
   return Advisor(std::move(impl));

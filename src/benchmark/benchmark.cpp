@@ -29,8 +29,8 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   out.jobs = std::max(1, request.jobs);
 
   auto plan = mission::load_plan(setup.plan);
-  if (!plan) return plan.error();
-  auto model = experiments::make_flight_model(setup, setup.params_file, setup.calibration_file);
+  if (!plan) return experiments::at_setting(setup, "mission.plan", plan.error());
+  auto model = experiments::make_flight_model(setup, request.params_file, setup.calibration_file);
   if (!model) return model.error();
 
   std::vector<std::string> world_names = request.worlds;
@@ -59,12 +59,9 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   }
   for (const auto* k : kinds) out.policies.emplace_back(k->name);
 
-  std::unique_ptr<sim::MissionSetup> mission_setup;
-  try {
-    mission_setup = std::make_unique<sim::MissionSetup>(*plan, **model, setup.tasks);
-  } catch (const std::out_of_range& e) {
-    return Error{e.what()};
-  }
+  auto made = sim::MissionSetup::make(*plan, **model, setup.tasks);
+  if (!made) return made.error();
+  std::unique_ptr<sim::MissionSetup> mission_setup = std::move(*made);
   for (const auto& s : setup.scenarios) out.scenarios.push_back(s.name);
 
   // Cells, world-major; each scenario's start clock from day 0 of its world (its first phase).
@@ -102,7 +99,7 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
       const auto k = task % trace_count;
       const world::World& w = worlds[cell.world];
       try {
-        const auto policy = kinds[cell.policy]->make({&w, setup.learning_seed});
+        const auto policy = kinds[cell.policy]->make({&w, setup.learning.seed});
         sim::CampaignRequest campaign;
         campaign.start_clock_s = cell.start_clock_s;
         campaign.trace_index = static_cast<int>(k);

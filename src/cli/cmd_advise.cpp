@@ -25,13 +25,19 @@ struct AdviseOptions {
   bool json = false;
 };
 
+// Every declared store setting under its name, as a JSON number or string.
 nlohmann::json settings_json(const storage::Settings& s) {
-  return {{"policy", s.policy},
-          {"regressor", s.regressor},
-          {"memory", s.memory ? nlohmann::json(*s.memory) : nlohmann::json("inf")},
-          {"reset", s.reset},
-          {"op_time_s", s.op_time_s},
-          {"seed", s.seed}};
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& f : storage::store_settings().fields()) {
+    const auto v = f.get(s);
+    if (const auto* i = std::get_if<std::int64_t>(&v.data))
+      out[f.info.name] = *i;
+    else if (const auto* d = std::get_if<double>(&v.data))
+      out[f.info.name] = *d;
+    else
+      out[f.info.name] = settings::to_text(v);
+  }
+  return out;
 }
 
 int run_advise(const AdviseOptions& o) {
@@ -41,21 +47,22 @@ int run_advise(const AdviseOptions& o) {
   if (!setup) return input_error(setup.error().message);
   // Advice never creates or writes a store: without one there is simply no experience yet (and
   // the settings are those a new store would get from the options).
-  auto settings = new_store_settings(o.learned);
-  if (!settings) return input_error(settings.error().message);
   std::error_code ec;
   const bool exists = std::filesystem::exists(o.db, ec);
-  if (!o.policy.empty() && o.policy != "learned" && o.policy != "adaptive")
-    return input_error(fmt::format("--policy: '{}' is not learned or adaptive", o.policy));
-  settings->policy = o.policy.empty() ? "learned" : o.policy;
   storage::OpenOptions open;
   open.mode = exists ? storage::OpenMode::read_only : storage::OpenMode::create_if_missing;
-  open.settings_for_new = *settings;
+  open.settings_for_new = new_store_settings(o.learned);
+  if (!o.policy.empty()) {
+    if (auto ok = storage::store_settings().set(open.settings_for_new, "policy",
+                                                settings::Value(o.policy));
+        !ok)
+      return input_error("--policy: " + ok.error().message);
+  }
   auto advisor = storage::Advisor::open(exists ? o.db : ":memory:", open);
   if (!advisor) return store_error(advisor.error());
-  if (!o.policy.empty() && advisor->settings().policy != o.policy)
+  if (!o.policy.empty() && advisor->settings().policy != open.settings_for_new.policy)
     return input_error(fmt::format("--policy {}: {} was created with the {} policy", o.policy, o.db,
-                                   advisor->settings().policy));
+                                   policies::to_string(advisor->settings().policy)));
   if (exists) {
     if (auto same = check_store_settings(o.learned, advisor->settings(), o.db); !same)
       return input_error(same.error().message);

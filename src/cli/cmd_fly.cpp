@@ -144,7 +144,7 @@ void print_flight(const FlyOptions& o, const ResolvedSetup& setup, const Process
   j["scenario"] = o.setup.scenario;
   j["trace"] = spec.events ? nlohmann::json(spec.events->trace) : nlohmann::json(nullptr);
   j["day"] = deciders.day;
-  j["proc_time_s"] = o.setup.proc_s;
+  j["proc_time_s"] = o.setup.tasks().proc_s;
   j["vehicle_clock_rate"] = vehicle_clock_rate;
   std::cout << j.dump(2) << "\n";
 }
@@ -212,7 +212,7 @@ const Registration registration{
                      "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT, serial:/dev/ttyX:BAUD, or "
                      "'emulator' (the built-in emulated ArduCopter, in simulated time)")
           ->required();
-      o->policy.add_to(app, "learned");
+      o->policy.add_to(app, policies::PolicyKind::learned);
       o->setup.add_to(app);
       app.add_option("--db", o->db,
                      "Experience store (SQLite): the learned policy's memory; the flown mission "

@@ -52,7 +52,8 @@ int run_history(const HistoryOptions& o) {
   if (!missions) return store_error(missions.error());
   nlohmann::json rows = nlohmann::json::array();
   if (!o.json) {
-    fmt::print("{}: {} missions; {}\n", o.db, missions->size(), describe(store->settings()));
+    fmt::print("{}: {} missions; {}\n", o.db, missions->size(),
+               storage::describe(store->settings()));
     fmt::print("{:>5} {:>4} {:>8} {:>8} {:>6} {:>4} {:>6} {:>15} {:>5}  {}\n", "id", "day", "start",
                "end", "visits", "go", "events", "daily_penalty_s", "reset", "recorded_at");
   }

@@ -32,7 +32,7 @@ int run_simulate(const SimulateCommand& o) {
     j["scenario"] = o.mission.setup.scenario;
     j["trace"] = o.mission.trace;
     j["day"] = o.mission.day;
-    j["proc_time_s"] = o.mission.setup.proc_s;
+    j["proc_time_s"] = o.mission.setup.tasks().proc_s;
     std::cout << j.dump(2) << "\n";
   } else {
     print_mission_text(result,

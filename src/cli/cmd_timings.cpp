@@ -8,6 +8,8 @@
 #include <string>
 
 #include "cli/command.hpp"
+#include "cli/settings_options.hpp"
+#include "cli/setup_options.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
 
@@ -51,8 +53,8 @@ nlohmann::json params_json(const flight::FlightParams& p) {
 
 struct Options {
   std::string params_file;
-  std::string profile = "guided";
-  std::string calibration_file;
+  // --profile and --calibration (declared in the setup's [flight] section).
+  experiments::SetupConfig flight = experiments::paper_setup();
   bool json = false;
 };
 
@@ -67,38 +69,37 @@ int run(const Options& opt) {
                  name);
     }
   }
-  auto profile = flight::parse_profile(opt.profile);
-  if (!profile) return cli::input_error("--profile: " + profile.error().message);
+  const auto profile = &opt.flight.profile;
+  const std::string& calibration_file = opt.flight.calibration_file;
   std::unique_ptr<flight::FlightModel> model;
-  if (!opt.calibration_file.empty()) {
-    auto table = flight::load_calibration_table(opt.calibration_file);
+  if (!calibration_file.empty()) {
+    auto table = flight::load_calibration_table(calibration_file);
     if (!table) return cli::input_error(table.error().message);
     model = std::move(*table);
   } else {
     model = flight::make_kinematic_model(params, *profile);
   }
 
-  const auto value = [](auto&& f) -> nlohmann::json {
-    // A calibration table answers only inside its range: null outside.
-    try {
-      return f();
-    } catch (const std::out_of_range&) {
-      return nullptr;
-    }
+  // A calibration table answers only inside its range: null outside.
+  const auto value = [](const Status& answers, auto&& f) -> nlohmann::json {
+    if (!answers) return nullptr;
+    return f();
   };
   nlohmann::json out;
-  out["profile"] = opt.calibration_file.empty() ? std::string(flight::to_string(*profile))
-                                                : std::string("calibration");
+  out["profile"] = calibration_file.empty() ? std::string(flight::to_string(*profile))
+                                            : std::string("calibration");
   out["model"] = model->describe();
   out["params"] = params_json(params);
-  out["takeoff_s"] = value([&] { return model->takeoff_time_s(); });
-  out["land_s"] = value([&] { return model->land_time_s(); });
+  out["takeoff_s"] = value(model->check_takeoff(), [&] { return model->takeoff_time_s(); });
+  out["land_s"] = value(model->check_land(), [&] { return model->land_time_s(); });
   out["leg_s"] = nlohmann::json::object();
-  for (double d : kLegs_m) out["leg_s"][key(d)] = value([&] { return model->leg_time_s(d); });
+  for (double d : kLegs_m)
+    out["leg_s"][key(d)] = value(model->check_leg(d), [&] { return model->leg_time_s(d); });
   out["penalty_leg_m"] = kPenaltyLeg_m;
   out["penalty_s"] = nlohmann::json::object();
   for (double p : kProcs_s) {
-    out["penalty_s"][key(p)] = value([&] { return model->penalty_time_s(kPenaltyLeg_m, p); });
+    out["penalty_s"][key(p)] = value(model->check_penalty(kPenaltyLeg_m, p),
+                                     [&] { return model->penalty_time_s(kPenaltyLeg_m, p); });
   }
   if (opt.json) {
     fmt::print("{}\n", out.dump(2));
@@ -123,9 +124,7 @@ cli::Runner setup(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   app.add_option("--params", opt->params_file,
                  "ArduPilot parameter file (NAME,VALUE or NAME VALUE) over the paper defaults");
-  app.add_option("--profile", opt->profile, "motion profile: guided (default) or auto");
-  app.add_option("--calibration", opt->calibration_file,
-                 "measured timings CSV (kind,leg_m,proc_s,time_s) instead of the kinematic model");
+  cli::add_flight_model_options(app, opt->flight);
   app.add_flag("--json", opt->json, "print one JSON object instead of the table");
   return [opt] { return run(*opt); };
 }

@@ -18,8 +18,7 @@ namespace {
 struct ValidateOptions {
   std::string scenario;
   std::string params_file;
-  std::string profile = "guided";
-  std::string calibration_file;
+  experiments::SetupConfig flight = experiments::paper_setup();  // --profile, --calibration
   std::vector<double> proc_s;
   std::string timeline_file;
   bool json = false;
@@ -34,19 +33,19 @@ void print_timeline(const sim::MissionResult& result) {
 }
 
 int run_validate(const ValidateOptions& o) {
-  auto model = load_flight_model(o.params_file, o.profile, o.calibration_file);
+  auto model = load_flight_model(o.params_file, o.flight);
   if (!model) return input_error(model.error().message);
   std::vector<sim::ValidationRun> runs;
-  try {
-    if (o.scenario == "v1") {
-      runs = sim::run_v1(**model, o.proc_s.empty() ? std::vector<double>{8, 10, 12} : o.proc_s);
-    } else {
-      mission::TaskTimes tasks;
-      if (!o.proc_s.empty()) tasks.proc_s = o.proc_s.front();
-      runs.push_back(sim::run_v2(**model, tasks));
-    }
-  } catch (const std::out_of_range& e) {
-    return input_error(e.what());
+  if (o.scenario == "v1") {
+    auto v1 = sim::run_v1(**model, o.proc_s.empty() ? std::vector<double>{8, 10, 12} : o.proc_s);
+    if (!v1) return input_error(v1.error().message);
+    runs = std::move(*v1);
+  } else {
+    mission::TaskTimes tasks;
+    if (!o.proc_s.empty()) tasks.proc_s = o.proc_s.front();
+    auto v2 = sim::run_v2(**model, tasks);
+    if (!v2) return input_error(v2.error().message);
+    runs.push_back(std::move(*v2));
   }
   if (!o.timeline_file.empty()) {
     std::ostringstream csv;
@@ -83,10 +82,7 @@ const Registration registration{
           ->required()
           ->check(CLI::IsMember({"v1", "v2"}));
       app.add_option("--params", o->params_file, "ArduPilot parameter file");
-      app.add_option("--profile", o->profile, "Flight profile: guided or auto")
-          ->capture_default_str();
-      app.add_option("--calibration", o->calibration_file,
-                     "Calibration table CSV instead of the model");
+      add_flight_model_options(app, o->flight);
       app.add_option("--proc-time", o->proc_s,
                      "procT values, seconds (v1: default 8 10 12; v2: 10)")
           ->delimiter(',')

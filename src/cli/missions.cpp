@@ -73,7 +73,7 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
   CampaignRows out;
   out.world = w.name();
   out.scenario = o.setup.scenario;
-  out.proc_time_s = o.setup.proc_s;
+  out.proc_time_s = o.setup.tasks().proc_s;
   for (int k = traces->first; k <= traces->last; ++k) {
     const auto trace = world::generate_trace(w, static_cast<std::uint64_t>(k));
     auto policy = make(k);

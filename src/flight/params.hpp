@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/expected.hpp"
+#include "core/settings.hpp"
 
 namespace staygo::flight {
 
@@ -46,6 +47,11 @@ struct FlightParams {
   // AC_WPNav's S-curve flown from a hover; ArduCopter's source shows no wait there.
   double auto_start_delay_s = 0.69;
 };
+
+// Every parameter above as a declared setting (core/settings.hpp) under its ArduPilot name, in
+// the parameter file's unit with ArduPilot's @Range; setting one converts it to SI. The setup
+// TOML's [flight.params] and the listings read through it.
+const settings::Schema<FlightParams>& flight_param_settings();
 
 struct ParamFileResult {
   FlightParams params;

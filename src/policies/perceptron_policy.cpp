@@ -7,20 +7,14 @@
 #include <stdexcept>
 
 #include "mission/plan.hpp"
+#include "policies/policy_settings.hpp"
 
 namespace staygo::policies {
 
 std::string check(const PerceptronConfig& c) {
-  if (!(c.neighbourhood_m >= 0) || !std::isfinite(c.neighbourhood_m))
-    return fmt::format("neighbourhood D = {} m is not a distance >= 0", c.neighbourhood_m);
-  if (c.history < 1 || c.history > 1000)
-    return fmt::format("history H = {} is not a whole number of missions 1..1000", c.history);
-  if (!(c.threshold_s >= 0) || !std::isfinite(c.threshold_s))
-    return fmt::format("threshold theta = {} s is not >= 0", c.threshold_s);
-  if (!(c.learning_rate >= 0) || !std::isfinite(c.learning_rate))
-    return fmt::format("learning rate eta = {} is not >= 0", c.learning_rate);
-  if (!std::isfinite(c.bias_s)) return fmt::format("bias B = {} s is not finite", c.bias_s);
-  return {};
+  // The declarations are the one check (policy_settings.cpp).
+  auto ok = perceptron_settings().validate(c);
+  return ok ? std::string() : ok.error().message;
 }
 
 PerceptronPolicy::PerceptronPolicy(PerceptronConfig config) : config_(config) {

@@ -24,9 +24,11 @@ std::unique_ptr<Policy> make_oracle(const PolicyEnvironment& environment) {
 }
 
 std::unique_ptr<Policy> make_learned(const PolicyEnvironment& environment) {
-  LearnedConfig config;  // the paper's: tree, H = 12, reset1, opT 30 min
+  LearnerSettings config;  // the paper's: tree, H = 12, reset1, opT 30 min
   config.seed = environment.learning_seed;
-  return std::make_unique<LearnedPolicy>(config);
+  auto made = LearnedPolicy::make(config);  // the defaults are within their declarations
+  if (!made) throw std::logic_error("the learned policy's defaults: " + made.error().message);
+  return std::move(*made);
 }
 
 constexpr RegisteredPolicy kPolicies[] = {

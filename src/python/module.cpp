@@ -8,28 +8,34 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <type_traits>
+#include <variant>
 
 #include "advisor/advisor.hpp"
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
 #include "cli/missions.hpp"
 #include "core/input_file.hpp"
+#include "core/settings.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "experiments/reproduce.hpp"
 #include "mission/plan_io.hpp"
+#include "policies/policy_settings.hpp"
 #include "policies/registry.hpp"
 #include "policies/static_policies.hpp"
 #include "python/options.hpp"
 #include "python/python_policy.hpp"
 #include "report/report.hpp"
 #include "report/summary.hpp"
+#include "storage/store.hpp"
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
@@ -52,6 +58,40 @@ py::array_t<T> array_of(const std::vector<T>& v) {
   return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
+// A declared setting's value (core/settings.hpp) as Python holds it: 12, 0.5, 'tree', 'inf'.
+py::object to_python(const settings::Value& value) {
+  return std::visit(
+      [](const auto& v) -> py::object {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, settings::Value::List>) {
+          py::list out;
+          for (const auto& item : v) out.append(to_python(item));
+          return out;
+        } else {
+          return py::cast(v);
+        }
+      },
+      value.data);
+}
+
+// Every setting of `schema` by its name, as declared (the store's, a setup's [learning]).
+template <typename S>
+py::dict settings_of(const settings::Schema<S>& schema, const S& values) {
+  py::dict out;
+  for (const auto& field : schema.fields())
+    out[field.info.name.c_str()] = to_python(field.get(values));
+  return out;
+}
+
+// A declaration as Python reads it (staygo.settings()).
+py::dict info_dict(const std::string& section, const settings::Info& info) {
+  std::string keyword = info.option.empty() ? "" : info.option.substr(2);
+  std::replace(keyword.begin(), keyword.end(), '-', '_');
+  return py::dict("section"_a = section, "name"_a = info.name, "keyword"_a = keyword,
+                  "unit"_a = info.unit, "range"_a = info.range_text(),
+                  "default"_a = info.default_text, "description"_a = info.description);
+}
+
 cli::PolicyFactory policy_factory(const py::object& policy) {
   if (policy.is_none()) return {};
   const bool is_class = py::isinstance<py::type>(policy);
@@ -68,15 +108,20 @@ cli::PolicyFactory policy_factory(const py::object& policy) {
 
 struct Setup {
   experiments::SetupConfig config;
-  // simulate / run / Advisor options this setup stands for (the CLI's --plan, --profile, ...).
+  // simulate / run / Advisor options this setup stands for: its [mission] and [flight]
+  // settings that have an option (--plan, --proc-time, --profile, ...), keyword-spelled.
   py::dict options() const {
     py::dict d;
-    d["plan"] = config.plan;
-    d["profile"] = config.profile;
-    if (!config.calibration_file.empty()) d["calibration"] = config.calibration_file;
-    d["proc_time"] = config.tasks.proc_s;
-    d["sense_time"] = config.tasks.sense_s;
-    d["action_time"] = config.tasks.action_s;
+    for (const char* section : {"mission", "flight"}) {
+      for (const auto& field : experiments::setup_section(section)->fields()) {
+        if (field.info.option.empty()) continue;
+        const auto value = field.get(config);
+        if (settings::to_text(value).empty()) continue;  // '': not given (no calibration)
+        std::string keyword = field.info.option.substr(2);
+        std::replace(keyword.begin(), keyword.end(), '-', '_');
+        d[keyword.c_str()] = to_python(value);
+      }
+    }
     return d;
   }
 };
@@ -178,7 +223,7 @@ py::dict simulate(const py::dict& options, const py::object& policy) {
   return py::dict(
       "policy"_a = m.policy, "plan"_a = m.plan.name, "world"_a = m.world,
       "scenario"_a = o.setup.scenario, "trace"_a = o.trace, "day"_a = o.day,
-      "proc_time_s"_a = o.setup.proc_s, "start_clock_s"_a = r.start_clock_s,
+      "proc_time_s"_a = o.setup.tasks().proc_s, "start_clock_s"_a = r.start_clock_s,
       "end_clock_s"_a = r.end_clock_s, "mission_time_s"_a = r.mission_time_s,
       "daily_penalty_s"_a = r.daily_penalty_s,
       "decisions"_a = py::dict("poi"_a = array_of(poi), "hour"_a = array_of(hour),
@@ -268,6 +313,7 @@ class Simulator {
         py::dict options;
         options["policy"] = policy;
         apply_options(app, options, "Simulator.fly");
+        o->added.clear();  // the options die with `app`; only the settings are kept
         it = policy_options_.emplace(name, std::move(o)).first;
       }
       owned = value_or_raise(cli::make_policy(*it->second, *setup_.world));
@@ -334,8 +380,14 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
                    const std::string& out, bool figures) {
   experiments::ReproduceRequest request;
   request.setup = setup ? setup->config : experiments::paper_setup();
-  if (traces < 0) throw py::value_error("--traces: a number of traces is at least 1");
-  request.traces = traces > 0 ? traces : request.setup.traces;
+  if (traces != 0) {  // 0: the setup's; else checked as the CLI's --traces and the TOML's
+    const auto& experiments_section = *experiments::setup_section("experiments");
+    if (auto ok = experiments_section.set(request.setup, "traces",
+                                          settings::Value(static_cast<std::int64_t>(traces)));
+        !ok)
+      throw py::value_error("--traces: " + ok.error().message);
+  }
+  request.traces = request.setup.traces;
   request.jobs = jobs > 0 ? jobs : default_jobs();
   for (const auto& id : only) request.only.insert(id);
   request.plan_override = plan;
@@ -372,7 +424,7 @@ py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>
   benchmark::BenchRequest request;
   request.setup = setup ? setup->config : experiments::paper_setup();
   if (!plan.empty()) request.setup.plan = plan;
-  if (!params.empty()) request.setup.params_file = params;
+  if (!params.empty()) request.params_file = params;
   if (!calibration.empty()) request.setup.calibration_file = calibration;
   request.worlds = worlds;
   request.policies = policies;
@@ -415,17 +467,10 @@ struct PyAdvisor {
   }
 };
 
-py::dict settings_dict(const storage::Settings& s) {
-  return py::dict(
-      "policy"_a = s.policy, "regressor"_a = s.regressor,
-      "memory"_a = s.memory ? py::object(py::int_(*s.memory)) : py::object(py::str("inf")),
-      "reset"_a = s.reset, "op_time_s"_a = s.op_time_s, "seed"_a = s.seed);
-}
-
 std::unique_ptr<PyAdvisor> advisor_open(const std::string& path, const py::dict& options) {
   CLI::App app;
   cli::PolicyOptions o;
-  o.add_to(app, "learned");
+  o.add_to(app, policies::PolicyKind::learned);
   apply_options(app, options, "Advisor.open");
   auto out = std::make_unique<PyAdvisor>();
   Expected<storage::Advisor> opened = Error{""};
@@ -532,9 +577,7 @@ PYBIND11_MODULE(_staygo, m) {
                              })
       .def_property_readonly("learner",
                              [](const Setup& s) {
-                               return py::dict(
-                                   "regressor"_a = s.config.regressor, "memory"_a = s.config.memory,
-                                   "reset"_a = s.config.reset, "op_time_s"_a = s.config.op_time_s);
+                               return settings_of(policies::learner_settings(), s.config.learning);
                              })
       .def_property_readonly("scenarios",
                              [](const Setup& s) {
@@ -594,6 +637,24 @@ PYBIND11_MODULE(_staygo, m) {
       py::arg("name"), py::arg("plan") = "paper",
       "A built-in world (stable, changing, flip7, drift, seasonal, moving) or a TOML world file "
       "on a plan.");
+  m.def(
+      "settings",
+      [] {
+        py::list out;
+        for (const auto& section : experiments::setup_settings())
+          for (const auto& field : section.fields())
+            out.append(info_dict(section.section(), field.info));
+        // The policies' own (--policy, the perceptron's, the adaptive policy's): not a setup's.
+        out.append(info_dict("policy", policies::policy_settings().find("policy")->info));
+        for (const auto& field : policies::perceptron_settings().fields())
+          out.append(info_dict("perceptron", field.info));
+        for (const auto& field : policies::adaptive_settings().fields())
+          out.append(info_dict("adaptive", field.info));
+        return out;
+      },
+      "Every declared setting of a setup (section, name, keyword, unit, range, default, "
+      "description): the declarations TOML, the CLI, the store and these keywords are read "
+      "through.");
   m.def("builtin_worlds", &world::builtin_world_names, "The built-in worlds' names.");
   m.def("policy_names", &policies::policy_names,
         "The registered policies, as --policy lists them.");
@@ -633,8 +694,9 @@ PYBIND11_MODULE(_staygo, m) {
   py::class_<PyAdvisor>(m, "Advisor",
                         "The onboard advisor on an experience store (the CLI's store format).")
       .def_static("_open", &advisor_open, py::arg("path"), py::arg("options"))
-      .def_property_readonly("settings",
-                             [](PyAdvisor& a) { return settings_dict(a.get().settings()); })
+      .def_property_readonly(
+          "settings",
+          [](PyAdvisor& a) { return settings_of(storage::store_settings(), a.get().settings()); })
       .def_property_readonly("path", [](PyAdvisor& a) { return a.get().path(); })
       .def_property_readonly("mission_count", [](PyAdvisor& a) { return a.get().mission_count(); })
       .def_property_readonly("warnings", [](PyAdvisor& a) { return a.get().warnings(); })

@@ -60,9 +60,9 @@ void apply_options(CLI::App& app, const py::dict& options, const std::string& wh
 
 void raise_error(const Error& error) {
   const auto& m = error.message;
-  // Until Error carries a code (the settings model), a missing file is told by the loaders'
-  // one wording: "<file>: cannot open the <what> file|table".
-  if (m.find(": cannot open the ") != std::string::npos) {
+  // A missing file by its code; loaders that do not set one yet by their one wording:
+  // "<file>: cannot open the <what> file|table".
+  if (error.code == ErrorCode::not_found || m.find(": cannot open the ") != std::string::npos) {
     PyErr_SetString(PyExc_FileNotFoundError, m.c_str());
     throw py::error_already_set();
   }

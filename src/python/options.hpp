@@ -2,8 +2,10 @@
 // The one place where Python keyword arguments become staygo options: each keyword is the
 // command-line option of the same name (proc_time= is --proc-time), set through the same
 // CLI11 declarations the staygo command uses (src/cli: setup_options, policy_options,
-// missions), so defaults, checks and messages are the CLI's. Once the settings model
-// (core/settings) declares an option, it reaches Python through that declaration here.
+// missions), so defaults, checks and messages are the CLI's. Those options are generated from
+// the settings model's declarations (core/settings.hpp, cli/settings_options.hpp): a keyword
+// such as proc_time= is checked by the declaration of [mission] proc_time_s, with the words
+// the setup TOML, the CLI and the experience store use for the same bad value.
 #include <pybind11/pybind11.h>
 
 #include <CLI/CLI.hpp>

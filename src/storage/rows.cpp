@@ -11,26 +11,52 @@
 
 namespace staygo::storage::rows {
 
-std::optional<std::pair<Settings, std::optional<std::int64_t>>> read_settings(SQLite::Database& db,
-                                                                              int version) {
-  SQLite::Statement q(
-      db, fmt::format("SELECT regressor, memory_h, reset, op_time_s, seed, {}, {} "
-                      "FROM settings WHERE id = 1",
-                      version >= 4 ? "checksum" : "NULL", version >= 3 ? "policy" : "'learned'"));
+namespace {
+
+// Setting name -> column of the settings table (schema version 1 named the memory memory_h).
+std::string column_of(const std::string& setting) {
+  return setting == "memory" ? "memory_h" : setting;
+}
+
+}  // namespace
+
+std::optional<SettingsRow> read_settings(SQLite::Database& db, int version) {
+  const auto& fields = store_settings().fields();
+  std::string columns;
+  for (const auto& f : fields) {
+    if (!columns.empty()) columns += ", ";
+    columns += f.info.name == "policy" && version < 3 ? "'learned'" : column_of(f.info.name);
+  }
+  SQLite::Statement q(db, fmt::format("SELECT {}, {} FROM settings WHERE id = 1", columns,
+                                      version >= 4 ? "checksum" : "NULL"));
   if (!q.executeStep()) return std::nullopt;
-  Settings s;
-  s.regressor = q.getColumn(0).getString();
-  if (q.getColumn(1).isNull())
-    s.memory.reset();
-  else
-    s.memory = q.getColumn(1).getInt();
-  s.reset = q.getColumn(2).getString();
-  s.op_time_s = q.getColumn(3).getDouble();
-  s.seed = static_cast<std::uint64_t>(q.getColumn(4).getInt64());
-  std::optional<std::int64_t> sum;
-  if (!q.getColumn(5).isNull()) sum = q.getColumn(5).getInt64();
-  s.policy = q.getColumn(6).getString();
-  return std::pair{s, sum};
+  SettingsRow row;
+  int at = 0;
+  for (const auto& f : fields) {
+    const auto column = q.getColumn(at++);
+    // The column as the value a TOML file or an option would give.
+    row.values.emplace_back(f.info.name, column.isNull()      ? settings::Value("inf")
+                                         : column.isInteger() ? settings::Value(column.getInt64())
+                                         : column.isFloat()   ? settings::Value(column.getDouble())
+                                                            : settings::Value(column.getString()));
+  }
+  if (!q.getColumn(at).isNull()) row.checksum = q.getColumn(at).getInt64();
+  return row;
+}
+
+SettingsRow row_of(const Settings& settings) {
+  SettingsRow row;
+  for (const auto& f : store_settings().fields())
+    row.values.emplace_back(f.info.name, f.get(settings));
+  return row;
+}
+
+std::pair<Settings, std::vector<std::string>> settings_of(const SettingsRow& row) {
+  std::pair<Settings, std::vector<std::string>> out;
+  for (const auto& [name, value] : row.values)
+    if (auto ok = store_settings().set(out.first, name, value); !ok)
+      out.second.push_back(name + ": " + ok.error().message);
+  return out;
 }
 
 StoredRows read_rows(SQLite::Database& db, int version) {
@@ -163,10 +189,18 @@ std::uint32_t checksum(const MissionRow& r) {
   return crc32_of(fmt::to_string(text));
 }
 
-std::uint32_t checksum(const Settings& s) {
-  return crc32_of(fmt::format("settings\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", s.policy, s.regressor,
-                              s.memory ? std::to_string(*s.memory) : std::string("inf"), s.reset,
-                              s.op_time_s, s.seed));
+// Each value as schema version 4 first wrote it: text, whole numbers, doubles in fmt's shortest
+// exact form, H = inf as "inf".
+std::uint32_t checksum(const SettingsRow& row) {
+  std::string text = "settings";
+  for (const auto& [name, value] : row.values) {
+    text += '\x1f';
+    if (const auto* d = std::get_if<double>(&value.data))
+      text += fmt::format("{}", *d);
+    else
+      text += settings::to_text(value);
+  }
+  return crc32_of(text);
 }
 
 }  // namespace staygo::storage::rows

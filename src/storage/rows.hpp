@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/settings.hpp"
+
 namespace SQLite {
 class Database;
 }
@@ -57,10 +59,20 @@ struct StoredRows {
   std::vector<std::pair<std::int64_t, std::int64_t>> orphans;
 };
 
-// The settings row (id = 1) as stored (policy: schema >= 3, else learned), and its checksum
-// (schema >= 4, NULL before).
-std::optional<std::pair<Settings, std::optional<std::int64_t>>> read_settings(SQLite::Database& db,
-                                                                              int version);
+// The settings row (id = 1) as stored: every declared setting (store_settings()) under its
+// name, with the column's value as it is (NULL memory_h: "inf"; before schema 3 the policy is
+// learned), and its checksum (schema >= 4, NULL before).
+struct SettingsRow {
+  std::vector<std::pair<std::string, settings::Value>> values;  // in store_settings() order
+  std::optional<std::int64_t> checksum;
+};
+std::optional<SettingsRow> read_settings(SQLite::Database& db, int version);
+// The settings as the store writes them.
+SettingsRow row_of(const Settings& settings);
+// The stored values read through their declarations, and what is wrong with those that are
+// not within them ("memory: 0 is outside 1..1000000 or inf entries"; such a setting keeps its
+// default).
+std::pair<Settings, std::vector<std::string>> settings_of(const SettingsRow& row);
 
 // Reads every mission and visit of a store of schema `version` (1..4) as stored. Throws
 // SQLite::Exception.
@@ -72,6 +84,6 @@ MissionRow row_of(const MissionRecord& mission, std::int64_t id, const std::stri
 MissionRecord record_of(const MissionRow& row);
 
 std::uint32_t checksum(const MissionRow& mission);
-std::uint32_t checksum(const Settings& settings);
+std::uint32_t checksum(const SettingsRow& settings);
 
 }  // namespace staygo::storage::rows

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <stdexcept>
+#include <variant>
 
 #include "storage/rows.hpp"
 #include "storage/store.hpp"
@@ -89,7 +90,7 @@ void migrate_to_v4(SQLite::Database& db) {
   }
   if (const auto settings = rows::read_settings(db, 3)) {
     SQLite::Statement set(db, "UPDATE settings SET checksum = ? WHERE id = 1");
-    set.bind(1, static_cast<std::int64_t>(rows::checksum(settings->first)));
+    set.bind(1, static_cast<std::int64_t>(rows::checksum(*settings)));
     set.exec();
   }
   db.exec("PRAGMA user_version = 4");
@@ -105,18 +106,7 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   const bool created = version == 0;
   if (version == 0) {
     migrate_to_v1(db);
-    SQLite::Statement insert(db,
-                             "INSERT INTO settings (id, regressor, memory_h, reset, op_time_s, "
-                             "seed) VALUES (1, ?, ?, ?, ?, ?)");
-    insert.bind(1, settings.regressor);
-    if (settings.memory)
-      insert.bind(2, *settings.memory);
-    else
-      insert.bind(2);
-    insert.bind(3, settings.reset);
-    insert.bind(4, settings.op_time_s);
-    insert.bind(5, static_cast<std::int64_t>(settings.seed));
-    insert.exec();
+    write_settings(db, settings);
     version = 1;
   }
   // One function per version, applied in order.
@@ -125,11 +115,49 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   // A new store's policy, before the checksums of version 4 are computed over the settings.
   if (created && target >= 3) {
     SQLite::Statement policy(db, "UPDATE settings SET policy = ? WHERE id = 1");
-    policy.bind(1, settings.policy);
+    policy.bind(1, *store_settings().text(settings, "policy"));
     policy.exec();
   }
   if (version < 4 && target >= 4) migrate_to_v4(db);
   transaction.commit();
+}
+
+namespace {
+
+// Setting name -> column of the settings table.
+std::string column_of(const std::string& setting) {
+  return setting == "memory" ? "memory_h" : setting;
+}
+
+}  // namespace
+
+void write_settings(SQLite::Database& db, const Settings& settings) {
+  // The version-1 columns: the policy column comes with version 3 (migrate() sets it).
+  std::vector<settings::Field<Settings>> fields;
+  for (const auto& f : store_settings().fields())
+    if (f.info.name != "policy") fields.push_back(f);
+  std::string columns = "id";
+  std::string marks = "1";
+  for (const auto& f : fields) {
+    columns += ", " + column_of(f.info.name);
+    marks += ", ?";
+  }
+  SQLite::Statement insert(db,
+                           fmt::format("INSERT INTO settings ({}) VALUES ({})", columns, marks));
+  int at = 1;
+  for (const auto& f : fields) {
+    const settings::Value v = f.get(settings);
+    if (const auto* i = std::get_if<std::int64_t>(&v.data))
+      insert.bind(at, *i);
+    else if (const auto* d = std::get_if<double>(&v.data))
+      insert.bind(at, *d);
+    else if (f.info.infinite && settings::to_text(v) == "inf")
+      insert.bind(at);  // NULL: H = inf
+    else
+      insert.bind(at, settings::to_text(v));
+    ++at;
+  }
+  insert.exec();
 }
 
 }  // namespace staygo::storage::schema

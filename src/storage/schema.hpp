@@ -3,6 +3,8 @@
 // module (and its tests, which build old stores with the old code path).
 #include <string>
 
+#include "core/expected.hpp"
+
 namespace SQLite {
 class Database;
 }
@@ -23,6 +25,11 @@ int user_version(SQLite::Database& db);
 // writing `settings` when the store is new. Throws SQLite::Exception; the transaction rolls
 // back on failure, so a store is never left between versions.
 void migrate(SQLite::Database& db, int target, const Settings& settings);
+
+// The settings row: each setting under its declared name (store_settings()), but the memory H
+// in column memory_h (NULL: H = inf), the name schema version 1 gave it. Writes the version-1
+// columns (every setting but the policy). rows::read_settings reads them back.
+void write_settings(SQLite::Database& db, const Settings& settings);
 
 // Single steps, for migrate() and the tests: version n-1 -> n.
 void migrate_to_v1(SQLite::Database& db);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include "core/text.hpp"
 #include "storage/rows.hpp"
@@ -18,46 +19,56 @@
 
 namespace staygo::storage {
 
-Status validate(const Settings& settings) {
-  if (settings.policy != "learned" && settings.policy != "adaptive")
-    return Error{fmt::format("policy '{}' is not learned or adaptive", settings.policy)};
-  if (settings.regressor != "linear" && settings.regressor != "tree" &&
-      settings.regressor != "bayes")
-    return Error{fmt::format("regressor '{}' is not linear, tree or bayes", settings.regressor)};
-  if (settings.memory && *settings.memory < 1)
-    return Error{fmt::format("memory H = {} must be at least 1", *settings.memory)};
-  if (settings.reset != "none" && settings.reset != "reset1" && settings.reset != "reset2")
-    return Error{fmt::format("reset '{}' is not none, reset1 or reset2", settings.reset)};
-  if (!std::isfinite(settings.op_time_s) || settings.op_time_s < 0)
-    return Error{fmt::format("op_time_s = {} must be a time >= 0", settings.op_time_s)};
-  return Ok{};
+const settings::Schema<Settings>& store_settings() {
+  static const settings::Schema<Settings> schema = [] {
+    using policies::PolicyKind;
+    std::vector<settings::Field<Settings>> fields{settings::choice(
+        settings::Info{.name = "policy",
+                       .description = "The policy the store's missions are replayed through"},
+        &Settings::policy, {{"learned", PolicyKind::learned}, {"adaptive", PolicyKind::adaptive}})};
+    // The learner's own declarations, reached through the base.
+    for (const auto& f : policies::learner_settings().fields()) {
+      fields.push_back({f.info,
+                        [set = f.set](Settings& s, const settings::Value& v) {
+                          return set(static_cast<policies::LearnerSettings&>(s), v);
+                        },
+                        [get = f.get](const Settings& s) {
+                          return get(static_cast<const policies::LearnerSettings&>(s));
+                        }});
+    }
+    return settings::Schema<Settings>{"store", std::move(fields)};
+  }();
+  return schema;
 }
 
 std::string describe(const Settings& settings) {
-  if (settings.policy == "adaptive") return "adaptive";
-  return fmt::format("{}, H = {}, {}, opT = {} s", settings.regressor,
-                     settings.memory ? std::to_string(*settings.memory) : std::string("inf"),
-                     settings.reset, settings.op_time_s);
+  if (settings.policy == policies::PolicyKind::adaptive) return "adaptive";
+  return policies::describe(settings);
 }
 
 namespace {
 
-std::string sqlite_message(const std::exception& e) {
+// SQLite's failure in words and as a code (not a database and corrupt are both "corrupt":
+// the file is not a store this build can trust).
+std::pair<ErrorCode, std::string> sqlite_failure(const std::exception& e) {
   if (const auto* s = dynamic_cast<const SQLite::Exception*>(&e)) {
     switch (s->getErrorCode()) {
       case SQLITE_NOTADB:
-        return "not a SQLite database";
+        return {ErrorCode::store_corrupt, "not a SQLite database"};
       case SQLITE_CORRUPT:
-        return fmt::format("the database is corrupt ({})", e.what());
+        return {ErrorCode::store_corrupt, fmt::format("the database is corrupt ({})", e.what())};
       case SQLITE_CANTOPEN:
-        return fmt::format("cannot open ({})", e.what());
+        return {ErrorCode::io_error, fmt::format("cannot open ({})", e.what())};
       case SQLITE_READONLY:
-        return fmt::format("the file is read-only ({})", e.what());
+        return {ErrorCode::io_error, fmt::format("the file is read-only ({})", e.what())};
+      case SQLITE_IOERR:
+      case SQLITE_FULL:
+        return {ErrorCode::io_error, e.what()};
       default:
         break;
     }
   }
-  return e.what();
+  return {ErrorCode::internal, e.what()};
 }
 
 bool is_busy(const std::exception& e) {
@@ -74,9 +85,11 @@ std::string where(const MissionRecord& m) {
 Error Store::failure(const std::exception& e, const std::string& doing) const {
   if (is_busy(e))
     return Error{
+        ErrorCode::store_locked,
         fmt::format("{}: the store is locked by another process (waited {:.1f} s while {})", path_,
                     busy_timeout_ms_ / 1000.0, doing)};
-  return Error{fmt::format("{}: {} while {}", path_, sqlite_message(e), doing)};
+  const auto [code, what] = sqlite_failure(e);
+  return Error{code, fmt::format("{}: {} while {}", path_, what, doing)};
 }
 
 Store::Store(Store&&) noexcept = default;
@@ -86,8 +99,12 @@ Store::~Store() = default;
 namespace {
 
 // Error kinds, so a caller can tell a locked store from a corrupt or foreign one.
-Error corrupt_error(std::string message) { return Error{std::move(message)}; }
-Error foreign_error(std::string message) { return Error{std::move(message)}; }
+Error corrupt_error(std::string message) {
+  return Error{ErrorCode::store_corrupt, std::move(message)};
+}
+Error foreign_error(std::string message) {
+  return Error{ErrorCode::store_foreign, std::move(message)};
+}
 
 // Looks at the file's header before SQLite opens it (read-only opens): an empty file, a file
 // that is not SQLite or a SQLite database of another program is refused without SQLite ever
@@ -98,7 +115,8 @@ Status check_header(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     return foreign_error(fmt::format("{}: a directory, not a staygo store", path));
   const auto size = std::filesystem::file_size(path, ec);
-  if (ec) return Error{fmt::format("{}: cannot read ({})", path, ec.message())};
+  if (ec)
+    return Error{ErrorCode::io_error, fmt::format("{}: cannot read ({})", path, ec.message())};
   if (size == 0)
     return foreign_error(
         fmt::format("{}: an empty file, not a staygo store; left untouched", path));
@@ -186,10 +204,10 @@ Expected<Store> Store::open_internal(const std::string& path, const OpenOptions&
   std::error_code ec;
   const bool exists = !in_memory && std::filesystem::exists(path, ec);
   if (!in_memory && !exists && options.mode != OpenMode::create_if_missing)
-    return Error{fmt::format("{}: no such store", path)};
+    return Error{ErrorCode::not_found, fmt::format("{}: no such store", path)};
   if (!exists && !store.read_only_) {
-    if (auto valid = validate(options.settings_for_new); !valid)
-      return Error{fmt::format("{}: settings: {}", path, valid.error().message)};
+    if (auto valid = store_settings().validate(options.settings_for_new); !valid)
+      return valid.error().prefixed(path + ": settings");
   }
   if (store.read_only_ && !in_memory)
     if (auto header = check_header(path); !header) return header.error();
@@ -212,9 +230,11 @@ Expected<Store> Store::open_internal(const std::string& path, const OpenOptions&
       return foreign_error(
           fmt::format("{}: a SQLite database but not a staygo store; left untouched", path));
     if (version > kSchemaVersion)
-      return Error{fmt::format(
-          "{}: schema version {} is newer than this staygo supports ({}); upgrade staygo", path,
-          version, kSchemaVersion)};
+      return Error{
+          ErrorCode::store_newer,
+          fmt::format(
+              "{}: schema version {} is newer than this staygo supports ({}); upgrade staygo", path,
+              version, kSchemaVersion)};
     if (version == 0 && store.read_only_)
       return foreign_error(
           fmt::format("{}: an empty SQLite database, not a staygo store; left untouched", path));
@@ -233,10 +253,12 @@ Expected<Store> Store::open_internal(const std::string& path, const OpenOptions&
       if (version < kSchemaVersion) schema::migrate(db, kSchemaVersion, options.settings_for_new);
     }
     store.version_ = schema::user_version(db);
-    auto settings = rows::read_settings(db, store.version_);
-    if (!settings) return corrupt_error(fmt::format("{}: the store has no settings row", path));
-    store.settings_ = settings->first;
-    store.settings_checksum_ = settings->second;
+    const auto row = rows::read_settings(db, store.version_);
+    if (!row) return corrupt_error(fmt::format("{}: the store has no settings row", path));
+    // Through the declarations: a value outside them is a problem of meaning (audit()).
+    std::tie(store.settings_, store.settings_problems_) = rows::settings_of(*row);
+    store.settings_checksum_ = row->checksum;
+    store.settings_row_checksum_ = rows::checksum(*row);
   } catch (const std::exception& e) {
     return store.failure(e, "opening");
   }
@@ -261,9 +283,8 @@ std::string Store::problem_summary() const {
 Expected<std::vector<Problem>> Store::audit() const {
   try {
     std::vector<Problem> out;
-    if (auto valid = validate(settings_); !valid)
-      out.push_back({std::nullopt, "settings", valid.error().message});
-    if (version_ >= 4 && (!settings_checksum_ || *settings_checksum_ != rows::checksum(settings_)))
+    for (const auto& what : settings_problems_) out.push_back({std::nullopt, "settings", what});
+    if (version_ >= 4 && (!settings_checksum_ || *settings_checksum_ != settings_row_checksum_))
       out.push_back(
           {std::nullopt, "settings", "they do not match their checksum (changed outside staygo)"});
     const auto stored = rows::read_rows(*db_, version_);
@@ -555,10 +576,12 @@ Status Store::integrity_check() const {
       const std::string line = q.getColumn(0).getString();
       if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
     }
-    if (!problems.empty()) return Error{fmt::format("{}: integrity_check: {}", path_, problems)};
+    if (!problems.empty())
+      return corrupt_error(fmt::format("{}: integrity_check: {}", path_, problems));
     auto meaning = audit();
     if (!meaning) return meaning.error();
-    if (!meaning->empty()) return Error{fmt::format("{}: {}", path_, meaning->front().message())};
+    if (!meaning->empty())
+      return corrupt_error(fmt::format("{}: {}", path_, meaning->front().message()));
     return Ok{};
   } catch (const std::exception& e) {
     return failure(e, "checking integrity");

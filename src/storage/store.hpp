@@ -22,6 +22,7 @@
 
 #include "core/expected.hpp"
 #include "policies/policy.hpp"
+#include "policies/policy_settings.hpp"
 
 namespace SQLite {
 class Database;
@@ -29,22 +30,20 @@ class Database;
 
 namespace staygo::storage {
 
-// The learned policy's configuration, fixed when a store is created (the stored missions are
-// replayed through it, so changing it later would rewrite the past). Defaults: the paper's
-// chosen configuration.
-struct Settings {
-  std::string policy = "learned";  // learned | adaptive (schema version 3 on)
-  std::string regressor = "tree";  // linear | tree | bayes
-  std::optional<int> memory = 12;  // H: entries kept per (poi, hour); nullopt = infinite
-  std::string reset = "reset1";    // none | reset1 | reset2
-  double op_time_s = 1800;         // opT: how far past takeoff the estimates reach
-  std::uint64_t seed = 0;          // seeds reset2's Isolation Forest
+// The settings a store is created with and keeps (the stored missions are replayed through
+// them, so changing them later would rewrite the past): which learning policy, and the learned
+// policy's settings (policies/policy_settings.hpp). Written and read back through their
+// declarations (store_settings()): a stored value outside its range is refused with the words
+// the setup TOML and the command line use.
+struct Settings : policies::LearnerSettings {
+  // learned | adaptive: the policies that learn from a store (schema version 3 on).
+  policies::PolicyKind policy = policies::PolicyKind::learned;
 
   bool operator==(const Settings&) const = default;
 };
-// Checks the names and ranges; errors name the field.
-Status validate(const Settings& settings);
-// "tree, H = 12, reset1, opT = 1800 s".
+// policy (learned or adaptive), then the learner's settings.
+const settings::Schema<Settings>& store_settings();
+// "tree, H = 12, reset1, opT = 1800 s", or "adaptive".
 std::string describe(const Settings& settings);
 
 struct MissionRecord {
@@ -158,7 +157,9 @@ class Store {
   int busy_timeout_ms_ = 0;
   int version_ = 0;
   bool read_only_ = false;
-  std::optional<std::int64_t> settings_checksum_;
+  std::optional<std::int64_t> settings_checksum_;  // as stored
+  std::uint32_t settings_row_checksum_ = 0;        // of the settings row as read
+  std::vector<std::string> settings_problems_;     // stored values outside their declarations
   std::vector<Problem> problems_;
   std::unique_ptr<SQLite::Database> db_;
 };

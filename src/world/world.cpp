@@ -67,7 +67,8 @@ Expected<World> load_world(const std::string& name_or_path, const mission::Plan&
   }
   std::error_code ec;
   if (!std::filesystem::exists(name_or_path, ec))
-    return Error{fmt::format("{}: cannot open the world file (built-in worlds: {})", name_or_path,
+    return Error{ErrorCode::not_found,
+                 fmt::format("{}: cannot open the world file (built-in worlds: {})", name_or_path,
                              fmt::join(builtin_world_names(), ", "))};
   auto text = read_input_file(name_or_path, "world");
   if (!text) return text.error();

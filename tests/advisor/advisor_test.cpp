@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
+#include <stdexcept>
 
 #include "../storage/store_fixtures.hpp"
 #include "advisor/advisor.hpp"
@@ -34,8 +36,10 @@ struct PaperSetup {
   sim::MissionSetup setup{plan, *model, mission::TaskTimes{}};
 };
 
-policies::LearnedConfig config_of(const Settings& s) {
-  return {s.regressor, s.memory, *policies::parse_reset_method(s.reset), s.op_time_s, s.seed};
+std::unique_ptr<policies::LearnedPolicy> learned(const Settings& s) {
+  auto made = policies::LearnedPolicy::make(s);
+  if (!made) throw std::logic_error(made.error().message);
+  return std::move(*made);
 }
 
 void expect_same_p(double advisor_p, double policy_p, const std::string& where) {
@@ -46,7 +50,7 @@ void expect_same_p(double advisor_p, double policy_p, const std::string& where) 
   }
 }
 
-class AdvisorMatchesLearnedPolicy : public ::testing::TestWithParam<std::string> {};
+class AdvisorMatchesLearnedPolicy : public ::testing::TestWithParam<learning::ResetMethod> {};
 
 TEST_P(AdvisorMatchesLearnedPolicy, DecisionsEstimatesResetsAndMemory) {
   TempDir dir;
@@ -61,7 +65,8 @@ TEST_P(AdvisorMatchesLearnedPolicy, DecisionsEstimatesResetsAndMemory) {
   options.settings_for_new.seed = 77;
   auto advisor = Advisor::open(path, options);
   ASSERT_TRUE(advisor) << advisor.error().message;
-  policies::LearnedPolicy reference(config_of(advisor->settings()));
+  auto owned_reference = learned(advisor->settings());
+  policies::LearnedPolicy& reference = *owned_reference;
 
   int resets = 0;
   int goes = 0;
@@ -118,7 +123,8 @@ TEST_P(AdvisorMatchesLearnedPolicy, DecisionsEstimatesResetsAndMemory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Resets, AdvisorMatchesLearnedPolicy,
-                         ::testing::Values("reset1", "reset2"));
+                         ::testing::Values(learning::ResetMethod::reset1,
+                                           learning::ResetMethod::reset2));
 
 TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
   TempDir dir;
@@ -128,7 +134,8 @@ TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
   const auto trace = world::generate_trace(*world, 5);
   const sim::CampaignRequest request{8 * 3600.0, 5, world->day_count() - 1, 0};
 
-  policies::LearnedPolicy reference(policies::LearnedConfig{});
+  auto owned_reference = learned(Settings{});
+  policies::LearnedPolicy& reference = *owned_reference;
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
   auto advisor = Advisor::open(dir.file("run.db"));
   ASSERT_TRUE(advisor);
@@ -165,7 +172,7 @@ TEST(AdvisorAdaptive, AcrossReopeningsTheAdvisorDecidesAsTheSimulator) {
   ASSERT_TRUE(world) << world.error().message;
   const auto trace = world::generate_trace(*world, 4);
   OpenOptions options;
-  options.settings_for_new.policy = "adaptive";
+  options.settings_for_new.policy = policies::PolicyKind::adaptive;
   auto advisor = Advisor::open(path, options);
   ASSERT_TRUE(advisor) << advisor.error().message;
   policies::AdaptivePolicy reference;
@@ -178,7 +185,7 @@ TEST(AdvisorAdaptive, AcrossReopeningsTheAdvisorDecidesAsTheSimulator) {
     if (day == 9 || day == 21 || day == 22 || day == 33) {
       auto reopened = Advisor::open(path);  // no options: the store says adaptive
       ASSERT_TRUE(reopened) << reopened.error().message;
-      EXPECT_EQ(reopened->settings().policy, "adaptive");
+      EXPECT_EQ(reopened->settings().policy, policies::PolicyKind::adaptive);
       EXPECT_TRUE(reopened->warnings().empty());
       advisor = std::move(reopened);
     }
@@ -224,7 +231,7 @@ TEST(AdvisorAdaptive, ACampaignThroughTheStoreMatchesTheAdaptivePolicy) {
   policies::AdaptivePolicy reference;
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
   OpenOptions options;
-  options.settings_for_new.policy = "adaptive";
+  options.settings_for_new.policy = policies::PolicyKind::adaptive;
   auto advisor = Advisor::open(dir.file("run.db"), options);
   ASSERT_TRUE(advisor);
   const auto got = sim::run_campaign(paper.setup, *world, trace, advisor->policy(), request);
@@ -255,7 +262,7 @@ TEST(AdvisorEstimates, TreeEstimatesAreTheFrequenciesOfTheLastHEntries) {
   const sim::MissionSetup setup(plan, *model, mission::TaskTimes{});
   OpenOptions options;
   options.settings_for_new.memory = 3;
-  options.settings_for_new.reset = "none";
+  options.settings_for_new.reset = learning::ResetMethod::none;
   auto advisor = Advisor::open(dir.file("freq.db"), options);
   ASSERT_TRUE(advisor);
 

@@ -189,7 +189,7 @@ TEST_F(FlyCli, AdaptiveWithAStoreMatchesSimulateAndIsRecorded) {
   expect_same(nlohmann::json::parse(sim.out), nlohmann::json::parse(fly.out));
   auto store = staygo::storage::Store::open(db);
   ASSERT_TRUE(store.has_value());
-  EXPECT_EQ(store->settings().policy, "adaptive");
+  EXPECT_EQ(store->settings().policy, staygo::policies::PolicyKind::adaptive);
   auto missions = store->missions();
   ASSERT_TRUE(missions.has_value());
   ASSERT_EQ(missions->size(), 7u);

@@ -215,6 +215,52 @@ def test_errors_carry_the_cli_messages(cli_fails):
         staygo.Setup.from_toml("no-such-setup.toml")
 
 
+def test_keywords_are_checked_by_the_settings_declarations(cli_fails, tmp_path):
+    """proc_time= is [mission] proc_time_s's declaration: Python, the CLI's --proc-time and a
+    setup TOML refuse the same bad value with the same words; only where it came from (the
+    option, or file:line and the setting) is said differently."""
+    declared = {(s["section"], s["name"]): s for s in staygo.settings()}
+    proc = declared[("mission", "proc_time_s")]
+    assert proc["keyword"] == "proc_time" and proc["unit"] == "s"
+    assert proc["default"] == "10"  # paper-setup §5's procT, as staygo simulate --help says
+    paper = open(os.path.join(SOURCE_DIR, "config", "paper.toml")).read()
+    assert "proc_time_s = 10.0" in paper
+    for bad_python, bad_text in [(-1, "-1"), (86400.5, "86400.5"), (float("nan"), "nan"),
+                                 (1e308, "1e308")]:
+        with pytest.raises(ValueError) as e:
+            staygo.simulate("wait", proc_time=bad_python)
+        from_python = str(e.value)
+        assert from_python == cli_fails("simulate", "--policy", "wait", "--proc-time", bad_text)
+        assert from_python.startswith("--proc-time: ")
+        words = from_python.removeprefix("--proc-time: ")
+        assert proc["range"] in words  # the declared range, "[0, 86400] s"
+        if bad_text == "nan":
+            continue  # TOML's nan is a float, the CLI's and Python's a word: quoted there
+        toml = tmp_path / "setup.toml"
+        toml.write_text(paper.replace("proc_time_s = 10.0", f"proc_time_s = {bad_text}"))
+        line = paper[:paper.index("proc_time_s = 10.0")].count("\n") + 1
+        with pytest.raises(ValueError) as t:
+            staygo.Setup.from_toml(str(toml))
+        assert str(t.value) == f"{toml}:{line}: mission.proc_time_s: {words}"
+    # A learner's setting through Advisor.open: the same declaration as --memory.
+    with pytest.raises(ValueError) as e:
+        staygo.Advisor.open(tmp_path / "new.db", memory=0)
+    assert str(e.value) == cli_fails("run", "--policy", "learned", "--memory", "0")
+    assert not (tmp_path / "new.db").exists()
+
+
+def test_settings_read_back_under_their_declared_names(tmp_path):
+    paper = staygo.Setup.paper()
+    assert paper.learner == {"regressor": "tree", "memory": 12, "reset": "reset1",
+                             "op_time_s": 1800.0, "seed": 0}
+    options = paper.options()
+    assert options["proc_time"] == 10.0 and options["plan"] == "paper"
+    assert options["profile"] == "guided" and "calibration" not in options
+    with staygo.Advisor.open(tmp_path / "h.db", memory="inf", regressor="bayes") as a:
+        assert a.settings == {"policy": "learned", "regressor": "bayes", "memory": "inf",
+                              "reset": "reset1", "op_time_s": 1800.0, "seed": 0}
+
+
 def test_errors_from_python_policies():
     with pytest.raises(ValueError, match="'wait' or 'go'"):
         staygo.simulate(lambda v: "stay")

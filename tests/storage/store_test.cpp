@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <tuple>
 
 #include "storage/schema.hpp"
 #include "storage/store.hpp"
@@ -22,11 +23,11 @@ using testing::fixtures::TempDir;
 TEST(Store, RoundTripKeepsEveryField) {
   TempDir dir;
   Settings settings;
-  settings.regressor = "bayes";
+  settings.regressor = learning::RegressorKind::bayes;
   settings.memory.reset();
-  settings.reset = "reset2";
+  settings.reset = learning::ResetMethod::reset2;
   settings.op_time_s = 900;
-  settings.seed = 0xFFFFFFFFFFFFFFF0ULL;  // survives the int64 column
+  settings.seed = 0x7FFFFFFFFFFFFFF0ULL;  // the largest seeds fit the int64 column
   OpenOptions options;
   options.settings_for_new = settings;
   auto store = Store::open(dir.file("a.db"), options);
@@ -141,7 +142,7 @@ TEST(Store, MigratesAVersion1StoreKeepingItsData) {
   EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_EQ(store->settings().memory, std::optional<int>(8));
   EXPECT_TRUE(store->problems().empty());
-  EXPECT_EQ(store->settings().policy, "learned");
+  EXPECT_EQ(store->settings().policy, policies::PolicyKind::learned);
   auto missions = store->missions();
   ASSERT_TRUE(missions);
   ASSERT_EQ(missions->size(), 1u);
@@ -168,7 +169,7 @@ TEST(Store, MigratesAVersion2StoreToTheLearnedPolicyAndKeepsItsMissions) {
   TempDir dir;
   const auto path = dir.file("v2.db");
   Settings settings;
-  settings.reset = "reset2";
+  settings.reset = learning::ResetMethod::reset2;
   {
     // The version-2 code path: a store as the build before the adaptive policy wrote it.
     SQLite::Database db(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
@@ -186,8 +187,8 @@ TEST(Store, MigratesAVersion2StoreToTheLearnedPolicyAndKeepsItsMissions) {
   auto store = Store::open(path);
   ASSERT_TRUE(store) << store.error().message;
   EXPECT_EQ(store->schema_version(), kSchemaVersion);
-  EXPECT_EQ(store->settings().policy, "learned");
-  EXPECT_EQ(store->settings().reset, "reset2");
+  EXPECT_EQ(store->settings().policy, policies::PolicyKind::learned);
+  EXPECT_EQ(store->settings().reset, learning::ResetMethod::reset2);
   auto missions = store->missions();
   ASSERT_TRUE(missions);
   ASSERT_EQ(missions->size(), 1u);
@@ -204,15 +205,17 @@ TEST(Store, MigratesAVersion2StoreToTheLearnedPolicyAndKeepsItsMissions) {
 TEST(Store, ANewStoreKeepsItsPolicy) {
   TempDir dir;
   OpenOptions options;
-  options.settings_for_new.policy = "adaptive";
+  options.settings_for_new.policy = policies::PolicyKind::adaptive;
   ASSERT_TRUE(Store::open(dir.file("a.db"), options));
   auto reopened = Store::open(dir.file("a.db"));  // the stored policy wins over the default
   ASSERT_TRUE(reopened);
-  EXPECT_EQ(reopened->settings().policy, "adaptive");
-  options.settings_for_new.policy = "tree";
+  EXPECT_EQ(reopened->settings().policy, policies::PolicyKind::adaptive);
+  // A policy that does not learn from a store is refused as the declaration says.
+  options.settings_for_new.policy = policies::PolicyKind::wait;
   auto bad = Store::open(dir.file("b.db"), options);
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.error().message.find("policy 'tree'"), std::string::npos) << bad.error().message;
+  EXPECT_EQ(bad.error().message,
+            dir.file("b.db") + ": settings: policy: 'wait' is not one of learned | adaptive");
 }
 
 TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
@@ -233,6 +236,7 @@ TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
         store.error().message.find(fmt::format("schema version {} is newer", kSchemaVersion + 1)),
         std::string::npos)
         << store.error().message;
+    EXPECT_EQ(store.error().code, ErrorCode::store_newer);
     EXPECT_EQ(file_bytes(path), bytes);
   }
 }
@@ -249,13 +253,15 @@ TEST(Store, RefusesFilesThatAreNotStoresAndNeverOverwritesThem) {
     SQLite::Database db(foreign, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
     db.exec("CREATE TABLE t (x); INSERT INTO t VALUES (1)");
   }
-  for (const auto& [path, what] : {std::pair{garbage, std::string("not a SQLite database")},
-                                   std::pair{foreign, std::string("not a staygo store")}}) {
+  for (const auto& [path, what, code] :
+       {std::tuple{garbage, std::string("not a SQLite database"), ErrorCode::store_corrupt},
+        std::tuple{foreign, std::string("not a staygo store"), ErrorCode::store_foreign}}) {
     const auto bytes = file_bytes(path);
     auto store = Store::open(path);
     ASSERT_FALSE(store) << path;
     EXPECT_NE(store.error().message.find(what), std::string::npos) << store.error().message;
     EXPECT_NE(store.error().message.find(path), std::string::npos);
+    EXPECT_EQ(store.error().code, code) << to_string(store.error().code);
     EXPECT_EQ(file_bytes(path), bytes);
   }
 }
@@ -284,6 +290,8 @@ TEST(Store, ReportsACorruptStoreAndLeavesItAlone) {
   auto store = Store::open(path);
   ASSERT_FALSE(store);
   EXPECT_NE(store.error().message.find("corrupt"), std::string::npos) << store.error().message;
+  // A caller tells corrupt from locked by the code, not the text.
+  EXPECT_EQ(store.error().code, ErrorCode::store_corrupt) << to_string(store.error().code);
   EXPECT_EQ(file_bytes(path), bytes);
 }
 
@@ -302,6 +310,7 @@ TEST(Store, ALockedStoreIsWaitedForThenReported) {
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("locked by another process"), std::string::npos)
       << r.error().message;
+  EXPECT_EQ(r.error().code, ErrorCode::store_locked) << to_string(r.error().code);
   holder.exec("ROLLBACK");
   EXPECT_TRUE(store->insert_mission(make_mission(0, 8 * 3600.0, 3, 0)));
 }
@@ -313,17 +322,53 @@ TEST(Store, MustExistDoesNotCreate) {
   auto store = Store::open(dir.file("none.db"), options);
   ASSERT_FALSE(store);
   EXPECT_NE(store.error().message.find("no such store"), std::string::npos);
+  EXPECT_EQ(store.error().code, ErrorCode::not_found);
   EXPECT_FALSE(std::filesystem::exists(dir.file("none.db")));
 }
 
 TEST(Store, RejectsBadSettingsForANewStore) {
   TempDir dir;
   OpenOptions options;
-  options.settings_for_new.regressor = "forest";
+  options.settings_for_new.memory = 0;
   auto store = Store::open(dir.file("s.db"), options);
   ASSERT_FALSE(store);
-  EXPECT_NE(store.error().message.find("regressor 'forest'"), std::string::npos);
+  EXPECT_EQ(store.error().message,
+            dir.file("s.db") + ": settings: memory: 0 is outside 1..1000000 or inf entries");
   EXPECT_FALSE(std::filesystem::exists(dir.file("s.db")));
+}
+
+TEST(Store, RefusesStoredSettingsOutsideTheirDeclarations) {
+  TempDir dir;
+  const auto path = dir.file("edited.db");
+  ASSERT_TRUE(Store::open(path));
+  for (const auto& [edit, message] : std::vector<std::pair<std::string, std::string>>{
+           {"UPDATE settings SET memory_h = 0", "memory: 0 is outside 1..1000000 or inf entries"},
+           {"UPDATE settings SET regressor = 'tre'",
+            "regressor: 'tre' is not one of linear | tree | bayes (did you mean 'tree'?)"},
+           {"UPDATE settings SET op_time_s = -5", "op_time_s: -5 is outside [0, 86400] s"},
+           {"UPDATE settings SET memory_h = 2.5",
+            "memory: 2.5 is not a whole number (expected 1..1000000 or inf entries)"}}) {
+    {
+      SQLite::Database db(path, SQLite::OPEN_READWRITE);
+      db.exec("UPDATE settings SET regressor = 'tree', memory_h = 12, op_time_s = 1800");
+      db.exec(edit);
+    }
+    // Refused for writing, with the declaration's words; read-only, it is a problem of meaning.
+    auto store = Store::open(path);
+    ASSERT_FALSE(store) << edit;
+    EXPECT_EQ(store.error().code, ErrorCode::store_corrupt) << edit;
+    EXPECT_NE(store.error().message.find(path + ": 2 problems (settings: " + message + "; ...)"),
+              std::string::npos)
+        << store.error().message;
+    OpenOptions read_only;
+    read_only.mode = OpenMode::read_only;
+    auto read = Store::open(path, read_only);
+    ASSERT_TRUE(read) << read.error().message;
+    ASSERT_EQ(read->problems().size(), 2u) << edit;
+    EXPECT_EQ(read->problems()[0].message(), "settings: " + message);
+    EXPECT_EQ(read->problems()[1].message(),
+              "settings: they do not match their checksum (changed outside staygo)");
+  }
 }
 
 }  // namespace
