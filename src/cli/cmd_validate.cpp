@@ -4,11 +4,12 @@
 #include <fstream>
 #include <iostream>
 
-#include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
+#include "cli/settings_options.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
+#include "mission/task_settings.hpp"
 #include "sim/validation.hpp"
 
 namespace staygo::cli {
@@ -82,10 +83,12 @@ const Registration registration{
           ->check(CLI::IsMember({"v1", "v2"}));
       app.add_option("--params", o->params_file, "ArduPilot parameter file");
       add_flight_model_options(app, o->flight);
+      // Each value is a procT: checked by [mission] proc_time_s's declaration.
+      const auto& proc = mission::task_time_settings().find("proc_time_s")->info;
       app.add_option("--proc-time", o->proc_s,
-                     "procT values, seconds (v1: default 8 10 12; v2: 10)")
+                     "procT values, comma-separated (v1: default 8,10,12; v2: 10)")
           ->delimiter(',')
-          ->check(finite_number(0.0, 86400.0));
+          ->check(declared_value(proc));
       app.add_option("--timeline", o->timeline_file, "Write the (first) timeline to this CSV");
       app.add_flag("--json", o->json, "Print JSON instead of text");
       return [o] { return run_validate(*o); };

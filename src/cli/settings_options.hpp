@@ -39,6 +39,23 @@ CLI::Option* add_setting(CLI::App& app, const settings::Schema<S>& schema, S& ta
   return opt;
 }
 
+// A check of one option value (or each element of a list option) by a declaration, for an
+// option that is not itself a setting but takes its values (validate's --proc-time list takes
+// procT values): the declaration's words, "-1 is outside [0, 86400] s".
+inline CLI::Validator declared_value(const settings::Info& info) {
+  return CLI::Validator(
+      [info](std::string& text) -> std::string {
+        const settings::Value value(text);
+        if (info.kind == settings::Kind::number || info.kind == settings::Kind::numbers) {
+          if (auto ok = settings::check_number(info, value); !ok) return ok.error().message;
+        } else if (auto ok = settings::check_count(info, value); !ok) {
+          return ok.error().message;
+        }
+        return {};
+      },
+      info.range_text());
+}
+
 // A setting whose struct is only known after parsing (reproduce's --traces over the setup
 // file's): the option's text is checked at once against the declaration and kept in `text`,
 // to be applied later with Schema::set (which then cannot fail).

@@ -181,7 +181,12 @@ TEST(Cli, HeldOutSweepFindsAreRefusedNamingTheOptionOrCommand) {
       {"simulate --policy go --sense-time 1e308", "--sense-time"},
       {"simulate --policy go --action-time inf", "--action-time"},
       {"run --policy learned --traces 0-0 --days 0-1 --op-time nan", "--op-time"},
-      {"validate v1 --proc-time 8,nan", "--proc-time"},
+      // Each value by [mission] proc_time_s's declaration: simulate's --proc-time's words.
+      {"validate v1 --proc-time 8,nan",
+       "--proc-time: 'nan' is not a finite number (expected [0, 86400] s)"},
+      {"simulate --policy go --proc-time nan",
+       "--proc-time: 'nan' is not a finite number (expected [0, 86400] s)"},
+      {"validate v2 --proc-time 86401", "--proc-time: 86401 is outside [0, 86400] s"},
   };
   for (const auto& [args, names] : cases) {
     const auto out = run(args);
