@@ -133,7 +133,8 @@ def setup_cases(c, src):
         "unknown key": scen.replace('start = "08:00"', 'start = "08:00"\nduration = 5'),
         "misspelt key": scen.replace('boundary = "12:00"', 'boundery = "12:00"'),
         "start and boundary": scen.replace('start = "08:00"', 'start = "08:00"\nboundary = "12:00"'),
-        "neither": scen.replace('start = "08:00"\n', ""),
+        # The whole line (paper.toml comments it): a scenario with neither start nor boundary.
+        "neither": "".join(l for l in scen.splitlines(True) if not l.startswith('start = "08:00"')),
         "no name": scen.replace('name = "out"\n', ""),
         "name empty": scen.replace('name = "out"', 'name = ""'),
         "name number": scen.replace('name = "out"', "name = 5"),
