@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/text.hpp"
+
 namespace py = pybind11;
 
 namespace staygo::python {
@@ -47,8 +49,11 @@ void apply_options(CLI::App& app, const py::dict& options, const std::string& wh
       throw py::value_error(
           fmt::format("{}: unknown option '{}' (options: {})", what, name, fmt::join(known, ", ")));
     }
+    auto text = option_text(value);
+    // As the staygo command refuses "--plan ''" (cli/main.cpp): an empty value is never meant.
+    if (trim(text).empty()) throw py::value_error(fmt::format("{}: an empty value", option));
     args.push_back(option);
-    args.push_back(option_text(value));
+    args.push_back(std::move(text));
   }
   std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
   try {

@@ -242,6 +242,10 @@ def test_keywords_are_checked_by_the_settings_declarations(cli_fails, tmp_path):
         with pytest.raises(ValueError) as t:
             staygo.Setup.from_toml(str(toml))
         assert str(t.value) == f"{toml}:{line}: mission.proc_time_s: {words}"
+    # An empty value, as the CLI refuses it (not "'': cannot open the plan file").
+    with pytest.raises(ValueError) as e:
+        staygo.simulate("wait", plan="")
+    assert str(e.value) == cli_fails("simulate", "--policy", "wait", "--plan", "")
     # A learner's setting through Advisor.open: the same declaration as --memory.
     with pytest.raises(ValueError) as e:
         staygo.Advisor.open(tmp_path / "new.db", memory=0)
