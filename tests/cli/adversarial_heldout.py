@@ -82,15 +82,18 @@ def setup_cases(c, src):
             add(f"{key} = {bad}", replace_value(key, bad))
         for bad in ["-1", "-0.5", '"10"', "true", "[]", "{}", "1e308", "2026-01-01"]:
             add(f"{key} = {bad}", replace_value(key, bad), "bench" if key == "op_time_s" else "reproduce")
+    # 2^63-1 is a valid seed (the store and TOML keep 64-bit integers): only a bad traces count.
     for key in ["traces", "seed"]:
-        for bad in ["2.5", "-1", '"20"', "true", "nan", "inf", "1e3", "0x7fffffffffffffff",
-                    "9223372036854775807"] + (["0", "4294967297"] if key == "traces" else ["-5"]):
+        for bad in ["2.5", "-1", '"20"', "true", "nan", "inf", "1e3"] + (
+                ["0", "4294967297", "0x7fffffffffffffff", "9223372036854775807"]
+                if key == "traces" else ["-5"]):
             add(f"{key} = {bad}", replace_value(key, bad))
     for key, bads in {
         "plan": ['"no-such-plan.csv"', "5", '""', '"paperr"'],
         "profile": ['"guide"', '"AUTO "', "1", '""'],
         "regressor": ['"tre"', '"forest"', "3", '""'],
-        "memory": ['"0"', '"-1"', '"abc"', '"4294967308"', '"nan"', '"1.5"', "12", '""', '"infinity"'],
+        # A whole number is a valid H (memory = 12 as "12"): not among the bad ones.
+        "memory": ['"0"', '"-1"', '"abc"', '"4294967308"', '"nan"', '"1.5"', '""', '"infinity"'],
         "reset": ['"reset3"', '"rest1"', "1", '""'],
         "stable": ['"stabel"', '"no-such-world.toml"', "1"],
         "changing": ['"chaging"', "[]"],
@@ -99,7 +102,7 @@ def setup_cases(c, src):
         for bad in bads:
             add(f"{key} = {bad}", replace_value(key, bad))
     for key, bads in {
-        "memories": ['["8", "0"]', '["8", "x"]', "[8, 12]", '"8"', '["4294967304"]', "[]", '["-3"]'],
+        "memories": ['["8", "0"]', '["8", "x"]', '"8"', '["4294967304"]', "[]", '["-3"]'],
         "proc_times_s": ["[2, nan]", "[2, inf]", "[2, -4]", '["2"]', "2", "[]", "[1e400]", "[[2]]"],
     }.items():
         for bad in bads:
