@@ -56,7 +56,11 @@ def _split_policy(policy, options):
 
 @dataclass
 class Mission:
-    """One simulated mission: its time, decisions and timeline (staygo simulate)."""
+    """One simulated mission: its time, decisions and timeline (staygo simulate).
+
+    ``decisions`` and ``timeline`` are DataFrames made on first use (a DataFrame costs more
+    than the mission itself, and a loop over missions often reads only the times).
+    """
     policy: str
     plan: str
     world: str
@@ -68,8 +72,22 @@ class Mission:
     end_clock_s: float
     mission_time_s: float
     daily_penalty_s: float
-    decisions: _pd.DataFrame = field(repr=False)
-    timeline: _pd.DataFrame = field(repr=False)
+    _record: object = field(repr=False, compare=False)
+    _frames: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def decisions(self):
+        """The decisions (poi, hour, clock_s, decision, event, gain_s, penalty_s)."""
+        if "decisions" not in self._frames:
+            self._frames["decisions"] = _pd.DataFrame(self._record.decisions())
+        return self._frames["decisions"]
+
+    @property
+    def timeline(self):
+        """The timeline (t_s, clock_s, clock, kind, poi, detail: the CSV of ``--timeline``)."""
+        if "timeline" not in self._frames:
+            self._frames["timeline"] = _pd.DataFrame(self._record.timeline())
+        return self._frames["timeline"]
 
 
 def simulate(policy="wait", *, setup=None, **options):
@@ -90,9 +108,7 @@ def simulate(policy="wait", *, setup=None, **options):
     """
     options, custom = _split_policy(policy, _options(setup, options))
     d = _staygo._simulate(options, custom)
-    decisions = _pd.DataFrame(d.pop("decisions"))
-    timeline = _pd.DataFrame(d.pop("timeline"))
-    return Mission(decisions=decisions, timeline=timeline, **d)
+    return Mission(_record=d.pop("record"), **d)
 
 
 def run(policy="wait", *, setup=None, **options):

@@ -111,8 +111,6 @@ void SimulateOptions::add_to(CLI::App& app) {
       ->check(whole_number(0, limits::kMaxDays - 1));
 }
 
-namespace {
-
 Expected<world::Trace> load_or_generate_trace(const std::string& file, const world::World& world,
                                               int seed) {
   if (file.empty()) return world::generate_trace(world, static_cast<std::uint64_t>(seed));
@@ -122,41 +120,45 @@ Expected<world::Trace> load_or_generate_trace(const std::string& file, const wor
   return world::parse_trace_csv(in, file);
 }
 
-}  // namespace
-
 Expected<SimulatedMission> simulate_mission(const SimulateOptions& o, const PolicyFactory& custom) {
   auto setup = resolve(o.setup);
   if (!setup) return setup.error();
-  const auto& w = *setup->world;
-  auto trace = load_or_generate_trace(o.trace_file, w, o.trace);
+  auto trace = load_or_generate_trace(o.trace_file, *setup->world, o.trace);
   if (!trace) return trace.error();
-  if (trace->poi_count() != static_cast<int>(setup->plan.poi_count())) {
-    return Error{fmt::format("the trace has {} POIs, the plan {}", trace->poi_count(),
-                             setup->plan.poi_count())};
+  return simulate_resolved(*setup, *trace, o, custom);
+}
+
+Expected<SimulatedMission> simulate_resolved(const ResolvedSetup& setup, const world::Trace& trace,
+                                             const SimulateOptions& o,
+                                             const PolicyFactory& custom) {
+  const auto& w = *setup.world;
+  if (trace.poi_count() != static_cast<int>(setup.plan.poi_count())) {
+    return Error{fmt::format("the trace has {} POIs, the plan {}", trace.poi_count(),
+                             setup.plan.poi_count())};
   }
-  if (o.day < 0 || o.day >= trace->day_count() || o.day >= w.day_count()) {
+  if (o.day < 0 || o.day >= trace.day_count() || o.day >= w.day_count()) {
     return Error{fmt::format("--day {} is outside the world's days 0..{}", o.day,
-                             std::min(trace->day_count(), w.day_count()) - 1)};
+                             std::min(trace.day_count(), w.day_count()) - 1)};
   }
   auto policy = custom ? custom(o.trace) : make_policy(o.policy, w);
   if (!policy) return policy.error();
 
   // A learner needs the days before: fly them silently, then the asked day with its timeline.
   sim::CampaignRequest warmup;
-  warmup.start_clock_s = setup->start_clock_s;
+  warmup.start_clock_s = setup.start_clock_s;
   warmup.trace_index = o.trace;
   warmup.last_day = o.day - 1;
-  if (o.day > 0) sim::run_campaign(*setup->mission, w, *trace, **policy, warmup);
+  if (o.day > 0) sim::run_campaign(*setup.mission, w, trace, **policy, warmup);
   SimulatedMission out;
-  const sim::TraceDay events(*trace, o.day);
-  sim::fly_mission(*setup->mission, **policy, events,
-                   {setup->start_clock_s, o.day, static_cast<std::uint64_t>(o.trace), true},
+  const sim::TraceDay events(trace, o.day);
+  sim::fly_mission(*setup.mission, **policy, events,
+                   {setup.start_clock_s, o.day, static_cast<std::uint64_t>(o.trace), true},
                    out.result);
   const auto& result = out.result;
   (*policy)->end_mission(
       {o.day, result.start_clock_s, result.mission_time_s, result.daily_penalty_s, result.visits});
   out.policy = (*policy)->name();
-  out.plan = setup->plan;
+  out.plan = setup.plan;
   out.world = w.name();
   return out;
 }

@@ -15,6 +15,7 @@
 #include "policies/policy.hpp"
 #include "sim/campaign.hpp"
 #include "sim/simulator.hpp"
+#include "world/trace.hpp"
 
 namespace staygo::cli {
 
@@ -63,8 +64,18 @@ struct SimulatedMission {
   sim::MissionResult result;  // with its timeline
 };
 
+// --trace-file's trace when a file is named, else the trace of seed `seed` drawn from `world`.
+Expected<world::Trace> load_or_generate_trace(const std::string& file, const world::World& world,
+                                              int seed);
+
 // A learner flies the days before --day silently, then the asked day with its timeline.
 Expected<SimulatedMission> simulate_mission(const SimulateOptions& options,
                                             const PolicyFactory& custom = {});
+// The same on a setup resolved from options.setup and its trace (options.trace or
+// options.trace_file): the Python module keeps both, since resolving the setup and drawing a
+// trace cost far more than a mission. Only reads `setup` and `trace`.
+Expected<SimulatedMission> simulate_resolved(const ResolvedSetup& setup, const world::Trace& trace,
+                                             const SimulateOptions& options,
+                                             const PolicyFactory& custom = {});
 
 }  // namespace staygo::cli

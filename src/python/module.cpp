@@ -10,9 +10,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <type_traits>
@@ -184,55 +186,191 @@ py::dict timings(const py::dict& options) {
 
 // ---- simulate and run -----------------------------------------------------------------------
 
+// What simulate() resolved before, by the setup's options: resolving a setup (reading its files,
+// integrating every leg) and drawing a trace cost about a thousand missions, and a notebook calls
+// simulate() in loops. The key is the setup options' texts, and for a value that names a file,
+// its size and modification time, so an edited file is read again.
+class ResolvedCache {
+ public:
+  struct Entry {
+    std::shared_ptr<const cli::ResolvedSetup> setup;
+    std::map<int, std::shared_ptr<const world::Trace>> traces;
+  };
+
+  // The entry of `o.setup` (resolved now if new); errors raise as resolve's. Shared, so that a
+  // call keeps its entry while another thread (the GIL released) clears the cache.
+  std::shared_ptr<Entry> setup_of(const py::dict& options, const cli::SimulateOptions& o) {
+    const auto key = key_of(options, true);
+    auto it = entries_.find(key);
+    if (it != entries_.end()) return it->second;
+    Expected<cli::ResolvedSetup> resolved = Error{""};
+    {
+      py::gil_scoped_release release;
+      resolved = cli::resolve(o.setup);
+    }
+    if (entries_.size() >= kMaxEntries) entries_.clear();  // a sweep of setups: start again
+    auto entry = std::make_shared<Entry>();
+    entry->setup = std::make_shared<const cli::ResolvedSetup>(value_or_raise(std::move(resolved)));
+    entries_[key] = entry;
+    return entry;
+  }
+
+  // The trace of --trace K on this entry's world (drawn once), or --trace-file's (read each
+  // call: a file is cheap to read and may change).
+  std::shared_ptr<const world::Trace> trace_of(Entry& entry, const cli::SimulateOptions& o) {
+    if (o.trace_file.empty()) {
+      auto it = entry.traces.find(o.trace);
+      if (it != entry.traces.end()) return it->second;
+    }
+    Expected<world::Trace> trace = Error{""};
+    {
+      py::gil_scoped_release release;
+      trace = cli::load_or_generate_trace(o.trace_file, *entry.setup->world, o.trace);
+    }
+    auto shared = std::make_shared<const world::Trace>(value_or_raise(std::move(trace)));
+    if (o.trace_file.empty()) {
+      if (entry.traces.size() >= kMaxEntries) entry.traces.clear();
+      entry.traces.emplace(o.trace, shared);
+    }
+    return shared;
+  }
+
+  // A call's options parsed (CLI11 builds dozens of options: more than a mission costs), with
+  // their setup's entry; the trace too unless it is read from --trace-file.
+  struct Call {
+    cli::SimulateOptions options;
+    std::shared_ptr<Entry> entry;
+    std::shared_ptr<const world::Trace> trace;
+  };
+
+  std::shared_ptr<const Call> call_of(const py::dict& options) {
+    const auto key = key_of(options, false);
+    auto it = calls_.find(key);
+    if (it != calls_.end()) return it->second;
+    auto call = std::make_shared<Call>();
+    {
+      CLI::App app;
+      call->options.add_to(app);
+      apply_options(app, options, "simulate");
+      call->options.policy.added.clear();  // the options die with `app`; the values are kept
+    }
+    call->entry = setup_of(options, call->options);
+    if (!call->options.trace_file.empty()) return call;  // read at each call, not kept
+    call->trace = trace_of(*call->entry, call->options);
+    if (calls_.size() >= kMaxEntries) calls_.clear();
+    calls_[key] = call;
+    return call;
+  }
+
+ private:
+  static constexpr std::size_t kMaxEntries = 64;
+
+  // Options as a key: every option, or only the setup's (`setup_only`).
+  static std::string key_of(const py::dict& options, bool setup_only) {
+    static const std::set<std::string> setup_keys = [] {
+      CLI::App app;
+      cli::SetupOptions setup;
+      setup.add_to(app);
+      std::set<std::string> keys;
+      for (const auto* option : app.get_options()) {
+        auto name = option->get_name();
+        if (name.size() < 3 || name == "--help") continue;
+        std::replace(name.begin(), name.end(), '-', '_');
+        keys.insert(name.substr(2));
+      }
+      return keys;
+    }();
+    std::map<std::string, std::string> items;  // sorted: the key does not depend on order
+    for (const auto& [k, v] : options) {
+      auto name = k.cast<std::string>();
+      if (v.is_none() || (setup_only && !setup_keys.count(name))) continue;
+      std::string text = py::repr(v).cast<std::string>();
+      if (py::isinstance<py::str>(v)) {
+        std::error_code ec;
+        const std::filesystem::path path(v.cast<std::string>());
+        if (std::filesystem::is_regular_file(path, ec)) {
+          const auto size = std::filesystem::file_size(path, ec);
+          const auto time = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
+          text += fmt::format(" ({} bytes, modified {})", size, time);
+        }
+      }
+      items.emplace(std::move(name), std::move(text));
+    }
+    std::string key;
+    for (const auto& [name, text] : items) key += name + "=" + text + "\n";
+    return key;
+  }
+
+  std::map<std::string, std::shared_ptr<Entry>> entries_;
+  std::map<std::string, std::shared_ptr<const Call>> calls_;
+};
+
+ResolvedCache& resolved_cache() {
+  static ResolvedCache cache;  // used with the GIL held
+  return cache;
+}
+
+// A simulated mission's visits and timeline, turned into columns only when Python reads them
+// (the timeline's hundreds of strings cost more than the mission).
+struct MissionRecord {
+  std::shared_ptr<const sim::MissionResult> result;
+
+  py::dict decisions() const {
+    std::vector<int> poi, hour, event;
+    std::vector<double> clock_s, gain_s, penalty_s;
+    py::list decision;
+    for (const auto& v : result->visits) {
+      poi.push_back(v.poi);
+      hour.push_back(v.hour);
+      clock_s.push_back(v.clock_s);
+      decision.append(std::string(policies::to_string(v.decision)));
+      event.push_back(v.event ? 1 : 0);
+      gain_s.push_back(v.gain_s);
+      penalty_s.push_back(v.penalty_s);
+    }
+    return py::dict("poi"_a = array_of(poi), "hour"_a = array_of(hour),
+                    "clock_s"_a = doubles(clock_s), "decision"_a = decision,
+                    "event"_a = array_of(event), "gain_s"_a = doubles(gain_s),
+                    "penalty_s"_a = doubles(penalty_s));
+  }
+
+  py::dict timeline() const {
+    std::vector<double> t_s, at_s;
+    std::vector<int> at_poi;
+    py::list kind, clock, detail;
+    for (const auto& e : result->timeline) {
+      t_s.push_back(e.clock_s - result->start_clock_s);
+      at_s.push_back(e.clock_s);
+      clock.append(format_clock(e.clock_s));
+      kind.append(std::string(sim::to_string(e.kind)));
+      at_poi.push_back(e.poi);
+      detail.append(std::string(e.detail));
+    }
+    return py::dict("t_s"_a = doubles(t_s), "clock_s"_a = doubles(at_s), "clock"_a = clock,
+                    "kind"_a = kind, "poi"_a = array_of(at_poi), "detail"_a = detail);
+  }
+};
+
 py::dict simulate(const py::dict& options, const py::object& policy) {
-  CLI::App app;
-  cli::SimulateOptions o;
-  o.add_to(app);
-  apply_options(app, options, "simulate");
+  const auto call = resolved_cache().call_of(options);
+  const auto& o = call->options;
   const auto factory = policy_factory(policy);
+  const auto trace = call->trace ? call->trace : resolved_cache().trace_of(*call->entry, o);
+  const auto& setup = call->entry->setup;
   Expected<cli::SimulatedMission> flown = Error{""};
   {
     py::gil_scoped_release release;
-    flown = cli::simulate_mission(o, factory);
+    flown = cli::simulate_resolved(*setup, *trace, o, factory);
   }
-  const auto m = value_or_raise(std::move(flown));
+  auto m = value_or_raise(std::move(flown));
   const auto& r = m.result;
-  std::vector<int> poi, hour, event;
-  std::vector<double> clock_s, gain_s, penalty_s;
-  py::list decision;
-  for (const auto& v : r.visits) {
-    poi.push_back(v.poi);
-    hour.push_back(v.hour);
-    clock_s.push_back(v.clock_s);
-    decision.append(std::string(policies::to_string(v.decision)));
-    event.push_back(v.event ? 1 : 0);
-    gain_s.push_back(v.gain_s);
-    penalty_s.push_back(v.penalty_s);
-  }
-  std::vector<double> t_s, at_s;
-  std::vector<int> at_poi;
-  py::list kind, clock, detail;
-  for (const auto& e : r.timeline) {
-    t_s.push_back(e.clock_s - r.start_clock_s);
-    at_s.push_back(e.clock_s);
-    clock.append(format_clock(e.clock_s));
-    kind.append(std::string(sim::to_string(e.kind)));
-    at_poi.push_back(e.poi);
-    detail.append(std::string(e.detail));
-  }
   return py::dict(
       "policy"_a = m.policy, "plan"_a = m.plan.name, "world"_a = m.world,
       "scenario"_a = o.setup.scenario, "trace"_a = o.trace, "day"_a = o.day,
       "proc_time_s"_a = o.setup.tasks().proc_s, "start_clock_s"_a = r.start_clock_s,
       "end_clock_s"_a = r.end_clock_s, "mission_time_s"_a = r.mission_time_s,
       "daily_penalty_s"_a = r.daily_penalty_s,
-      "decisions"_a = py::dict("poi"_a = array_of(poi), "hour"_a = array_of(hour),
-                               "clock_s"_a = doubles(clock_s), "decision"_a = decision,
-                               "event"_a = array_of(event), "gain_s"_a = doubles(gain_s),
-                               "penalty_s"_a = doubles(penalty_s)),
-      "timeline"_a =
-          py::dict("t_s"_a = doubles(t_s), "clock_s"_a = doubles(at_s), "clock"_a = clock,
-                   "kind"_a = kind, "poi"_a = array_of(at_poi), "detail"_a = detail));
+      "record"_a = MissionRecord{std::make_shared<const sim::MissionResult>(std::move(m.result))});
 }
 
 py::dict run(const py::dict& options, const py::object& policy) {
@@ -672,6 +810,10 @@ PYBIND11_MODULE(_staygo, m) {
       },
       py::arg("path"), "A trace CSV (day,poi,hour,event) as a bool array [day, poi - 1, hour].");
   m.def("_timings", &timings, py::arg("options"));
+  py::class_<MissionRecord>(m, "_MissionRecord",
+                            "A simulated mission's visits and timeline (columns on demand).")
+      .def("decisions", &MissionRecord::decisions)
+      .def("timeline", &MissionRecord::timeline);
   m.def("_simulate", &simulate, py::arg("options"), py::arg("policy"));
   m.def("_run", &run, py::arg("options"), py::arg("policy"));
   m.def("_reproduce", &reproduce, py::arg("setup"), py::arg("traces"), py::arg("jobs"),

@@ -79,6 +79,36 @@ def test_simulate_equals_cli_json_and_timeline(cli, tmp_path):
                        "kind": e.kind, "poi": str(e.poi), "detail": e.detail}
 
 
+def test_simulate_reuses_a_resolved_setup_but_reads_an_edited_file_again(cli, tmp_path):
+    """simulate() keeps resolved setups and traces: a second call equals the first and the CLI,
+    and a plan file edited between calls is read again (its size and time are in the key)."""
+    plan = tmp_path / "plan.csv"
+    with open(os.path.join(SOURCE_DIR, "examples", "plans", "square.csv")) as f:
+        square = f.read()
+    plan.write_text(square)
+    world = os.path.join(SOURCE_DIR, "examples", "worlds", "square.toml")
+    first = staygo.simulate("go", plan=str(plan), world=world, trace=2)
+    again = staygo.simulate("go", plan=str(plan), world=world, trace=2)
+    assert again.mission_time_s == first.mission_time_s
+    assert again.timeline.equals(first.timeline)
+    expected = json.loads(cli("simulate", "--policy", "go", "--plan", plan, "--world", world,
+                              "--trace", 2, "--json"))
+    assert first.mission_time_s == expected["mission_time_s"]
+    # The same POIs, the last one moved 40 m east: other legs, another mission time.
+    lines = square.rstrip("\n").split("\n")
+    header = next(line for line in lines if line and not line.startswith("#")).split(",")
+    last = lines[-1].split(",")
+    x = header.index("x_m")
+    last[x] = str(float(last[x]) + 40.0)
+    plan.write_text("\n".join(lines[:-1] + [",".join(last)]) + "\n")
+    os.utime(plan, ns=(os.stat(plan).st_atime_ns, os.stat(plan).st_mtime_ns + 10**9))
+    moved = staygo.simulate("go", plan=str(plan), world=world, trace=2)
+    expected = json.loads(cli("simulate", "--policy", "go", "--plan", plan, "--world", world,
+                              "--trace", 2, "--json"))
+    assert moved.mission_time_s == expected["mission_time_s"]
+    assert moved.mission_time_s != first.mission_time_s
+
+
 def test_python_policy_that_waits_equals_policy_wait():
     wait = staygo.run("wait", world="changing", traces=(0, 2))
     calls = []
