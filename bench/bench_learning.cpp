@@ -1,6 +1,7 @@
 // Learning engine speed (paper-setup §5): fit and predict of the three estimators on memory-shaped
-// data of 100, 1000 and 10 000 entries, the Isolation Forest fit, and a whole 31-day learned
-// campaign. scripts/bench_sklearn.py times scikit-learn on the same data (same generator).
+// data of 100, 1000 and 10 000 entries, the tree on real-valued targets, the Isolation Forest fit,
+// and a whole 31-day learned campaign. scripts/bench_sklearn.py times scikit-learn on the same
+// data (same generator).
 //
 // Memory-shaped data, entry i of seed s: SplitMix64(s); poi = 1 + next() % 50,
 // hour = 8 + next() % 2, event iff next_unit() < p, p = 0.6 for POIs 21-45 and 0.1 otherwise.
@@ -87,6 +88,20 @@ void predict_grid(benchmark::State& state, const char* name) {
   for (auto _ : state) benchmark::DoNotOptimize(r->predict(q));
 }
 
+// The tree's general path (real-valued targets, so no integer sums): the memory rows with each
+// target replaced by its POI's probability plus a little noise.
+void fit_tree_real_targets(benchmark::State& state) {
+  TrainingSet t = memory_rows(static_cast<int>(state.range(0)));
+  SplitMix64 rng(kSeed + 1);
+  for (int i = 0; i < t.rows(); ++i)
+    t.targets[i] = p_of(static_cast<int>(t.features(i, 0))) + 0.01 * rng.next_unit();
+  auto r = std::move(*make_regressor("tree"));
+  for (auto _ : state) {
+    auto ok = r->fit(t.features, t.targets);
+    benchmark::DoNotOptimize(ok);
+  }
+}
+
 BENCHMARK_CAPTURE(fit_raw, linear, "linear")->Arg(100)->Arg(1000)->Arg(10000);
 BENCHMARK_CAPTURE(fit_raw, tree, "tree")->Arg(100)->Arg(1000)->Arg(10000);
 BENCHMARK_CAPTURE(fit_raw, bayes, "bayes")->Arg(100)->Arg(1000)->Arg(10000);
@@ -96,6 +111,7 @@ BENCHMARK_CAPTURE(fit_aggregated, bayes, "bayes")->Arg(100)->Arg(1000)->Arg(1000
 BENCHMARK_CAPTURE(predict_grid, linear, "linear")->Arg(100)->Arg(1000)->Arg(10000);
 BENCHMARK_CAPTURE(predict_grid, tree, "tree")->Arg(100)->Arg(1000)->Arg(10000);
 BENCHMARK_CAPTURE(predict_grid, bayes, "bayes")->Arg(100)->Arg(1000)->Arg(10000);
+BENCHMARK(fit_tree_real_targets)->Arg(100)->Arg(1000)->Arg(10000);
 
 // reset2's daily check: a forest on the window's last H = 12 penalties (and larger windows).
 void iforest_fit(benchmark::State& state) {
