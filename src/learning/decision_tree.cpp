@@ -14,15 +14,20 @@
 // memory's data, POI before hour), so on a tie the lower column wins, and within a feature
 // the lowest threshold wins (as in sklearn).
 //
+// One builder (TreeBuilder), templated on how a node's sums are formed, as mlpack's decision
+// tree is on its fitness function: RealSums for any targets and weights (doubles, summed in the
+// order that reproduces sklearn's rounding), CountSums for 0/1 targets with whole weights (the
+// memory's rows: integer sums, exact in any order, carried from parent to child).
+//
 // Speed: each feature's rows are sorted once at the root (a counting sort for small whole
 // numbers, as the memory's POI and hour columns are); a split partitions every sorted list
 // stably, so no node sorts again (O(n d) per tree level). Work buffers live in the object, so
 // refitting it allocates nothing once they have grown.
 #include <algorithm>
 #include <cfloat>
-#include <climits>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -32,7 +37,27 @@
 namespace staygo::learning {
 namespace {
 
+// scikit-learn's constants (DecisionTreeRegressor() defaults, sklearn/tree/_tree.pyx):
+// EPSILON: a node whose impurity is at most this is pure (a leaf), and a split whose
+// improvement falls short of min_impurity_decrease by more than this is refused.
 constexpr double kEpsilon = DBL_EPSILON;
+// min_samples_split = 2 (min_samples_leaf = 1 asks no more): a node of fewer rows is a leaf.
+constexpr int kMinSamplesSplit = 2;
+// min_impurity_decrease = 0: a split is kept unless it makes the weighted impurity worse.
+constexpr double kMinImpurityDecrease = 0.0;
+
+// This implementation's own limits (they choose a faster path, never a different tree):
+// the counting sort takes whole numbers 0..4096 (the memory's POI and hour columns are far
+// below; a float holds them exactly and its bucket array stays small) ...
+constexpr float kCountingSortMaxValue = 4096;
+// ... when its buckets (one per value up to the column's largest) number at most 4 per row
+// plus 64, so its O(rows + buckets) stays below the general sort's O(rows log rows).
+constexpr int kCountingSortBucketsPerRow = 4;
+constexpr int kCountingSortSpareBuckets = 64;
+// The integer path takes fewer than 2^22 rows of int32 weights: every sum is then below
+// 2^22 * 2^31 = 2^53, so it converts to a double exactly.
+constexpr int kCountPathRowLimit = 1 << 22;
+constexpr std::int32_t kMaxCountWeight = std::numeric_limits<std::int32_t>::max();
 
 struct Node {
   int feature = -1;  // -1: leaf
@@ -42,42 +67,400 @@ struct Node {
   double value = 0;
 };
 
-struct Task {
-  int start;
-  int end;
-  double impurity;
-  int parent;  // -1 for the root
-  bool is_left;
+// A node's (or one side's) sums as sklearn's MSE criterion reads them.
+struct Sums {
+  double w = 0;    // weighted_n_node_samples
+  double wy = 0;   // sum_total: sum of w y
+  double wy2 = 0;  // sq_sum_total: sum of w y^2
 };
 
-// One row as seen in one feature's sorted list: the split search reads these contiguously
-// instead of through the row index. wy = w * y, the same product the sums would form.
-struct Item {
-  float x;
-  int row;
-  double w;
-  double wy;
+double mse(const Sums& s) { return s.wy2 / s.w - (s.wy / s.w) * (s.wy / s.w); }
+
+// The threshold between consecutive distinct values, as sklearn's BestSplitter: their midpoint,
+// or the lower value if the midpoint rounds to the upper one (or overflows).
+double midpoint(float lo, float hi) {
+  double threshold = static_cast<double>(lo) / 2.0 + static_cast<double>(hi) / 2.0;
+  if (threshold == static_cast<double>(hi) || std::isinf(threshold)) threshold = lo;
+  return threshold;
+}
+
+// Whether two consecutive values of a sorted list count as equal, so no split falls between them.
+bool same_value(float lower, float next) { return next <= lower + kFeatureThreshold; }
+
+// Rows 0..n-1 in the order std::stable_sort by column would give (value, then row index).
+class RowSorter {
+ public:
+  void sort(const float* col, int n, int* out) {
+    // The memory's columns are small whole numbers, often already sorted (the POI column):
+    // check that, then a stable counting sort, then the general sort.
+    bool sorted = true;
+    bool small_whole = true;
+    float top = 0;
+    for (int i = 0; i < n; ++i) {
+      const float v = col[i];
+      if (i > 0 && v < col[i - 1]) sorted = false;
+      if (!(v >= 0 && v <= kCountingSortMaxValue && static_cast<float>(static_cast<int>(v)) == v))
+        small_whole = false;
+      top = std::max(top, v);
+    }
+    if (sorted) {
+      std::iota(out, out + n, 0);
+      return;
+    }
+    const int buckets = small_whole ? static_cast<int>(top) + 1 : 0;
+    if (small_whole && buckets <= kCountingSortBucketsPerRow * n + kCountingSortSpareBuckets) {
+      counts_.assign(static_cast<std::size_t>(buckets) + 1, 0);
+      for (int i = 0; i < n; ++i) ++counts_[static_cast<std::size_t>(col[i]) + 1];
+      for (int b = 0; b < buckets; ++b)
+        counts_[static_cast<std::size_t>(b) + 1] += counts_[static_cast<std::size_t>(b)];
+      for (int i = 0; i < n; ++i) out[counts_[static_cast<std::size_t>(col[i])]++] = i;
+      return;
+    }
+    std::iota(out, out + n, 0);
+    std::stable_sort(out, out + n, [col](int a, int b) { return col[a] < col[b]; });
+  }
+
+ private:
+  std::vector<int> counts_;
 };
 
-// The fast path's row and node: with targets 0/1 and whole weights every sum the general path
-// forms (of w, w y and w y^2 = w y) is a whole number below 2^53, so it is exact in any order;
-// integer sums give the same doubles without the general path's care for summation order.
-struct CountItem {
-  float x;
-  int row;
-  std::int32_t w;
-  std::int32_t wy;
+// Any targets and weights, summed in doubles. Summation order changes the rounding and so,
+// on near ties, the tree: every sum is formed in the order that matches scikit-learn.
+class RealSums {
+ public:
+  // One row as seen in one feature's sorted list: the split search reads these contiguously
+  // instead of through the row index. wy = w * y, the same product the sums would form.
+  struct Item {
+    float x;
+    int row;
+    double w;
+    double wy;
+  };
+  // Nothing: a node sums its rows again (node_sums), since sums handed down from the parent
+  // were formed in another order.
+  struct Carried {};
+
+  // The left side [start, pos) of a candidate split in one feature's sorted rows.
+  class Left {
+   public:
+    Left() = default;
+    explicit Left(int start) : pos_(start) {}
+    // Moves to the next candidate split past equal values and returns it (end if none is
+    // left), updating the sums as sklearn's BestSplitter and criterion do: find the position,
+    // then sum from the nearer end.
+    int next_split(const Item* it, int end, const Sums& node) {
+      int p = pos_;
+      while (p + 1 < end && same_value(it[p].x, it[p + 1].x)) ++p;
+      ++p;
+      if (p >= end) return end;
+      move_to(it, p, end, node);
+      return p;
+    }
+    void move_to(const Item* it, int p, int end, const Sums& node) {
+      if (p - pos_ <= end - p) {
+        for (int k = pos_; k < p; ++k) {
+          wy_ += it[k].wy;
+          w_ += it[k].w;
+        }
+      } else {
+        wy_ = node.wy;
+        w_ = node.w;
+        for (int k = end - 1; k >= p; --k) {
+          wy_ -= it[k].wy;
+          w_ -= it[k].w;
+        }
+      }
+      pos_ = p;
+    }
+    double w() const { return w_; }
+    double wy() const { return wy_; }
+    Carried carried() const { return {}; }
+
+   private:
+    double wy_ = 0;
+    double w_ = 0;
+    int pos_ = 0;
+  };
+
+  RealSums(const double* y, const double* w, double weight_all)
+      : y_(y), w_(w), weight_all_(weight_all) {}
+
+  Item item(const float* col, int i) const { return Item{col[i], i, w_[i], w_[i] * y_[i]}; }
+  double weight_all() const { return weight_all_; }
+  // The root's sums over the rows in their given order (its impurity, as sklearn's init).
+  Sums root_sums(int n) const {
+    Sums s;
+    for (int i = 0; i < n; ++i) {
+      s.w += w_[i];
+      s.wy += w_[i] * y_[i];
+      s.wy2 += w_[i] * y_[i] * y_[i];
+    }
+    return s;
+  }
+  Carried root_carried(int /*n*/) const { return {}; }
+  // A node's sums over its rows in feature 0's order (any feature's list holds them).
+  Sums node_sums(const Carried& /*carried*/, const Item* rows, int start, int end) const {
+    Sums s;
+    for (int k = start; k < end; ++k) {
+      s.w += rows[k].w;
+      s.wy += rows[k].wy;
+      s.wy2 += rows[k].wy * y_[rows[k].row];
+    }
+    return s;
+  }
+  // The chosen split's left sums as sklearn's children_impurity after reset() + update(pos):
+  // summed again from the node's start, not taken from the search (which moved in steps).
+  Sums left_sums(const Item* it, int start, int pos, int end, const Sums& node,
+                 const Carried& /*left*/) const {
+    Left left(start);
+    left.move_to(it, pos, end, node);
+    Sums s{left.w(), left.wy(), 0};
+    for (int k = start; k < pos; ++k) s.wy2 += it[k].wy * y_[it[k].row];
+    return s;
+  }
+  Carried right_carried(const Carried& /*node*/, const Carried& /*left*/) const { return {}; }
+
+ private:
+  const double* y_;
+  const double* w_;
+  double weight_all_;
 };
 
-struct CountTask {
-  int start;
-  int end;
-  double impurity;
-  int parent;
-  bool is_left;
-  std::int64_t w;    // the node's weight
-  std::int64_t sum;  // and its sum of w y (= sum of w y^2)
+// Targets 0/1 and whole weights: every sum (of w, w y and w y^2 = w y) is a whole number below
+// 2^53, so integer sums give exactly the doubles RealSums would, in any order; a node's sums
+// come down from its parent instead of being summed again.
+class CountSums {
+ public:
+  struct Item {
+    float x;
+    int row;
+    std::int32_t w;
+    std::int32_t wy;
+  };
+  struct Carried {
+    std::int64_t w = 0;   // the node's weight
+    std::int64_t wy = 0;  // and its sum of w y (= sum of w y^2)
+  };
+
+  class Left {
+   public:
+    Left() = default;
+    explicit Left(int start) : pos_(start) {}
+    // As RealSums::Left::next_split, in one pass: exact sums need no care for the direction.
+    int next_split(const Item* it, int end, const Sums& /*node*/) {
+      for (int k = pos_; k + 1 < end; ++k) {
+        sums_.w += it[k].w;
+        sums_.wy += it[k].wy;
+        if (!same_value(it[k].x, it[k + 1].x)) return pos_ = k + 1;
+      }
+      return end;
+    }
+    double w() const { return static_cast<double>(sums_.w); }
+    double wy() const { return static_cast<double>(sums_.wy); }
+    const Carried& carried() const { return sums_; }
+
+   private:
+    Carried sums_;
+    int pos_ = 0;
+  };
+
+  CountSums(const std::int32_t* w, const std::int32_t* wy, int n) {
+    for (int i = 0; i < n; ++i) {
+      total_.w += w[i];
+      total_.wy += wy[i];
+    }
+    w_ = w;
+    wy_ = wy;
+  }
+
+  Item item(const float* col, int i) const { return Item{col[i], i, w_[i], wy_[i]}; }
+  double weight_all() const { return static_cast<double>(total_.w); }
+  Sums root_sums(int /*n*/) const { return of(total_); }
+  Carried root_carried(int /*n*/) const { return total_; }
+  Sums node_sums(const Carried& carried, const Item* /*rows*/, int /*start*/, int /*end*/) const {
+    return of(carried);
+  }
+  Sums left_sums(const Item* /*it*/, int /*start*/, int /*pos*/, int /*end*/, const Sums& /*node*/,
+                 const Carried& left) const {
+    return of(left);
+  }
+  Carried right_carried(const Carried& node, const Carried& left) const {
+    return {node.w - left.w, node.wy - left.wy};
+  }
+
+ private:
+  static Sums of(const Carried& c) {
+    const auto wy = static_cast<double>(c.wy);
+    return {static_cast<double>(c.w), wy, wy};
+  }
+  const std::int32_t* w_ = nullptr;
+  const std::int32_t* wy_ = nullptr;
+  Carried total_;
 };
+
+// sklearn's depth-first builder with the best splitter, for either way of forming the sums.
+template <class Stats>
+class TreeBuilder {
+ public:
+  using Item = typename Stats::Item;
+
+  // The tree of rows 0..n-1 whose feature f is columns[f * stride + i], into nodes.
+  void build(const float* columns, std::size_t stride, int n, int d, const Stats& stats,
+             RowSorter& sorter, std::vector<Node>& nodes);
+
+ private:
+  struct Task {
+    int start;
+    int end;
+    double impurity;
+    int parent;  // -1 for the root
+    bool is_left;
+    typename Stats::Carried carried;
+  };
+  struct Split {
+    int feature = -1;  // -1: none found
+    int pos = 0;       // rows [start, pos) go left
+    double threshold = 0;
+    typename Stats::Carried left;  // what the left child carries
+  };
+
+  // items_[f * n + k]: the node's rows sorted by feature f, for every node range [start, end).
+  Item* rows_of(int f) { return &items_[static_cast<std::size_t>(f) * n_]; }
+  const Item* rows_of(int f) const { return &items_[static_cast<std::size_t>(f) * n_]; }
+  Split best_split(int start, int end, const Sums& node) const;
+  void partition(const Split& split, int start, int end);
+
+  std::size_t n_ = 0;
+  int d_ = 0;
+  std::vector<Item> items_;
+  std::vector<Item> buffer_;
+  std::vector<int> perm_;
+  std::vector<char> goes_left_;
+  std::vector<Task> stack_;
+};
+
+template <class Stats>
+void TreeBuilder<Stats>::build(const float* columns, std::size_t stride, int n, int d,
+                               const Stats& stats, RowSorter& sorter, std::vector<Node>& nodes) {
+  n_ = static_cast<std::size_t>(n);
+  d_ = d;
+  items_.resize(n_ * static_cast<std::size_t>(d));
+  perm_.resize(n_);
+  for (int f = 0; f < d; ++f) {
+    const float* col = columns + static_cast<std::size_t>(f) * stride;
+    sorter.sort(col, n, perm_.data());
+    Item* it = rows_of(f);
+    for (int k = 0; k < n; ++k) it[k] = stats.item(col, perm_[static_cast<std::size_t>(k)]);
+  }
+  goes_left_.resize(n_);
+  buffer_.resize(n_);
+  const double weight_all = stats.weight_all();
+
+  nodes.clear();
+  stack_.clear();
+  stack_.push_back({0, n, mse(stats.root_sums(n)), -1, false, stats.root_carried(n)});
+  while (!stack_.empty()) {
+    const Task task = stack_.back();
+    stack_.pop_back();
+    const Sums node_sums = stats.node_sums(task.carried, rows_of(0), task.start, task.end);
+    Node node;
+    node.value = node_sums.wy / node_sums.w;
+    bool is_leaf = (task.end - task.start) < kMinSamplesSplit || task.impurity <= kEpsilon;
+
+    Split split;
+    double impurity_left = 0, impurity_right = 0;
+    if (!is_leaf) {
+      split = best_split(task.start, task.end, node_sums);
+      if (split.feature < 0) {
+        is_leaf = true;
+      } else {
+        const Sums left = stats.left_sums(rows_of(split.feature), task.start, split.pos, task.end,
+                                          node_sums, split.left);
+        const Sums right{node_sums.w - left.w, node_sums.wy - left.wy, node_sums.wy2 - left.wy2};
+        impurity_left = mse(left);
+        impurity_right = mse(right);
+        const double improvement =
+            (node_sums.w / weight_all) * (task.impurity - right.w / node_sums.w * impurity_right -
+                                          left.w / node_sums.w * impurity_left);
+        if (improvement + kEpsilon < kMinImpurityDecrease) is_leaf = true;
+      }
+    }
+
+    const int id = static_cast<int>(nodes.size());
+    if (!is_leaf) {
+      node.feature = split.feature;
+      node.threshold = split.threshold;
+    }
+    nodes.push_back(node);
+    if (task.parent >= 0) {
+      Node& parent = nodes[static_cast<std::size_t>(task.parent)];
+      (task.is_left ? parent.left : parent.right) = id;
+    }
+    if (is_leaf) continue;
+
+    partition(split, task.start, task.end);
+    // Right pushed first so the left child is built first, as sklearn's builder does.
+    stack_.push_back({split.pos, task.end, impurity_right, id, false,
+                      stats.right_carried(task.carried, split.left)});
+    stack_.push_back({task.start, split.pos, impurity_left, id, true, split.left});
+  }
+}
+
+template <class Stats>
+typename TreeBuilder<Stats>::Split TreeBuilder<Stats>::best_split(int start, int end,
+                                                                  const Sums& node) const {
+  Split best;
+  double best_proxy = -INFINITY;
+  for (int f = 0; f < d_; ++f) {
+    const Item* it = rows_of(f);
+    if (same_value(it[start].x, it[end - 1].x)) continue;  // constant here
+    typename Stats::Left left(start);
+    for (int p = left.next_split(it, end, node); p < end; p = left.next_split(it, end, node)) {
+      const double w_left = left.w();
+      const double sum_left = left.wy();
+      const double w_right = node.w - w_left;
+      const double sum_right = node.wy - sum_left;
+      const double proxy = sum_left * sum_left / w_left + sum_right * sum_right / w_right;
+      if (proxy > best_proxy) {
+        best_proxy = proxy;
+        best = Split{f, p, midpoint(it[p - 1].x, it[p].x), left.carried()};
+      }
+    }
+  }
+  return best;
+}
+
+// Every feature's sorted rows, partitioned stably: left rows first, each part still sorted.
+template <class Stats>
+void TreeBuilder<Stats>::partition(const Split& split, int start, int end) {
+  const Item* best = rows_of(split.feature);
+  for (int k = start; k < end; ++k)
+    goes_left_[static_cast<std::size_t>(best[k].row)] = k < split.pos;
+  for (int f = 0; f < d_; ++f) {
+    if (f == split.feature) continue;
+    Item* it = rows_of(f);
+    int l = start;
+    int r = 0;
+    for (int k = start; k < end; ++k) {
+      if (goes_left_[static_cast<std::size_t>(it[k].row)]) {
+        it[l++] = it[k];
+      } else {
+        buffer_[static_cast<std::size_t>(r++)] = it[k];
+      }
+    }
+    std::copy(buffer_.begin(), buffer_.begin() + r, it + l);
+  }
+}
+
+// Whether every target is 0 or 1 and every weight a whole int32: the integer sums apply.
+bool is_count_data(int n, const double* y, const double* w) {
+  if (n >= kCountPathRowLimit) return false;
+  for (int i = 0; i < n; ++i)
+    if (!((y[i] == 0.0 || y[i] == 1.0) && w[i] <= static_cast<double>(kMaxCountWeight) &&
+          static_cast<double>(static_cast<std::int32_t>(w[i])) == w[i]))
+      return false;
+  return true;
+}
 
 class DecisionTree final : public Regressor {
  public:
@@ -96,56 +479,19 @@ class DecisionTree final : public Regressor {
   }
 
  private:
-  // Rows 0..n-1 in the order std::stable_sort by col would give (value, then row index).
-  void sort_rows(const float* col, int n, int* out);
-  // The same tree for 0/1 targets and whole weights (the memory's rows), with integer sums.
-  void fit_counts(int n, int d, const double* y, const double* w);
+  // Merges consecutive rows of equal features into one item, then builds with CountSums.
+  void fit_counts(int rows, int d, const double* y, const double* w);
 
   std::vector<Node> nodes_;
   // Work space kept across fits: the learned policy refits the same object every mission.
   std::vector<float> xf_;
-  std::vector<Item> items_;
-  std::vector<Item> buffer_;
-  std::vector<int> perm_;
-  std::vector<int> counts_;
-  std::vector<char> goes_left_;
-  std::vector<Task> stack_;
+  RowSorter sorter_;
+  TreeBuilder<RealSums> real_builder_;
+  TreeBuilder<CountSums> count_builder_;
   std::vector<float> merged_x_;
   std::vector<std::int32_t> merged_w_;
   std::vector<std::int32_t> merged_wy_;
-  std::vector<CountItem> count_items_;
-  std::vector<CountItem> count_buffer_;
-  std::vector<CountTask> count_stack_;
 };
-
-void DecisionTree::sort_rows(const float* col, int n, int* out) {
-  // The memory's columns are small whole numbers, often already sorted (the POI column):
-  // check that, then a stable counting sort, then the general sort.
-  bool sorted = true;
-  bool small_whole = true;
-  float top = 0;
-  for (int i = 0; i < n; ++i) {
-    const float v = col[i];
-    if (i > 0 && v < col[i - 1]) sorted = false;
-    if (!(v >= 0 && v <= 4096 && static_cast<float>(static_cast<int>(v)) == v)) small_whole = false;
-    top = std::max(top, v);
-  }
-  if (sorted) {
-    std::iota(out, out + n, 0);
-    return;
-  }
-  const int buckets = small_whole ? static_cast<int>(top) + 1 : 0;
-  if (small_whole && buckets <= 4 * n + 64) {
-    counts_.assign(static_cast<std::size_t>(buckets) + 1, 0);
-    for (int i = 0; i < n; ++i) ++counts_[static_cast<std::size_t>(col[i]) + 1];
-    for (int b = 0; b < buckets; ++b)
-      counts_[static_cast<std::size_t>(b) + 1] += counts_[static_cast<std::size_t>(b)];
-    for (int i = 0; i < n; ++i) out[counts_[static_cast<std::size_t>(col[i])]++] = i;
-    return;
-  }
-  std::iota(out, out + n, 0);
-  std::stable_sort(out, out + n, [col](int a, int b) { return col[a] < col[b]; });
-}
 
 void DecisionTree::do_fit(const Matrix& features, const Vector& targets, const Vector& weights) {
   const int n = static_cast<int>(features.rows());
@@ -158,171 +504,8 @@ void DecisionTree::do_fit(const Matrix& features, const Vector& targets, const V
           static_cast<float>(features(i, f));
   const double* y = targets.data();
   const double* w = weights.data();
-  if (n < (1 << 22)) {
-    bool counts = true;
-    for (int i = 0; i < n && counts; ++i)
-      counts = (y[i] == 0.0 || y[i] == 1.0) && w[i] <= 2147483647.0 &&
-               static_cast<double>(static_cast<std::int32_t>(w[i])) == w[i];
-    if (counts) return fit_counts(n, d, y, w);
-  }
-
-  // items_[f * n + k]: the node's rows sorted by feature f, for every node range [start, end).
-  items_.resize(un * static_cast<std::size_t>(d));
-  perm_.resize(un);
-  for (int f = 0; f < d; ++f) {
-    const float* col = &xf_[static_cast<std::size_t>(f) * un];
-    sort_rows(col, n, perm_.data());
-    Item* it = &items_[static_cast<std::size_t>(f) * un];
-    for (int k = 0; k < n; ++k) {
-      const int i = perm_[static_cast<std::size_t>(k)];
-      it[k] = Item{col[i], i, w[i], w[i] * y[i]};
-    }
-  }
-  goes_left_.resize(un);
-  buffer_.resize(un);
-  const double weight_all = weights.sum();
-
-  nodes_.clear();
-  stack_.clear();
-  {
-    double wsum = 0, sum = 0, sq = 0;
-    for (int i = 0; i < n; ++i) {
-      wsum += w[i];
-      sum += w[i] * y[i];
-      sq += w[i] * y[i] * y[i];
-    }
-    stack_.push_back({0, n, sq / wsum - (sum / wsum) * (sum / wsum), -1, false});
-  }
-
-  while (!stack_.empty()) {
-    const Task task = stack_.back();
-    stack_.pop_back();
-    const int start = task.start;
-    const int end = task.end;
-    const Item* rows = items_.data();  // any feature's list holds the node's rows
-
-    double node_w = 0, node_sum = 0, node_sq = 0;
-    for (int k = start; k < end; ++k) {
-      node_w += rows[k].w;
-      node_sum += rows[k].wy;
-      node_sq += rows[k].wy * y[rows[k].row];
-    }
-    Node node;
-    node.value = node_sum / node_w;
-    bool is_leaf = (end - start) < 2 || task.impurity <= kEpsilon;
-
-    int best_feature = -1;
-    int best_pos = end;
-    double best_threshold = 0;
-    double impurity_left = 0, impurity_right = 0;
-    if (!is_leaf) {
-      double best_proxy = -INFINITY;
-      for (int f = 0; f < d; ++f) {
-        const Item* it = &items_[static_cast<std::size_t>(f) * un];
-        if (it[end - 1].x <= it[start].x + kFeatureThreshold) continue;  // constant here
-        double sum_left = 0, w_left = 0;
-        int pos = start;
-        int p = start;
-        while (p < end) {
-          while (p + 1 < end && it[p + 1].x <= it[p].x + kFeatureThreshold) ++p;
-          ++p;
-          if (p >= end) break;
-          // Criterion update as sklearn's: from the nearer end.
-          if (p - pos <= end - p) {
-            for (int k = pos; k < p; ++k) {
-              sum_left += it[k].wy;
-              w_left += it[k].w;
-            }
-          } else {
-            sum_left = node_sum;
-            w_left = node_w;
-            for (int k = end - 1; k >= p; --k) {
-              sum_left -= it[k].wy;
-              w_left -= it[k].w;
-            }
-          }
-          pos = p;
-          const double w_right = node_w - w_left;
-          const double sum_right = node_sum - sum_left;
-          const double proxy = sum_left * sum_left / w_left + sum_right * sum_right / w_right;
-          if (proxy > best_proxy) {
-            best_proxy = proxy;
-            best_feature = f;
-            best_pos = p;
-            const float lo = it[p - 1].x;
-            const float hi = it[p].x;
-            double threshold = static_cast<double>(lo) / 2.0 + static_cast<double>(hi) / 2.0;
-            if (threshold == static_cast<double>(hi) || std::isinf(threshold)) threshold = lo;
-            best_threshold = threshold;
-          }
-        }
-      }
-      if (best_feature < 0) {
-        is_leaf = true;
-      } else {
-        // Children impurities as sklearn's children_impurity after reset() + update(pos).
-        const Item* it = &items_[static_cast<std::size_t>(best_feature) * un];
-        double sum_left = 0, w_left = 0, sq_left = 0;
-        if (best_pos - start <= end - best_pos) {
-          for (int k = start; k < best_pos; ++k) {
-            sum_left += it[k].wy;
-            w_left += it[k].w;
-          }
-        } else {
-          sum_left = node_sum;
-          w_left = node_w;
-          for (int k = end - 1; k >= best_pos; --k) {
-            sum_left -= it[k].wy;
-            w_left -= it[k].w;
-          }
-        }
-        for (int k = start; k < best_pos; ++k) sq_left += it[k].wy * y[it[k].row];
-        const double w_right = node_w - w_left;
-        const double sum_right = node_sum - sum_left;
-        const double sq_right = node_sq - sq_left;
-        impurity_left = sq_left / w_left - (sum_left / w_left) * (sum_left / w_left);
-        impurity_right = sq_right / w_right - (sum_right / w_right) * (sum_right / w_right);
-        const double improvement =
-            (node_w / weight_all) *
-            (task.impurity - w_right / node_w * impurity_right - w_left / node_w * impurity_left);
-        if (improvement + kEpsilon < 0.0) is_leaf = true;  // min_impurity_decrease = 0
-      }
-    }
-
-    const int id = static_cast<int>(nodes_.size());
-    if (!is_leaf) {
-      node.feature = best_feature;
-      node.threshold = best_threshold;
-    }
-    nodes_.push_back(node);
-    if (task.parent >= 0) {
-      Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
-      (task.is_left ? parent.left : parent.right) = id;
-    }
-    if (is_leaf) continue;
-
-    // Partition every feature's sorted rows stably: left rows first, each part still sorted.
-    const Item* best = &items_[static_cast<std::size_t>(best_feature) * un];
-    for (int k = start; k < end; ++k)
-      goes_left_[static_cast<std::size_t>(best[k].row)] = k < best_pos;
-    for (int f = 0; f < d; ++f) {
-      if (f == best_feature) continue;
-      Item* it = &items_[static_cast<std::size_t>(f) * un];
-      int l = start;
-      int r = 0;
-      for (int k = start; k < end; ++k) {
-        if (goes_left_[static_cast<std::size_t>(it[k].row)]) {
-          it[l++] = it[k];
-        } else {
-          buffer_[static_cast<std::size_t>(r++)] = it[k];
-        }
-      }
-      std::copy(buffer_.begin(), buffer_.begin() + r, it + l);
-    }
-    // Right pushed first so the left child is built first, as sklearn's builder does.
-    stack_.push_back({best_pos, end, impurity_right, id, false});
-    stack_.push_back({start, best_pos, impurity_left, id, true});
-  }
+  if (is_count_data(n, y, w)) return fit_counts(n, d, y, w);
+  real_builder_.build(xf_.data(), un, n, d, RealSums(y, w, weights.sum()), sorter_, nodes_);
 }
 
 void DecisionTree::fit_counts(int rows, int d, const double* y, const double* w) {
@@ -339,7 +522,7 @@ void DecisionTree::fit_counts(int rows, int d, const double* y, const double* w)
     const std::int32_t wyi = y[i] == 1.0 ? wi : 0;
     if (n > 0) {
       const auto last = static_cast<std::size_t>(n - 1);
-      bool same = merged_w_[last] <= INT32_MAX - wi;
+      bool same = merged_w_[last] <= kMaxCountWeight - wi;
       for (int f = 0; f < d && same; ++f)
         same = xf_[static_cast<std::size_t>(f) * stride + static_cast<std::size_t>(i)] ==
                merged_x_[static_cast<std::size_t>(f) * stride + last];
@@ -357,134 +540,8 @@ void DecisionTree::fit_counts(int rows, int d, const double* y, const double* w)
     merged_wy_[next] = wyi;
     ++n;
   }
-
-  const auto un = static_cast<std::size_t>(n);
-  count_items_.resize(un * static_cast<std::size_t>(d));
-  perm_.resize(un);
-  for (int f = 0; f < d; ++f) {
-    const float* col = &merged_x_[static_cast<std::size_t>(f) * stride];
-    sort_rows(col, n, perm_.data());
-    CountItem* it = &count_items_[static_cast<std::size_t>(f) * un];
-    for (int k = 0; k < n; ++k) {
-      const auto i = static_cast<std::size_t>(perm_[static_cast<std::size_t>(k)]);
-      it[k] = CountItem{col[i], static_cast<int>(i), merged_w_[i], merged_wy_[i]};
-    }
-  }
-  goes_left_.resize(un);
-  count_buffer_.resize(un);
-
-  nodes_.clear();
-  count_stack_.clear();
-  std::int64_t total_w = 0, total_sum = 0;
-  for (int k = 0; k < n; ++k) {
-    total_w += count_items_[static_cast<std::size_t>(k)].w;
-    total_sum += count_items_[static_cast<std::size_t>(k)].wy;
-  }
-  const double weight_all = static_cast<double>(total_w);
-  {
-    const double wsum = weight_all;
-    const auto sum = static_cast<double>(total_sum);
-    const double sq = sum;
-    count_stack_.push_back(
-        {0, n, sq / wsum - (sum / wsum) * (sum / wsum), -1, false, total_w, total_sum});
-  }
-
-  while (!count_stack_.empty()) {
-    const CountTask task = count_stack_.back();
-    count_stack_.pop_back();
-    const int start = task.start;
-    const int end = task.end;
-    const auto node_w = static_cast<double>(task.w);
-    const auto node_sum = static_cast<double>(task.sum);
-    Node node;
-    node.value = node_sum / node_w;
-    bool is_leaf = (end - start) < 2 || task.impurity <= kEpsilon;
-
-    int best_feature = -1;
-    int best_pos = end;
-    double best_threshold = 0;
-    std::int64_t best_w_left = 0, best_sum_left = 0;
-    double impurity_left = 0, impurity_right = 0;
-    if (!is_leaf) {
-      double best_proxy = -INFINITY;
-      for (int f = 0; f < d; ++f) {
-        const CountItem* it = &count_items_[static_cast<std::size_t>(f) * un];
-        if (it[end - 1].x <= it[start].x + kFeatureThreshold) continue;  // constant here
-        std::int64_t wl = 0, sl = 0;
-        for (int k = start; k + 1 < end; ++k) {
-          wl += it[k].w;
-          sl += it[k].wy;
-          if (it[k + 1].x <= it[k].x + kFeatureThreshold) continue;  // no split between equals
-          const auto w_left = static_cast<double>(wl);
-          const auto sum_left = static_cast<double>(sl);
-          const double w_right = node_w - w_left;
-          const double sum_right = node_sum - sum_left;
-          const double proxy = sum_left * sum_left / w_left + sum_right * sum_right / w_right;
-          if (proxy > best_proxy) {
-            best_proxy = proxy;
-            best_feature = f;
-            best_pos = k + 1;
-            best_w_left = wl;
-            best_sum_left = sl;
-            const float lo = it[k].x;
-            const float hi = it[k + 1].x;
-            double threshold = static_cast<double>(lo) / 2.0 + static_cast<double>(hi) / 2.0;
-            if (threshold == static_cast<double>(hi) || std::isinf(threshold)) threshold = lo;
-            best_threshold = threshold;
-          }
-        }
-      }
-      if (best_feature < 0) {
-        is_leaf = true;
-      } else {
-        const auto w_left = static_cast<double>(best_w_left);
-        const auto sum_left = static_cast<double>(best_sum_left);
-        const double sq_left = sum_left;
-        const double w_right = node_w - w_left;
-        const double sum_right = node_sum - sum_left;
-        const double sq_right = node_sum - sq_left;
-        impurity_left = sq_left / w_left - (sum_left / w_left) * (sum_left / w_left);
-        impurity_right = sq_right / w_right - (sum_right / w_right) * (sum_right / w_right);
-        const double improvement =
-            (node_w / weight_all) *
-            (task.impurity - w_right / node_w * impurity_right - w_left / node_w * impurity_left);
-        if (improvement + kEpsilon < 0.0) is_leaf = true;  // min_impurity_decrease = 0
-      }
-    }
-
-    const int id = static_cast<int>(nodes_.size());
-    if (!is_leaf) {
-      node.feature = best_feature;
-      node.threshold = best_threshold;
-    }
-    nodes_.push_back(node);
-    if (task.parent >= 0) {
-      Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
-      (task.is_left ? parent.left : parent.right) = id;
-    }
-    if (is_leaf) continue;
-
-    const CountItem* best = &count_items_[static_cast<std::size_t>(best_feature) * un];
-    for (int k = start; k < end; ++k)
-      goes_left_[static_cast<std::size_t>(best[k].row)] = k < best_pos;
-    for (int f = 0; f < d; ++f) {
-      if (f == best_feature) continue;
-      CountItem* it = &count_items_[static_cast<std::size_t>(f) * un];
-      int l = start;
-      int r = 0;
-      for (int k = start; k < end; ++k) {
-        if (goes_left_[static_cast<std::size_t>(it[k].row)]) {
-          it[l++] = it[k];
-        } else {
-          count_buffer_[static_cast<std::size_t>(r++)] = it[k];
-        }
-      }
-      std::copy(count_buffer_.begin(), count_buffer_.begin() + r, it + l);
-    }
-    count_stack_.push_back(
-        {best_pos, end, impurity_right, id, false, task.w - best_w_left, task.sum - best_sum_left});
-    count_stack_.push_back({start, best_pos, impurity_left, id, true, best_w_left, best_sum_left});
-  }
+  count_builder_.build(merged_x_.data(), stride, n, d,
+                       CountSums(merged_w_.data(), merged_wy_.data(), n), sorter_, nodes_);
 }
 
 }  // namespace
