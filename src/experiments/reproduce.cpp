@@ -106,59 +106,65 @@ Expected<std::vector<ExperimentDef>> paper_experiments(const SetupConfig& setup)
   };
 }
 
-Expected<Reproduction> reproduce(const ReproduceRequest& request) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  Reproduction out;
-  out.setup = request.setup;
-  const auto& setup = request.setup;
+namespace {
 
-  auto experiments = paper_experiments(setup);
-  if (!experiments) return experiments.error();
-  for (const auto& e : *experiments) {
+// The request's experiments, in E1..E5 order; refuses an id that names none (V1/V2 are not
+// experiments but validations).
+Status select_experiments(const ReproduceRequest& request,
+                          const std::vector<ExperimentDef>& experiments, Reproduction& out) {
+  for (const auto& e : experiments) {
     if (request.only.empty() || request.only.count(e.id)) out.experiments.push_back(e);
   }
   for (const auto& id : request.only) {
     if (id != "V1" && id != "V2" &&
-        std::none_of(experiments->begin(), experiments->end(),
+        std::none_of(experiments.begin(), experiments.end(),
                      [&](const auto& e) { return e.id == id; })) {
       return Error{fmt::format("--only: unknown experiment '{}' (E1..E5, V1, V2)", id)};
     }
   }
-  auto wanted = [&](const char* id) { return request.only.empty() || request.only.count(id) > 0; };
+  return Ok{};
+}
 
-  // The environment: plan, flight model, worlds, traces.
-  auto plan =
-      mission::load_plan(request.plan_override.empty() ? setup.plan : request.plan_override);
-  if (!plan)
-    return request.plan_override.empty() ? at_setting(setup, "mission.plan", plan.error())
-                                         : plan.error();
-  auto made_model = make_flight_model(setup, request.params_file, request.calibration_file);
-  if (!made_model) return made_model.error();
-  std::unique_ptr<flight::FlightModel> model = std::move(*made_model);
-  out.flight_description = model->describe();
-  if (wanted("V1")) {
-    auto v1 = sim::run_v1(*model, {8, 10, 12});
+bool wanted(const ReproduceRequest& request, const char* id) {
+  return request.only.empty() || request.only.count(id) > 0;
+}
+
+// The validations V1 (leg times) and V2 (one mission's timeline) on the flight model.
+Status run_validations(const ReproduceRequest& request, const flight::FlightModel& model,
+                       Reproduction& out) {
+  if (wanted(request, "V1")) {
+    auto v1 = sim::run_v1(model, {8, 10, 12});
     if (!v1) return v1.error();
     out.v1 = std::move(*v1);
   }
-  if (wanted("V2")) {
-    auto v2 = sim::run_v2(*model, setup.tasks);
+  if (wanted(request, "V2")) {
+    auto v2 = sim::run_v2(model, request.setup.tasks);
     if (!v2) return v2.error();
     out.v2.push_back(std::move(*v2));
   }
+  return Ok{};
+}
 
+// The stable world, and the changing one if an experiment flies in it.
+struct Worlds {
+  world::World stable;
+  std::optional<world::World> changing;
+};
+
+Expected<Worlds> load_worlds(const ReproduceRequest& request, const mission::Plan& plan,
+                             Reproduction& out) {
+  const auto& setup = request.setup;
   bool need_changing = false;
   for (const auto& e : out.experiments) need_changing |= e.changing_world;
   auto stable = world::load_world(
-      request.world_override.empty() ? setup.stable_world : request.world_override, *plan);
+      request.world_override.empty() ? setup.stable_world : request.world_override, plan);
   if (!stable)
     return request.world_override.empty() ? at_setting(setup, "worlds.stable", stable.error())
                                           : stable.error();
   std::optional<world::World> changing;
   if (need_changing) {
     auto w = world::load_world(
-        request.changing_override.empty() ? setup.changing_world : request.changing_override,
-        *plan);
+        request.changing_override.empty() ? setup.changing_world : request.changing_override, plan);
     if (!w) {
       const Error error{w.error().code,
                         fmt::format("the changing world for E2/E4: {} (give one, or leave E2 "
@@ -172,34 +178,49 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
     out.changing_days = changing->day_count();
   }
   out.stable_days = stable->day_count();
+  return Worlds{std::move(*stable), std::move(changing)};
+}
 
-  // Mission setups per procT, start clocks per (scenario, procT) from the first phase.
-  std::map<double, std::unique_ptr<sim::MissionSetup>> setups;
-  std::map<std::pair<std::string, double>, double> starts;
+// A mission setup per procT, and the start clock of each (scenario, procT) from the first
+// phase.
+struct MissionSetups {
+  std::map<double, std::unique_ptr<sim::MissionSetup>> by_proc;
+  std::map<std::pair<std::string, double>, double> start_clock_s;
+};
+
+Expected<MissionSetups> make_mission_setups(const SetupConfig& setup, const mission::Plan& plan,
+                                            const flight::FlightModel& model,
+                                            const world::World& stable, const Reproduction& out) {
+  MissionSetups made_setups;
+  auto& setups = made_setups.by_proc;
   for (const auto& e : out.experiments) {
     for (double proc : e.proc_times_s) {
       if (setups.count(proc)) continue;
       auto tasks = setup.tasks;
       tasks.proc_s = proc;
-      auto made = sim::MissionSetup::make(*plan, *model, tasks);
+      auto made = sim::MissionSetup::make(plan, model, tasks);
       if (!made) return made.error();
       setups[proc] = std::move(*made);
       for (const auto& s : setup.scenarios) {
-        auto start = sim::scenario_start_clock_s(s, *setups[proc], *stable);
+        auto start = sim::scenario_start_clock_s(s, *setups[proc], stable);
         if (!start) return start.error();
-        starts[{s.name, proc}] = *start;
+        made_setups.start_clock_s[{s.name, proc}] = *start;
       }
     }
   }
-  for (const auto& s : setup.scenarios) out.scenario_names.push_back(s.name);
+  return made_setups;
+}
 
-  // The unique runs, in the order experiments first ask for them.
+// The unique runs, in the order experiments first ask for them, and each experiment's cells
+// pointing at them; returns each run's owner (the first experiment that asks for it).
+std::vector<std::string> plan_runs(const ReproduceRequest& request, const MissionSetups& setups,
+                                   Reproduction& out) {
   std::map<std::string, std::size_t> run_index;
   std::vector<std::string> run_owner;
   for (const auto& e : out.experiments) {
     auto& cells = out.cells.emplace_back();
     for (const auto& p : e.policies) {
-      for (const auto& s : setup.scenarios) {
+      for (const auto& s : request.setup.scenarios) {
         for (double proc : e.proc_times_s) {
           const auto key =
               fmt::format("{}|{}|{}|{}", e.changing_world, s.name, proc, canonical_key(p));
@@ -210,7 +231,7 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
             run.scenario = s.name;
             run.proc_s = proc;
             run.policy = p;
-            run.start_clock_s = starts.at({s.name, proc});
+            run.start_clock_s = setups.start_clock_s.at({s.name, proc});
             run.by_trace.resize(static_cast<std::size_t>(request.traces));
             out.runs.push_back(std::move(run));
             run_owner.push_back(e.id);
@@ -220,43 +241,64 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
       }
     }
   }
+  return run_owner;
+}
 
-  // Every run's policy is checked here, so the workers have nothing left to refuse.
+// Every run's policy is checked here, so the workers have nothing left to refuse.
+Status check_run_policies(const Reproduction& out, const world::World& stable) {
   for (const auto& run : out.runs) {
-    auto policy = make_run_policy(run.policy, *stable);
+    auto policy = make_run_policy(run.policy, stable);
     if (!policy) return policy.error().prefixed(fmt::format("policy {}", run.policy.label));
   }
+  return Ok{};
+}
 
-  // Traces, shared by every run of a world.
-  std::vector<world::Trace> stable_traces, changing_traces;
-  for (int k = 0; k < request.traces; ++k) {
-    stable_traces.push_back(world::generate_trace(*stable, static_cast<std::uint64_t>(k)));
-    if (changing)
-      changing_traces.push_back(world::generate_trace(*changing, static_cast<std::uint64_t>(k)));
+// Traces 0..count-1 of each world, shared by every run of that world.
+struct Traces {
+  std::vector<world::Trace> stable;
+  std::vector<world::Trace> changing;
+};
+
+Traces generate_traces(const Worlds& worlds, int count) {
+  Traces traces;
+  for (int k = 0; k < count; ++k) {
+    traces.stable.push_back(world::generate_trace(worlds.stable, static_cast<std::uint64_t>(k)));
+    if (worlds.changing)
+      traces.changing.push_back(
+          world::generate_trace(*worlds.changing, static_cast<std::uint64_t>(k)));
   }
+  return traces;
+}
 
-  // Every (run, trace) is a task; each writes only its own slot, so the result does not
-  // depend on the number of threads or their timing.
-  const std::size_t total = out.runs.size() * static_cast<std::size_t>(request.traces);
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::atomic<std::size_t> missions{0};
-  std::optional<Error> failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
-    for (std::size_t task = next++; task < total; task = next++) {
-      const std::size_t r = task / static_cast<std::size_t>(request.traces);
-      const int k = static_cast<int>(task % static_cast<std::size_t>(request.traces));
-      Run& run = out.runs[r];
-      const world::World& w = run.changing_world ? *changing : *stable;
-      const world::Trace& trace = run.changing_world ? changing_traces[static_cast<std::size_t>(k)]
-                                                     : stable_traces[static_cast<std::size_t>(k)];
+// Every (run, trace) is a task; each writes only its own slot, so the result does not
+// depend on the number of threads or their timing.
+class CampaignTasks {
+ public:
+  CampaignTasks(std::vector<Run>& runs, int traces, const Worlds& worlds, const Traces& trace_sets,
+                const MissionSetups& setups)
+      : runs_(runs),
+        traces_(static_cast<std::size_t>(traces)),
+        worlds_(worlds),
+        trace_sets_(trace_sets),
+        setups_(setups),
+        total_(runs.size() * traces_) {}
+
+  // One worker: flies tasks until none is left.
+  void work() {
+    for (std::size_t task = next_++; task < total_; task = next_++) {
+      const std::size_t r = task / traces_;
+      const int k = static_cast<int>(task % traces_);
+      Run& run = runs_[r];
+      const world::World& w = run.changing_world ? *worlds_.changing : worlds_.stable;
+      const world::Trace& trace = run.changing_world
+                                      ? trace_sets_.changing[static_cast<std::size_t>(k)]
+                                      : trace_sets_.stable[static_cast<std::size_t>(k)];
       auto policy = make_run_policy(run.policy, w);
       if (!policy) {
         // Checked before the workers started; kept as a value all the same.
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = policy.error();
-        ++done;  // the progress loop counts every task
+        std::lock_guard lock(failure_mutex_);
+        if (!failure_) failure_ = policy.error();
+        ++done_;  // the progress loop counts every task
         continue;
       }
       sim::CampaignRequest campaign;
@@ -264,21 +306,45 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
       campaign.trace_index = k;
       campaign.last_day = w.day_count() - 1;
       run.by_trace[static_cast<std::size_t>(k)] =
-          sim::run_campaign(*setups.at(run.proc_s), w, trace, **policy, campaign);
-      missions += 2 * static_cast<std::size_t>(w.day_count());
-      ++done;
+          sim::run_campaign(*setups_.by_proc.at(run.proc_s), w, trace, **policy, campaign);
+      missions_ += 2 * static_cast<std::size_t>(w.day_count());
+      ++done_;
     }
-  };
+  }
+
+  std::size_t total() const { return total_; }
+  std::size_t done() const { return done_.load(); }
+  std::size_t missions() const { return missions_.load(); }
+  const std::optional<Error>& failure() const { return failure_; }
+
+ private:
+  std::vector<Run>& runs_;
+  std::size_t traces_;
+  const Worlds& worlds_;
+  const Traces& trace_sets_;
+  const MissionSetups& setups_;
+  std::size_t total_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<std::size_t> done_{0};
+  std::atomic<std::size_t> missions_{0};
+  std::optional<Error> failure_;
+  std::mutex failure_mutex_;
+};
+
+// Runs the tasks on request.jobs threads; with on_progress, the calling thread reports the
+// progress (naming the experiment that owns the last finished run) and works in between.
+void fly_campaigns(const ReproduceRequest& request, const std::vector<std::string>& run_owner,
+                   CampaignTasks& tasks) {
   const int jobs = std::max(1, request.jobs);
   std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  for (int j = 1; j < jobs; ++j) threads.emplace_back([&tasks] { tasks.work(); });
   if (request.on_progress) {
-    // The calling thread reports progress and works in between.
-    std::thread last(worker);
+    std::thread last([&tasks] { tasks.work(); });
+    const std::size_t total = tasks.total();
     std::size_t reported = 0;
     while (reported < total) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      const std::size_t now = done.load();
+      const std::size_t now = tasks.done();
       if (now != reported) {
         reported = now;
         const std::size_t r =
@@ -288,11 +354,55 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
     }
     last.join();
   } else {
-    worker();
+    tasks.work();
   }
   for (auto& t : threads) t.join();
-  if (failure) return *failure;
-  out.missions_flown = missions;
+}
+
+Expected<mission::Plan> load_request_plan(const ReproduceRequest& request) {
+  auto plan = mission::load_plan(request.plan_override.empty() ? request.setup.plan
+                                                               : request.plan_override);
+  if (!plan)
+    return request.plan_override.empty() ? at_setting(request.setup, "mission.plan", plan.error())
+                                         : plan.error();
+  return plan;
+}
+
+}  // namespace
+
+Expected<Reproduction> reproduce(const ReproduceRequest& request) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  Reproduction out;
+  out.setup = request.setup;
+  const auto& setup = request.setup;
+
+  auto experiments = paper_experiments(setup);
+  if (!experiments) return experiments.error();
+  if (auto selected = select_experiments(request, *experiments, out); !selected)
+    return selected.error();
+
+  // The environment: plan, flight model (and its validations), worlds, traces.
+  auto plan = load_request_plan(request);
+  if (!plan) return plan.error();
+  auto made_model = make_flight_model(setup, request.params_file, request.calibration_file);
+  if (!made_model) return made_model.error();
+  std::unique_ptr<flight::FlightModel> model = std::move(*made_model);
+  out.flight_description = model->describe();
+  if (auto validated = run_validations(request, *model, out); !validated) return validated.error();
+  auto worlds = load_worlds(request, *plan, out);
+  if (!worlds) return worlds.error();
+  auto setups = make_mission_setups(setup, *plan, *model, worlds->stable, out);
+  if (!setups) return setups.error();
+  for (const auto& s : setup.scenarios) out.scenario_names.push_back(s.name);
+
+  const std::vector<std::string> run_owner = plan_runs(request, *setups, out);
+  if (auto checked = check_run_policies(out, worlds->stable); !checked) return checked.error();
+  const Traces traces = generate_traces(*worlds, request.traces);
+
+  CampaignTasks tasks(out.runs, request.traces, *worlds, traces, *setups);
+  fly_campaigns(request, run_owner, tasks);
+  if (tasks.failure()) return *tasks.failure();
+  out.missions_flown = tasks.missions();
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;
 }
