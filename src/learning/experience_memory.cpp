@@ -9,14 +9,21 @@
 
 namespace staygo::learning {
 
+namespace {
+// The memory keys an experience by (POI, hour of day): slots_ holds 24 hour slots per POI.
+constexpr int kHoursPerDay = 24;
+constexpr double kSecondsPerHour = 3600.0;
+}  // namespace
+
 std::vector<int> context_hours(double start_clock_s, double op_time_s) {
   std::vector<int> hours;
   const int first = hour_of(start_clock_s);
   // Number of hour boundaries crossed between start and start + opT.
-  const double start_hours = std::floor(start_clock_s / 3600.0);
-  const double end_hours = std::floor((start_clock_s + op_time_s) / 3600.0);
-  const int span = static_cast<int>(std::min(23.0, std::max(0.0, end_hours - start_hours)));
-  for (int k = 0; k <= span; ++k) hours.push_back((first + k) % 24);
+  const double start_hours = std::floor(start_clock_s / kSecondsPerHour);
+  const double end_hours = std::floor((start_clock_s + op_time_s) / kSecondsPerHour);
+  const int span =
+      static_cast<int>(std::min(kHoursPerDay - 1.0, std::max(0.0, end_hours - start_hours)));
+  for (int k = 0; k <= span; ++k) hours.push_back((first + k) % kHoursPerDay);
   return hours;
 }
 
@@ -25,18 +32,20 @@ ExperienceMemory::ExperienceMemory(std::optional<int> per_key_limit) : limit_(pe
 }
 
 ExperienceMemory::Slot* ExperienceMemory::slot(int poi, int hour, bool create) {
-  const auto index = static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hour);
+  const auto index =
+      static_cast<std::size_t>(poi - 1) * kHoursPerDay + static_cast<std::size_t>(hour);
   if (index >= slots_.size()) {
     if (!create) return nullptr;
     // Whole POIs at a time, so a mission's first visits do not regrow the table each time.
-    slots_.resize((index / 24 + 1) * 24);
+    slots_.resize((index / kHoursPerDay + 1) * kHoursPerDay);
   }
   return &slots_[index];
 }
 
 const ExperienceMemory::Slot* ExperienceMemory::slot(int poi, int hour) const {
   if (poi < 1 || hour < 0 || hour > 23) return nullptr;
-  const auto index = static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hour);
+  const auto index =
+      static_cast<std::size_t>(poi - 1) * kHoursPerDay + static_cast<std::size_t>(hour);
   return index < slots_.size() ? &slots_[index] : nullptr;
 }
 
@@ -99,8 +108,8 @@ std::vector<Entry> ExperienceMemory::entries() const {
   std::vector<std::pair<std::int64_t, Entry>> all;
   all.reserve(size_);
   for (std::size_t index = 0; index < slots_.size(); ++index) {
-    const int poi = static_cast<int>(index / 24) + 1;
-    const int hour = static_cast<int>(index % 24);
+    const int poi = static_cast<int>(index / kHoursPerDay) + 1;
+    const int hour = static_cast<int>(index % kHoursPerDay);
     for (const Stored& s : slots_[index].entries)
       all.push_back({s.sequence, Entry{poi, hour, s.event, s.mission}});
   }
@@ -113,18 +122,19 @@ std::vector<Entry> ExperienceMemory::entries() const {
 
 template <typename Visit>
 void ExperienceMemory::for_each_context_slot(const ContextFilter& filter, Visit visit) const {
-  std::array<bool, 24> wanted{};
+  std::array<bool, kHoursPerDay> wanted{};
   for (int h : filter.hours)
-    if (h >= 0 && h < 24) wanted[static_cast<std::size_t>(h)] = true;
+    if (h >= 0 && h < kHoursPerDay) wanted[static_cast<std::size_t>(h)] = true;
   // The wanted hours in ascending order, so only they are looked at for each POI.
-  std::array<int, 24> hours{};
+  std::array<int, kHoursPerDay> hours{};
   std::size_t hour_count = 0;
-  for (int h = 0; h < 24; ++h)
+  for (int h = 0; h < kHoursPerDay; ++h)
     if (wanted[static_cast<std::size_t>(h)]) hours[hour_count++] = h;
-  const int stored_pois = static_cast<int>(slots_.size() / 24);  // slots_ holds whole POIs
+  const int stored_pois =
+      static_cast<int>(slots_.size() / kHoursPerDay);  // slots_ holds whole POIs
   const int last = std::min(filter.pois.last, stored_pois);
   for (int poi = std::max(1, filter.pois.first); poi <= last; ++poi) {
-    const Slot* row = &slots_[static_cast<std::size_t>(poi - 1) * 24];
+    const Slot* row = &slots_[static_cast<std::size_t>(poi - 1) * kHoursPerDay];
     for (std::size_t k = 0; k < hour_count; ++k) {
       const Slot& s = row[hours[k]];
       if (!s.entries.empty()) visit(poi, hours[k], s);
