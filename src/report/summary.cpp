@@ -143,131 +143,172 @@ nlohmann::json paper_values() {
 
 }  // namespace
 
-nlohmann::json summarize(const Reproduction& r) {
-  nlohmann::json s;
-  const auto& setup = r.setup;
-  const int last_stable = r.stable_days - 1;  // 30 in the paper setup
-  const auto& scenarios = r.scenario_names;
-  const std::string chosen_h = policies::memory_text(setup.learning.memory);
-  auto label = [&](const std::string& h, const std::string& reset) {
+namespace {
+
+// What every part of the summary reads.
+struct SummaryContext {
+  explicit SummaryContext(const Reproduction& reproduction)
+      : r(reproduction),
+        setup(reproduction.setup),
+        last_stable(reproduction.stable_days - 1),  // 30 in the paper setup
+        scenarios(reproduction.scenario_names),
+        chosen_h(policies::memory_text(reproduction.setup.learning.memory)),
+        proc(reproduction.setup.tasks.proc_s) {
+    for (const auto& m : setup.memories) memories.push_back(policies::memory_text(m));
+  }
+  // The learned policy's label for memory h and a reset ("" for none), as E1 names it.
+  std::string label(const std::string& h, const std::string& reset) const {
     return fmt::format("{}-H{}{}", learning::to_string(setup.learning.regressor), h,
                        reset.empty() ? "" : "-" + reset);
-  };
-  std::vector<std::string> memories;
-  for (const auto& m : setup.memories) memories.push_back(policies::memory_text(m));
-  const double proc = setup.tasks.proc_s;
+  }
 
-  if (has(r, "E1")) {
-    auto& by_memory = s["ri_tree_by_memory"];
-    auto& after12 = s["ri_tree_by_memory_after_day12"];
-    for (const auto& m : memories) {
-      double all = 0, late = 0;
-      for (const auto& sc : scenarios) {
-        const auto ri = mean_ri_by_day(need(r, "E1", label(m, ""), sc));
-        all += mean_over_days(ri, 1, last_stable);
-        late += mean_over_days(ri, 12, last_stable);
-      }
-      by_memory[memory_label(m)] = round_to(all / static_cast<double>(scenarios.size()), 4);
-      after12[memory_label(m)] = round_to(late / static_cast<double>(scenarios.size()), 4);
-    }
+  const Reproduction& r;
+  const SetupConfig& setup;
+  int last_stable;
+  const std::vector<std::string>& scenarios;
+  std::string chosen_h;
+  std::vector<std::string> memories;
+  double proc;
+};
+
+// E1: RI by memory size, convergence, the resets' false positive rate.
+void summarize_memories(const SummaryContext& c, nlohmann::json& s) {
+  const Reproduction& r = c.r;
+  const SetupConfig& setup = c.setup;
+  const int last_stable = c.last_stable;
+  const auto& scenarios = c.scenarios;
+  auto& by_memory = s["ri_tree_by_memory"];
+  auto& after12 = s["ri_tree_by_memory_after_day12"];
+  for (const auto& m : c.memories) {
+    double all = 0, late = 0;
     for (const auto& sc : scenarios) {
-      const Run& run = need(r, "E1", label(chosen_h, ""), sc);
-      // The noise-robust rule (convergence()), and the plain threshold rule beside it: the
-      // first day after which the mean RI stays below convergence_ri_percent.
-      const auto c = convergence(run, last_stable);
-      s["convergence_day"][sc] = c.day;
-      s["convergence_plateau_ri"][sc] = round_to(c.plateau_ri, 4);
-      const auto ri = mean_ri_by_day(run);
-      int day = -1;
-      for (int d = last_stable; d >= 0; --d) {
-        if (ri[static_cast<std::size_t>(d)] < setup.convergence_ri_percent)
-          day = d;
-        else
-          break;
-      }
-      s["convergence_day_below_threshold"][sc] = day;
+      const auto ri = mean_ri_by_day(need(r, "E1", c.label(m, ""), sc));
+      all += mean_over_days(ri, 1, last_stable);
+      late += mean_over_days(ri, 12, last_stable);
     }
-    s["convergence_ri_percent"] = setup.convergence_ri_percent;
-    for (const std::string reset : {"reset1", "reset2"}) {
-      int resets = 0, days = 0;
-      for (const auto& sc : scenarios) {
-        const Run* run = &need(r, "E1", label(chosen_h, reset), sc);
-        for (const auto& trace : run->by_trace) {
-          for (const auto& row : trace) {
-            if (row.day < 1 || row.day > last_stable) continue;
-            ++days;
-            resets += row.reset;
-          }
-        }
-        s["ri_after_day12_reset"][sc][reset] =
-            round_to(mean_over_days(mean_ri_by_day(*run), 12, last_stable), 4);
-      }
-      s["fpr"][reset] = round_to(100.0 * resets / std::max(1, days), 4);
-    }
+    by_memory[memory_label(m)] = round_to(all / static_cast<double>(scenarios.size()), 4);
+    after12[memory_label(m)] = round_to(late / static_cast<double>(scenarios.size()), 4);
   }
-  if (has(r, "E3")) {
-    for (const std::string reg : {"tree", "bayes", "linear"}) {
-      double all = 0;
-      for (const auto& sc : scenarios) {
-        all += mean_over_days(mean_ri_by_day(need(r, "E3", reg, sc)), 1, last_stable);
-      }
-      s["ri_by_regressor"][reg] = round_to(all / static_cast<double>(scenarios.size()), 4);
+  for (const auto& sc : scenarios) {
+    const Run& run = need(r, "E1", c.label(c.chosen_h, ""), sc);
+    // The noise-robust rule (convergence()), and the plain threshold rule beside it: the
+    // first day after which the mean RI stays below convergence_ri_percent.
+    const auto c = convergence(run, last_stable);
+    s["convergence_day"][sc] = c.day;
+    s["convergence_plateau_ri"][sc] = round_to(c.plateau_ri, 4);
+    const auto ri = mean_ri_by_day(run);
+    int day = -1;
+    for (int d = last_stable; d >= 0; --d) {
+      if (ri[static_cast<std::size_t>(d)] < setup.convergence_ri_percent)
+        day = d;
+      else
+        break;
     }
+    s["convergence_day_below_threshold"][sc] = day;
   }
-  if (has(r, "E5")) {
+  s["convergence_ri_percent"] = setup.convergence_ri_percent;
+  for (const std::string reset : {"reset1", "reset2"}) {
+    int resets = 0, days = 0;
     for (const auto& sc : scenarios) {
-      for (const std::string p : {"wait", "go", "random", "learned"}) {
-        const Run* run = find_run(r, "E5", p, sc, proc);
-        if (run)
-          s["policy_ri"][sc][p] =
-              round_to(mean_over_days(mean_ri_by_day(*run), 12, last_stable), 4);
-      }
-    }
-    for (const std::string b : {"wait", "go", "random"}) {
-      nlohmann::json best = {{"percent", -1e300}};
-      double best_minutes = -1e300;
-      for (const auto& sc : scenarios) {
-        for (double pt : setup.proc_times_s) {
-          const double tb =
-              mean_over_days(mean_time_by_day(need(r, "E5", b, sc, pt)), 12, last_stable);
-          const double tl =
-              mean_over_days(mean_time_by_day(need(r, "E5", "learned", sc, pt)), 12, last_stable);
-          const double percent = 100.0 * (tb - tl) / tb;
-          if (percent > best["percent"].get<double>()) {
-            best = {{"percent", round_to(percent, 4)},
-                    {"minutes", round_to((tb - tl) / 60.0, 4)},
-                    {"scenario", sc},
-                    {"proc_time_s", pt}};
-          }
-          best_minutes = std::max(best_minutes, (tb - tl) / 60.0);
+      const Run* run = &need(r, "E1", c.label(c.chosen_h, reset), sc);
+      for (const auto& trace : run->by_trace) {
+        for (const auto& row : trace) {
+          if (row.day < 1 || row.day > last_stable) continue;
+          ++days;
+          resets += row.reset;
         }
       }
-      best["max_minutes"] = round_to(best_minutes, 4);
-      s["gain_vs"][b] = best;
+      s["ri_after_day12_reset"][sc][reset] =
+          round_to(mean_over_days(mean_ri_by_day(*run), 12, last_stable), 4);
     }
+    s["fpr"][reset] = round_to(100.0 * resets / std::max(1, days), 4);
   }
-  if (has(r, "E2")) {
-    const int first = std::max(0, r.change_day);
-    const int last = r.changing_days - 1;
-    for (std::size_t e = 0; e < r.experiments.size(); ++e) {
-      if (r.experiments[e].id != "E2") continue;
-      for (const auto& c : r.cells[e]) {
-        s["adaptation"][c.policy][c.scenario] =
-            round_to(mean_over_days(mean_ri_by_day(r.runs[c.run]), first, last), 4);
-      }
-    }
-  }
-  if (has(r, "E4")) {
-    const int last = r.changing_days - 1;
+}
+
+// E3: RI by probability estimator.
+void summarize_regressors(const SummaryContext& c, nlohmann::json& s) {
+  const Reproduction& r = c.r;
+  const int last_stable = c.last_stable;
+  const auto& scenarios = c.scenarios;
+  for (const std::string reg : {"tree", "bayes", "linear"}) {
+    double all = 0;
     for (const auto& sc : scenarios) {
-      for (const std::string p : {"wait", "go", "random", "learned"}) {
-        const auto ri = mean_ri_by_day(need(r, "E4", p, sc));
-        s["policy_ri_changing"][sc][p] = {
-            {"before_change", round_to(mean_over_days(ri, 1, std::max(1, r.change_day) - 1), 4)},
-            {"after_change", round_to(mean_over_days(ri, std::max(0, r.change_day), last), 4)}};
-      }
+      all += mean_over_days(mean_ri_by_day(need(r, "E3", reg, sc)), 1, last_stable);
+    }
+    s["ri_by_regressor"][reg] = round_to(all / static_cast<double>(scenarios.size()), 4);
+  }
+}
+
+// E5: RI by policy and the learned policy's time gain against each static one.
+void summarize_policies(const SummaryContext& c, nlohmann::json& s) {
+  const Reproduction& r = c.r;
+  const SetupConfig& setup = c.setup;
+  const int last_stable = c.last_stable;
+  const auto& scenarios = c.scenarios;
+  for (const auto& sc : scenarios) {
+    for (const std::string p : {"wait", "go", "random", "learned"}) {
+      const Run* run = find_run(r, "E5", p, sc, c.proc);
+      if (run)
+        s["policy_ri"][sc][p] = round_to(mean_over_days(mean_ri_by_day(*run), 12, last_stable), 4);
     }
   }
+  for (const std::string b : {"wait", "go", "random"}) {
+    nlohmann::json best = {{"percent", -1e300}};
+    double best_minutes = -1e300;
+    for (const auto& sc : scenarios) {
+      for (double pt : setup.proc_times_s) {
+        const double tb =
+            mean_over_days(mean_time_by_day(need(r, "E5", b, sc, pt)), 12, last_stable);
+        const double tl =
+            mean_over_days(mean_time_by_day(need(r, "E5", "learned", sc, pt)), 12, last_stable);
+        const double percent = 100.0 * (tb - tl) / tb;
+        if (percent > best["percent"].get<double>()) {
+          best = {{"percent", round_to(percent, 4)},
+                  {"minutes", round_to((tb - tl) / 60.0, 4)},
+                  {"scenario", sc},
+                  {"proc_time_s", pt}};
+        }
+        best_minutes = std::max(best_minutes, (tb - tl) / 60.0);
+      }
+    }
+    best["max_minutes"] = round_to(best_minutes, 4);
+    s["gain_vs"][b] = best;
+  }
+}
+
+// E2: RI after the change, by memory.
+void summarize_adaptation(const SummaryContext& c, nlohmann::json& s) {
+  const Reproduction& r = c.r;
+  const int first = std::max(0, r.change_day);
+  const int last = r.changing_days - 1;
+  for (std::size_t e = 0; e < r.experiments.size(); ++e) {
+    if (r.experiments[e].id != "E2") continue;
+    for (const auto& c : r.cells[e]) {
+      s["adaptation"][c.policy][c.scenario] =
+          round_to(mean_over_days(mean_ri_by_day(r.runs[c.run]), first, last), 4);
+    }
+  }
+}
+
+// E4: RI by policy before and after the change.
+void summarize_changing_world(const SummaryContext& c, nlohmann::json& s) {
+  const Reproduction& r = c.r;
+  const auto& scenarios = c.scenarios;
+  const int last = r.changing_days - 1;
+  for (const auto& sc : scenarios) {
+    for (const std::string p : {"wait", "go", "random", "learned"}) {
+      const auto ri = mean_ri_by_day(need(r, "E4", p, sc));
+      s["policy_ri_changing"][sc][p] = {
+          {"before_change", round_to(mean_over_days(ri, 1, std::max(1, r.change_day) - 1), 4)},
+          {"after_change", round_to(mean_over_days(ri, std::max(0, r.change_day), last), 4)}};
+    }
+  }
+}
+
+// The setup the numbers come from, the seeds, and the run's size and wall time.
+void summarize_configuration(const SummaryContext& c, nlohmann::json& s) {
+  const Reproduction& r = c.r;
+  const SetupConfig& setup = c.setup;
   s["paper"] = paper_values();
   auto& config = s["configuration"];
   config["source"] = setup.source;
@@ -278,15 +319,15 @@ nlohmann::json summarize(const Reproduction& r) {
   config["flight"] = r.flight_description;
   config["profile"] = std::string(flight::to_string(setup.profile));
   config["regressor"] = std::string(learning::to_string(setup.learning.regressor));
-  config["memory"] = chosen_h;
+  config["memory"] = c.chosen_h;
   config["reset"] = std::string(learning::to_string(setup.learning.reset));
   config["op_time_s"] = setup.learning.op_time_s;
-  config["memories"] = memories;
+  config["memories"] = c.memories;
   config["proc_times_s"] = setup.proc_times_s;
   config["experiments"] = nlohmann::json::array();
   for (const auto& e : r.experiments) config["experiments"].push_back(e.id);
   for (const auto& run : r.runs) {
-    if (run.proc_s == proc && !run.changing_world)
+    if (run.proc_s == c.proc && !run.changing_world)
       config["start_clock_s"][run.scenario] = run.start_clock_s;
   }
   s["seeds"] = {
@@ -298,6 +339,19 @@ nlohmann::json summarize(const Reproduction& r) {
   // The one field that differs between two identical runs.
   s["wall_time_s"] = round_to(r.wall_s, 3);
   s["missions_simulated"] = r.missions_flown;
+}
+
+}  // namespace
+
+nlohmann::json summarize(const Reproduction& r) {
+  const SummaryContext c(r);
+  nlohmann::json s;
+  if (has(r, "E1")) summarize_memories(c, s);
+  if (has(r, "E3")) summarize_regressors(c, s);
+  if (has(r, "E5")) summarize_policies(c, s);
+  if (has(r, "E2")) summarize_adaptation(c, s);
+  if (has(r, "E4")) summarize_changing_world(c, s);
+  summarize_configuration(c, s);
   return s;
 }
 
