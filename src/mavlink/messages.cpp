@@ -2,8 +2,81 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 namespace staygo::mavlink {
+
+// Each message's fields are written three times (kFields as in the XML, the members, members()):
+// the compiler checks that the three agree, field by field, in count, order, C++ type and array
+// length. kFields against the XML itself is checked by the node-mavlink cross-check (its code is
+// generated from the same XML: tests/mavlink/node), through CRC_EXTRA and every byte.
+namespace {
+
+template <typename T>
+constexpr bool is_xml_scalar(std::string_view type) {
+  if constexpr (std::is_same_v<T, char>) return type == "char";
+  else if constexpr (std::is_same_v<T, uint8_t>)
+    return type == "uint8_t" || type == "uint8_t_mavlink_version";
+  else if constexpr (std::is_same_v<T, int8_t>) return type == "int8_t";
+  else if constexpr (std::is_same_v<T, uint16_t>) return type == "uint16_t";
+  else if constexpr (std::is_same_v<T, int16_t>) return type == "int16_t";
+  else if constexpr (std::is_same_v<T, uint32_t>) return type == "uint32_t";
+  else if constexpr (std::is_same_v<T, int32_t>) return type == "int32_t";
+  else if constexpr (std::is_same_v<T, uint64_t>) return type == "uint64_t";
+  else if constexpr (std::is_same_v<T, int64_t>) return type == "int64_t";
+  else if constexpr (std::is_same_v<T, float>) return type == "float";
+  else if constexpr (std::is_same_v<T, double>) return type == "double";
+  else return false;
+}
+
+template <typename T>
+struct ArrayOf {
+  static constexpr bool is_array = false;
+};
+template <typename T, std::size_t N>
+struct ArrayOf<std::array<T, N>> {
+  static constexpr bool is_array = true;
+  using element = T;
+  static constexpr std::size_t size = N;
+};
+
+template <typename T>
+constexpr bool member_matches(const FieldDef& field) {
+  if constexpr (ArrayOf<T>::is_array) {
+    return field.array_len == static_cast<int>(ArrayOf<T>::size) &&
+           is_xml_scalar<typename ArrayOf<T>::element>(field.type);
+  } else {
+    return field.array_len == 0 && is_xml_scalar<T>(field.type);
+  }
+}
+
+template <typename M>
+constexpr bool members_match_fields() {
+  using Members = decltype(std::declval<M&>().members());
+  constexpr std::size_t n = std::tuple_size_v<Members>;
+  if constexpr (n != M::kFields.size()) {
+    return false;
+  } else {
+    return []<std::size_t... I>(std::index_sequence<I...>) {
+      return (member_matches<std::remove_cvref_t<std::tuple_element_t<I, Members>>>(
+                  M::kFields[I]) &&
+              ...);
+    }(std::make_index_sequence<n>{});
+  }
+}
+
+template <typename... M>
+constexpr bool all_match(std::variant<M...>*) {
+  return (members_match_fields<M>() && ...);
+}
+static_assert(all_match(static_cast<Message*>(nullptr)),
+              "a message's members() disagree with its kFields (count, order, type or length)");
+
+}  // namespace
 
 std::string_view copter_mode_name(uint32_t custom_mode) {
   switch (custom_mode) {

@@ -11,3 +11,8 @@ staygo_warnings(mavlink_vectors)
 add_test(NAME mavlink_node_crosscheck
          COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/node/run-crosscheck.sh $<TARGET_FILE:mavlink_vectors>)
 set_tests_properties(mavlink_node_crosscheck PROPERTIES TIMEOUT 120)
+
+# messages.cpp's static_assert that members() agree with kFields can fail (a planted mismatch).
+add_test(NAME mavlink_fields_check_can_fail
+         COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/fields_check_fails.sh ${CMAKE_CXX_COMPILER}
+                 ${PROJECT_SOURCE_DIR}/src)
