@@ -1,7 +1,7 @@
 #include "sim/simulator.hpp"
 
 #include "core/text.hpp"
-#include "sim/mission_stepper.hpp"
+#include "sim/mission_flow.hpp"
 #include "world/trace.hpp"
 
 namespace staygo::sim {
@@ -46,15 +46,10 @@ std::string_view to_string(EventKind kind) {
 
 void fly_mission(const MissionSetup& setup, policies::Policy& policy, const EventSource& events,
                  const MissionRequest& request, MissionResult& result) {
-  policies::MissionContext context;
-  context.plan = &setup.plan();
-  context.day = request.day;
-  context.stream = request.stream;
-  context.start_clock_s = request.start_clock_s;
-  context.proc_s = setup.tasks().proc_s;
-  policy.begin_mission(context);
-  MissionStepper mission(setup, events, request, result);
-  while (!mission.done()) policy.observe(mission.apply(policy.decide(mission.visit())));
+  policy.begin_mission(mission_context(setup, request));
+  MissionFlow<ModelledFlight> mission(setup, ModelledFlight(setup, events), request, result);
+  const auto observe = [&policy](const policies::VisitOutcome& visit) { policy.observe(visit); };
+  while (!mission.done()) mission.apply(policy.decide(mission.visit()), observe);
 }
 
 double mission_time_from_equations(const MissionSetup& setup,

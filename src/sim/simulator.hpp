@@ -90,8 +90,9 @@ struct MissionRequest {
 };
 
 // Flies one mission. `result` is reused across calls to avoid allocation in sweeps.
-// Calls policy.begin_mission and decide, but not end_mission (the caller decides when the
-// mission is closed, e.g. after recording it).
+// Calls policy.begin_mission, decide and observe (when each result comes in), but not
+// end_mission (the caller decides when the mission is closed, e.g. after recording it).
+// The steps are sim::MissionFlow's (mission_flow.hpp), which the MAVLink executor flies too.
 void fly_mission(const MissionSetup& setup, policies::Policy& policy, const EventSource& events,
                  const MissionRequest& request, MissionResult& result);
 
