@@ -8,12 +8,11 @@
 
 #include "core/text.hpp"
 #include "mission/plan.hpp"
+#include "sim/mission_flow.hpp"
 
 namespace staygo::executor {
 
 namespace ml = staygo::mavlink;
-using policies::Decision;
-using sim::EventKind;
 
 ExecutorOptions ExecutorOptions::from(const flight::FlightParams& params) {
   ExecutorOptions o;
@@ -59,8 +58,6 @@ std::optional<double> ThresholdDetector::feed(double t_s, double distance, doubl
 }
 
 namespace {
-
-constexpr double kNever = -std::numeric_limits<double>::infinity();
 
 // Pumps the link until `done` holds; fails at the vehicle-time deadline or when `check` fails.
 Status wait_for(VehicleLink& link, const std::function<Expected<bool>()>& done, double deadline_s,
@@ -178,73 +175,80 @@ void safe_action(VehicleLink& link, bool airborne, const Logger& log) {
 
 namespace {
 
-// One mission in flight: its state and the steps of MissionExecutor::fly.
-class Flight {
+// The vehicle of sim::MissionFlow (mission_flow.hpp says what each step is): every step flown
+// over the link and timed on the vehicle clock. The flow's times are mission clock seconds:
+// the clock at takeoff plus vehicle time since the accepted NAV_TAKEOFF. The first failure is
+// kept (status()); every later step then does nothing and the flow stops.
+class LinkedVehicle {
  public:
-  Flight(VehicleLink& link, const sim::MissionSetup& setup, const ExecutorOptions& options,
-         const Logger& log, policies::Policy& policy, Processing& processing,
-         const FlightRequest& request)
+  LinkedVehicle(VehicleLink& link, const sim::MissionSetup& setup, const ExecutorOptions& options,
+                const Logger& log, Processing& processing, double start_clock_s)
       : link_(link),
         setup_(setup),
         options_(options),
         log_(log),
-        policy_(policy),
         processing_(processing),
-        request_(request) {}
+        start_clock_s_(start_clock_s) {}
 
-  Status run();
+  bool ok() const { return status_.has_value(); }
+  const Status& status() const { return status_; }
   bool airborne() const { return airborne_; }
-  sim::MissionResult& result() { return result_; }
+
+  double take_off(double command_clock_s);
+  double fly_to(int to, double depart_s, double model_s);
+  double fly_back(int poi, double depart_s, double model_s);
+  double arrival();
+  void hold_until(double t_s) {
+    if (ok()) keep(link_.wait_until(vehicle_of(t_s)));
+  }
+  void start_processing(int poi, int hour, double clock_s, double start_s) {
+    if (ok()) keep(processing_.start(poi, hour, clock_s, vehicle_of(start_s)));
+  }
+  sim::ResultSeen await_result(const sim::LegCost* flying);
+  std::pair<double, double> land(double not_before_s);
 
  private:
   // The leg being flown: its target, when it was commanded, and (once seen) its arrival.
   struct Leg {
-    int to = 0;
+    std::string what;  // "the arrival at POI 2", for a timeout
     Eigen::Vector3d target;
     std::optional<ThresholdDetector> detector;
     double deadline_s = 0;
     std::optional<double> arrived_s;
   };
 
-  double clock_of(double vehicle_s) const { return request_.start_clock_s + (vehicle_s - v0_); }
-  void record(EventKind kind, int poi, double vehicle_s, std::string_view detail = {}) {
-    result_.timeline.push_back({kind, poi, clock_of(vehicle_s), detail});
+  double clock_of(double vehicle_s) const { return start_clock_s_ + (vehicle_s - v0_); }
+  double vehicle_of(double clock_s) const { return v0_ + (clock_s - start_clock_s_); }
+  void keep(const Status& s) {
+    if (!s && ok()) status_ = s;
   }
   Eigen::Vector3d ned_of(int poi) const;
   Status in_flight_check() const;
-  Status take_off();
-  Expected<double> command_leg(int to, double flight_s);
+  double command_leg(int to, double model_s, std::string what);
   void feed_leg();
-  Status wait_leg(const std::string& what);
-  Status wait_result(std::optional<ProcessingResult>& out, bool also_leg);
-  Status visit(int poi);
-  Status return_and_land();
 
   VehicleLink& link_;
   const sim::MissionSetup& setup_;
   const ExecutorOptions& options_;
   const Logger& log_;
-  policies::Policy& policy_;
   Processing& processing_;
-  const FlightRequest& request_;
-  sim::MissionResult result_;
+  double start_clock_s_;
+  Status status_ = Ok{};
   bool airborne_ = false;
   double v0_ = 0;  // vehicle time of the takeoff command
   Eigen::Vector3d ground_ = Eigen::Vector3d::Zero();
   Leg leg_;
-  double ready_at_ = kNever;     // sensing waits for the previous result (procT >= flightT)
-  bool arrival_logged_ = false;  // the arrival at this POI is already in the timeline
 };
 
 // Waypoint i of the plan (0 = home) in the vehicle's LOCAL_NED frame; see the header.
-Eigen::Vector3d Flight::ned_of(int poi) const {
+Eigen::Vector3d LinkedVehicle::ned_of(int poi) const {
   const auto& plan = setup_.plan();
   const mission::Point p = poi == 0 ? plan.home : plan.pois[static_cast<std::size_t>(poi - 1)];
   return {ground_.x() + (p.y_m - plan.home.y_m), ground_.y() + (p.x_m - plan.home.x_m),
           ground_.z() - options_.mission_alt_m};
 }
 
-Status Flight::in_flight_check() const {
+Status LinkedVehicle::in_flight_check() const {
   if (link_.mode() != ml::copter_mode::guided)
     return Error{ErrorCode::vehicle_refused,
                  fmt::format("the vehicle left GUIDED (now mode {} {})", link_.mode(),
@@ -253,171 +257,119 @@ Status Flight::in_flight_check() const {
   return Ok{};
 }
 
-Status Flight::take_off() {
+double LinkedVehicle::take_off(double command_clock_s) {
   auto takeoff = prepare_and_take_off(
       link_, options_,
       options_.phase_timeout_factor * setup_.takeoff_s() + options_.phase_timeout_margin_s, log_);
-  if (!takeoff) return takeoff.error();
+  if (!takeoff) {
+    keep(takeoff.error());
+    return command_clock_s;
+  }
   airborne_ = true;
   v0_ = takeoff->command_s;
   ground_ = takeoff->ground_ned_m;
-  record(EventKind::takeoff, 0, v0_);
-  record(EventKind::at_altitude, 0, takeoff->at_altitude_s);
-  return Ok{};
+  return clock_of(takeoff->at_altitude_s);
 }
 
-Expected<double> Flight::command_leg(int to, double flight_s) {
-  leg_.to = to;
+double LinkedVehicle::command_leg(int to, double model_s, std::string what) {
+  if (!ok()) return 0;
+  leg_.what = std::move(what);
   leg_.target = ned_of(to);
   leg_.arrived_s.reset();
   auto sent = link_.send_position_target(leg_.target);
-  if (!sent) return sent.error();
+  if (!sent) {
+    keep(sent.error());
+    return 0;
+  }
   leg_.detector.emplace(options_.arrival_radius_m, options_.arrival_speed_mps, *sent);
   leg_.deadline_s =
-      *sent + options_.phase_timeout_factor * flight_s + options_.phase_timeout_margin_s;
-  return sent;
+      *sent + options_.phase_timeout_factor * model_s + options_.phase_timeout_margin_s;
+  return clock_of(*sent);
 }
 
-void Flight::feed_leg() {
+// Sent now (the vehicle clock is at depart_s: the flow held until then).
+double LinkedVehicle::fly_to(int to, double, double model_s) {
+  return command_leg(
+      to, model_s,
+      to == 0 ? std::string("the arrival home") : fmt::format("the arrival at POI {}", to));
+}
+
+double LinkedVehicle::fly_back(int poi, double, double model_s) {
+  return command_leg(poi, model_s, fmt::format("the return to POI {}", poi));
+}
+
+void LinkedVehicle::feed_leg() {
   for (const auto& p : link_.take_samples())
     if (!leg_.arrived_s)
       leg_.arrived_s =
           leg_.detector->feed(p.t_s, (p.pos_ned_m - leg_.target).norm(), p.vel_ned_mps.norm());
 }
 
-Status Flight::wait_leg(const std::string& what) {
-  return wait_for(
-      link_,
-      [&]() -> Expected<bool> {
-        feed_leg();
-        return leg_.arrived_s.has_value();
-      },
-      leg_.deadline_s, what, [&] { return in_flight_check(); });
+double LinkedVehicle::arrival() {
+  if (!ok()) return 0;
+  if (!leg_.arrived_s) {
+    keep(wait_for(
+        link_,
+        [&]() -> Expected<bool> {
+          feed_leg();
+          return leg_.arrived_s.has_value();
+        },
+        leg_.deadline_s, leg_.what, [&] { return in_flight_check(); }));
+    if (!ok()) return 0;
+  }
+  return clock_of(*leg_.arrived_s);
 }
 
-Status Flight::wait_result(std::optional<ProcessingResult>& out, bool also_leg) {
+sim::ResultSeen LinkedVehicle::await_result(const sim::LegCost* flying) {
+  if (!ok()) return {};
   const double deadline = processing_.due_s().value_or(link_.now_s() + options_.process_timeout_s);
-  bool recorded = leg_.arrived_s.has_value();
   // Flying on while processing: the arrival at the next waypoint may come first.
-  const auto note_arrival = [&] {
-    if (!also_leg || recorded) return false;
+  const auto arrived = [&] {
+    if (!flying || leg_.arrived_s) return false;
     feed_leg();
-    if (!leg_.arrived_s) return false;
-    record(EventKind::arrive, leg_.to, *leg_.arrived_s);
-    recorded = true;
-    return true;
+    return leg_.arrived_s.has_value();
   };
   for (;;) {
     auto r = processing_.poll(link_.now_s());
-    if (!r) return r.error();
-    if (*r) {
-      out = **r;
-      return Ok{};
+    if (!r) {
+      keep(r.error());
+      return {};
     }
-    note_arrival();
-    if (link_.now_s() > deadline + 5.0) return Error{"timeout: no processing result in time"};
-    if (auto s = in_flight_check(); !s) return s;
+    if (*r) return {(*r)->event, clock_of((*r)->at_s), flying && leg_.arrived_s.has_value()};
+    arrived();
+    if (link_.now_s() > deadline + 5.0) {
+      keep(Error{"timeout: no processing result in time"});
+      return {};
+    }
+    if (auto s = in_flight_check(); !s) {
+      keep(s);
+      return {};
+    }
     // A replayed result is due at a known vehicle time: wait for exactly that.
+    Status waited = Ok{};
     if (const auto due = processing_.due_s()) {
-      if (auto s = link_.wait_until(*due, note_arrival); !s) return s;
-    } else if (auto s = link_.pump(2); !s) {
-      return s;
+      waited = link_.wait_until(*due, arrived);
+    } else {
+      waited = link_.pump(2);
+    }
+    if (!waited) {
+      keep(waited);
+      return {};
     }
   }
 }
 
-// Arrive (unless already seen), sense, decide, wait or go, and whatever the result asks for,
-// exactly as sim::fly_mission does; ends with the next leg commanded.
-Status Flight::visit(int poi) {
-  const auto& tasks = setup_.tasks();
-  const sim::LegCost& cost = setup_.leg_after(poi);
-  const int next = poi < static_cast<int>(setup_.plan().poi_count()) ? poi + 1 : 0;
-  if (!arrival_logged_) {
-    if (auto s = wait_leg(fmt::format("the arrival at POI {}", poi)); !s) return s;
-    record(EventKind::arrive, poi, *leg_.arrived_s);
-  }
-  const double sense_start = std::max(*leg_.arrived_s, ready_at_);
-  record(EventKind::sense_start, poi, sense_start);
-  const double sense_end = sense_start + tasks.sense_s;
-  if (auto s = link_.wait_until(sense_end); !s) return s;
-  record(EventKind::sense_end, poi, sense_end);
-  const double clock_s = clock_of(sense_start);
-  const policies::VisitContext visit{poi, clock_s, hour_of(clock_s), cost.gain_s, cost.penalty_s};
-  const Decision decision = policy_.decide(visit);
-  record(EventKind::decision, poi, sense_end, policies::to_string(decision));
-  if (auto s = processing_.start(poi, visit.hour, clock_s, sense_end); !s) return s;
-
-  std::optional<ProcessingResult> res;
-  if (decision == Decision::wait) {
-    if (auto s = wait_result(res, false); !s) return s;
-  } else {
-    auto sent = command_leg(next, cost.flight_s);
-    if (!sent) return sent.error();
-    record(EventKind::depart, poi, *sent);
-    if (auto s = wait_result(res, true); !s) return s;
-  }
-  record(EventKind::result, poi, res->at_s, res->event ? "event" : "none");
-  result_.visits.push_back(
-      {poi, visit.hour, clock_s, decision, res->event, cost.gain_s, cost.penalty_s});
-  policy_.observe(result_.visits.back());
-
-  arrival_logged_ = false;
-  ready_at_ = kNever;
-  if (decision == Decision::go && !res->event) {
-    // Flying on (or already hovering at the next waypoint, waiting for this result).
-    arrival_logged_ = leg_.arrived_s.has_value();
-    if (arrival_logged_) ready_at_ = res->at_s;
-    return Ok{};
-  }
-  double action_from = res->at_s;
-  if (decision == Decision::go) {  // a wrong go: back to the POI
-    record(EventKind::abort, poi, res->at_s);
-    if (auto s = command_leg(poi, cost.flight_s); !s) return s.error();
-    if (auto s = wait_leg(fmt::format("the return to POI {}", poi)); !s) return s;
-    action_from = *leg_.arrived_s;
-    record(EventKind::back, poi, action_from);
-  }
-  double depart_at = action_from;
-  if (res->event) {
-    record(EventKind::action_start, poi, action_from);
-    depart_at += tasks.action_s;
-    if (auto s = link_.wait_until(depart_at); !s) return s;
-    record(EventKind::action_end, poi, depart_at);
-  }
-  auto sent = command_leg(next, cost.flight_s);
-  if (!sent) return sent.error();
-  record(EventKind::depart, poi, *sent);
-  return Ok{};
-}
-
-Status Flight::return_and_land() {
-  if (!arrival_logged_) {
-    if (auto s = wait_leg("the arrival home"); !s) return s;
-    record(EventKind::arrive, 0, *leg_.arrived_s);
-  }
-  if (auto s = link_.wait_until(std::max(*leg_.arrived_s, ready_at_)); !s) return s;
-  auto landed = land(
+std::pair<double, double> LinkedVehicle::land(double not_before_s) {
+  hold_until(not_before_s);
+  if (!ok()) return {};
+  auto landed = executor::land(
       link_, options_.phase_timeout_factor * setup_.land_s() + options_.phase_timeout_margin_s);
-  if (!landed) return landed.error();
+  if (!landed) {
+    keep(landed.error());
+    return {};
+  }
   airborne_ = false;
-  record(EventKind::land_start, 0, landed->first);
-  record(EventKind::landed, 0, landed->second);
-  result_.start_clock_s = request_.start_clock_s;
-  result_.end_clock_s = clock_of(landed->second);
-  result_.mission_time_s = result_.end_clock_s - result_.start_clock_s;
-  result_.daily_penalty_s = policies::daily_penalty_s(result_.visits);
-  return Ok{};
-}
-
-Status Flight::run() {
-  policies::MissionContext context{&setup_.plan(), request_.day, request_.stream,
-                                   request_.start_clock_s, setup_.tasks().proc_s};
-  policy_.begin_mission(context);
-  if (auto s = take_off(); !s) return s;
-  if (auto s = command_leg(1, setup_.first_leg_s()); !s) return s.error();
-  for (int poi = 1; poi <= static_cast<int>(setup_.plan().poi_count()); ++poi)
-    if (auto s = visit(poi); !s) return s;
-  return return_and_land();
+  return {clock_of(landed->first), clock_of(landed->second)};
 }
 
 }  // namespace
@@ -429,15 +381,22 @@ MissionExecutor::MissionExecutor(VehicleLink& link, const sim::MissionSetup& set
 Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Processing& processing,
                                                   const FlightRequest& request) {
   if (auto valid = validate(options_); !valid) return valid.error();
-  Flight flight(link_, setup_, options_, log_, policy, processing, request);
-  if (auto s = flight.run(); !s) {
+  const sim::MissionRequest mission{request.start_clock_s, request.day, request.stream, true};
+  policy.begin_mission(sim::mission_context(setup_, mission));
+  LinkedVehicle vehicle(link_, setup_, options_, log_, processing, request.start_clock_s);
+  sim::MissionResult result;
+  // The simulator's own state machine (sim::fly_mission flies the same loop).
+  sim::MissionFlow<LinkedVehicle&> flow(setup_, vehicle, mission, result);
+  const auto observe = [&](const policies::VisitOutcome& visit) { policy.observe(visit); };
+  while (!flow.done()) flow.apply(policy.decide(flow.visit()), observe);
+  if (const Status& s = vehicle.status(); !s) {
     log_(fmt::format("mission aborted: {}", s.error().message));
     processing.cancel();
     // A lost link may still carry commands one way; the autopilot's failsafe does the rest.
-    safe_action(link_, flight.airborne() || !link_.on_ground(), log_);
+    safe_action(link_, vehicle.airborne() || !link_.on_ground(), log_);
     return s.error();
   }
-  return std::move(flight.result());
+  return result;
 }
 
 }  // namespace staygo::executor

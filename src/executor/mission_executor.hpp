@@ -9,8 +9,9 @@
 // Sequence: GUIDED (MAV_CMD_DO_SET_MODE, custom mode 4), arm, MAV_CMD_NAV_TAKEOFF (param7 =
 // mission altitude), then per POI a position target, arrival by the flight model's rule
 // (within arrival_radius_m and slower than arrival_speed_mps, interpolated between telemetry
-// samples), sense, decide, wait or go exactly as sim::fly_mission does, home, LAND (mode 9),
-// landed (EXTENDED_SYS_STATE ON_GROUND or disarmed).
+// samples), sense, decide, wait or go, home, LAND (mode 9), landed (EXTENDED_SYS_STATE
+// ON_GROUND or disarmed). Every step is decided by sim::MissionFlow, the state machine
+// sim::fly_mission runs too; the executor performs the steps and measures their times.
 //
 // Coordinates: the plan is x east, y north in metres around its home; the vehicle's
 // LOCAL_NED frame is x north, y east, z down around the EKF origin. The executor reads the
@@ -80,7 +81,8 @@ class MissionExecutor {
  public:
   MissionExecutor(VehicleLink& link, const sim::MissionSetup& setup, ExecutorOptions options,
                   Logger log);
-  // Flies the mission. policy.begin_mission, decide and observe are called, not end_mission.
+  // Flies the mission. policy.begin_mission, decide and observe (as each result comes in) are
+  // called, not end_mission.
   Expected<sim::MissionResult> fly(policies::Policy& policy, Processing& processing,
                                    const FlightRequest& request);
 

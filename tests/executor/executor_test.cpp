@@ -3,7 +3,11 @@
 // clock is simulated (SimulatedVehicle), so none of this depends on the machine's load.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <functional>
+#include <limits>
 
 #include "executor/calibrate.hpp"
 #include "executor/mission_executor.hpp"
@@ -76,32 +80,117 @@ void expect_same_timeline(const sim::MissionResult& sim, const sim::MissionResul
   }
 }
 
-class ExecutorVsSimulator : public ::testing::TestWithParam<std::vector<Decision>> {};
+// Every call a policy gets, in order, and when it was told each outcome (`now`): the
+// simulator and the executor fly one state machine, so they make the same calls, each observe
+// as the result comes in (before the action or the return it asks for).
+class LoggedPolicy final : public policies::Policy {
+ public:
+  LoggedPolicy(std::vector<Decision> decisions, std::function<double()> now)
+      : scripted_(std::move(decisions)), now_(std::move(now)) {}
+  std::string name() const override { return "logged"; }
+  void begin_mission(const policies::MissionContext& c) override {
+    calls.push_back(fmt::format("begin day {} stream {} clock {} proc {}", c.day, c.stream,
+                                c.start_clock_s, c.proc_s));
+    scripted_.begin_mission(c);
+  }
+  Decision decide(const policies::VisitContext& v) override {
+    const Decision d = scripted_.decide(v);
+    calls.push_back(fmt::format("decide {} hour {} gain {} penalty {}: {}", v.poi, v.hour, v.gain_s,
+                                v.penalty_s, policies::to_string(d)));
+    return d;
+  }
+  void observe(const policies::VisitOutcome& v) override {
+    calls.push_back(fmt::format("observe {} hour {} {} event {} gain {} penalty {}", v.poi, v.hour,
+                                policies::to_string(v.decision), v.event, v.gain_s, v.penalty_s));
+    observed_at_s.push_back(now_());
+  }
+  std::vector<std::string> calls;
+  std::vector<double> observed_at_s;
 
-TEST_P(ExecutorVsSimulator, TimelineMatches) {
+ private:
+  policies::ScriptedPolicy scripted_;
+  std::function<double()> now_;
+};
+
+// The clock time of each POI's result event, in POI order.
+std::vector<double> result_times(const sim::MissionResult& r) {
+  std::vector<double> out;
+  for (const auto& e : r.timeline)
+    if (e.kind == sim::EventKind::result) out.push_back(e.clock_s);
+  return out;
+}
+
+struct Case {
+  std::string name;
+  std::vector<Decision> decisions;
+  double proc_s = 10.0;  // the small plan's legs take ~14 s: 30 s reaches the next POI first
+};
+
+class ExecutorVsSimulator : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ExecutorVsSimulator, TimelineVisitsAndPolicyCallsMatch) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::guided);
-  const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
+  const sim::MissionSetup setup(small_plan(), *model, {1.0, GetParam().proc_s, 5.0});
   const sim::FixedEvents events({true, false, true, false});
+  for (const auto& leg : setup.legs())
+    ASSERT_EQ(leg.result_after_arrival, GetParam().proc_s >= 30.0) << leg.leg_m << " m";
 
-  policies::ScriptedPolicy sim_policy(GetParam());
   sim::MissionResult expected;
+  // In the simulator the policy learns an outcome when the result is the latest event.
+  LoggedPolicy sim_policy(GetParam().decisions, [&] {
+    const auto& last = expected.timeline.back();
+    return last.kind == sim::EventKind::result ? last.clock_s
+                                               : std::numeric_limits<double>::quiet_NaN();
+  });
   sim::fly_mission(setup, sim_policy, events, {8 * 3600.0, 0, 0, true}, expected);
 
   SimulatedVehicle vehicle;
-  policies::ScriptedPolicy policy(GetParam());
+  LoggedPolicy policy(GetParam().decisions, [&] { return vehicle.clock().now_s(); });
   ReplayedProcessing processing(events, setup.tasks().proc_s);
   auto flown = fly_on(vehicle, setup, policy, processing);
   ASSERT_TRUE(flown.result.has_value()) << flown.result.error().message;
   expect_same_timeline(expected, *flown.result);
   EXPECT_FALSE(vehicle.armed());  // landed and disarmed
+  // The whole visit records: the same but for the clock, which the vehicle measures.
+  ASSERT_EQ(expected.visits.size(), flown.result->visits.size());
+  for (std::size_t i = 0; i < expected.visits.size(); ++i) {
+    const auto& a = expected.visits[i];
+    const auto& b = flown.result->visits[i];
+    EXPECT_EQ(a.poi, b.poi);
+    EXPECT_EQ(a.gain_s, b.gain_s);
+    EXPECT_EQ(a.penalty_s, b.penalty_s);
+    EXPECT_NEAR(a.clock_s, b.clock_s, 0.005 * expected.mission_time_s) << "visit " << i;
+  }
+
+  EXPECT_EQ(sim_policy.calls, policy.calls);
+  // Observed at the result: in the simulator exactly; on the vehicle within the telemetry
+  // step after it (vehicle seconds, so intervals from the first result are compared).
+  const auto sim_results = result_times(expected);
+  const auto flown_results = result_times(*flown.result);
+  ASSERT_EQ(sim_policy.observed_at_s.size(), sim_results.size());
+  ASSERT_EQ(policy.observed_at_s.size(), flown_results.size());
+  for (std::size_t i = 0; i < sim_results.size(); ++i) {
+    EXPECT_EQ(sim_policy.observed_at_s[i], sim_results[i]) << "POI " << i + 1;
+    EXPECT_NEAR(policy.observed_at_s[i] - policy.observed_at_s[0],
+                flown_results[i] - flown_results[0], kIntervalTolerance_s)
+        << "POI " << i + 1;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Decisions, ExecutorVsSimulator,
-    ::testing::Values(std::vector<Decision>{Decision::wait},  // wait everywhere
-                      std::vector<Decision>{Decision::go},    // go: two wrong goes
-                      std::vector<Decision>{Decision::go, Decision::wait, Decision::wait,
-                                            Decision::go}));
+    ::testing::Values(Case{"WaitEverywhere", {Decision::wait}},
+                      // two wrong goes, each back to the POI for the action
+                      Case{"GoEverywhere", {Decision::go}},
+                      Case{"GoWaitWaitGo",
+                           {Decision::go, Decision::wait, Decision::wait, Decision::go}},
+                      // procT >= flightT: each go reaches the next POI before its result; a
+                      // wrong go flies the whole leg back for the action.
+                      Case{"GoEverywhereProcLongerThanLegs", {Decision::go}, 30.0},
+                      Case{"GoGoWaitGoProcLongerThanLegs",
+                           {Decision::go, Decision::go, Decision::wait, Decision::go},
+                           30.0}),
+    [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 TEST(Executor, DeniedTakeoffDisarmsOnTheGround) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::guided);
