@@ -46,7 +46,10 @@ PY
 status=0
 out=$(run-clang-tidy -quiet -clang-tidy-binary "$tidy_path" -p "$build_dir" -j "$(nproc)" $files 2>&1) ||
   status=$?
-diagnostics=$(diagnostics_in <<<"$out")
+# Unity files are generated (#include of each .cpp, which bugprone-suspicious-include reports):
+# a diagnostic placed in one of them is about that generated text, not about the sources.
+build_abs=$(cd "$build_dir" && pwd)
+diagnostics=$(diagnostics_in <<<"$out" | awk -v generated="$build_abs/" 'index($0, generated) != 1')
 if [ -n "$diagnostics" ]; then
   printf '%s\n' "$diagnostics"
   fail "$(printf '%s\n' "$diagnostics" | wc -l) diagnostics"

@@ -95,9 +95,9 @@ class CalibrationTable final : public FlightModel {
     };
     if (upper->first == leg_m) return at(upper);
     const auto lower = std::prev(upper);
-    const auto low = at(lower);
+    auto low = at(lower);  // not const: an error is moved out
     if (!low) return low;
-    const auto high = at(upper);
+    auto high = at(upper);
     if (!high) return high;
     const double f = (leg_m - lower->first) / (upper->first - lower->first);
     return *low + f * (*high - *low);

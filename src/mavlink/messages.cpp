@@ -18,19 +18,30 @@ namespace {
 
 template <typename T>
 constexpr bool is_xml_scalar(std::string_view type) {
-  if constexpr (std::is_same_v<T, char>) return type == "char";
+  if constexpr (std::is_same_v<T, char>)
+    return type == "char";
   else if constexpr (std::is_same_v<T, uint8_t>)
     return type == "uint8_t" || type == "uint8_t_mavlink_version";
-  else if constexpr (std::is_same_v<T, int8_t>) return type == "int8_t";
-  else if constexpr (std::is_same_v<T, uint16_t>) return type == "uint16_t";
-  else if constexpr (std::is_same_v<T, int16_t>) return type == "int16_t";
-  else if constexpr (std::is_same_v<T, uint32_t>) return type == "uint32_t";
-  else if constexpr (std::is_same_v<T, int32_t>) return type == "int32_t";
-  else if constexpr (std::is_same_v<T, uint64_t>) return type == "uint64_t";
-  else if constexpr (std::is_same_v<T, int64_t>) return type == "int64_t";
-  else if constexpr (std::is_same_v<T, float>) return type == "float";
-  else if constexpr (std::is_same_v<T, double>) return type == "double";
-  else return false;
+  else if constexpr (std::is_same_v<T, int8_t>)
+    return type == "int8_t";
+  else if constexpr (std::is_same_v<T, uint16_t>)
+    return type == "uint16_t";
+  else if constexpr (std::is_same_v<T, int16_t>)
+    return type == "int16_t";
+  else if constexpr (std::is_same_v<T, uint32_t>)
+    return type == "uint32_t";
+  else if constexpr (std::is_same_v<T, int32_t>)
+    return type == "int32_t";
+  else if constexpr (std::is_same_v<T, uint64_t>)
+    return type == "uint64_t";
+  else if constexpr (std::is_same_v<T, int64_t>)
+    return type == "int64_t";
+  else if constexpr (std::is_same_v<T, float>)
+    return type == "float";
+  else if constexpr (std::is_same_v<T, double>)
+    return type == "double";
+  else
+    return false;
 }
 
 template <typename T>
@@ -62,10 +73,11 @@ constexpr bool members_match_fields() {
     return false;
   } else {
     return []<std::size_t... I>(std::index_sequence<I...>) {
-      return (member_matches<std::remove_cvref_t<std::tuple_element_t<I, Members>>>(
-                  M::kFields[I]) &&
-              ...);
-    }(std::make_index_sequence<n>{});
+      return (
+          member_matches<std::remove_cvref_t<std::tuple_element_t<I, Members>>>(M::kFields[I]) &&
+          ...);
+    }
+    (std::make_index_sequence<n>{});
   }
 }
 

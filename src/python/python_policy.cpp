@@ -49,13 +49,17 @@ PythonPolicy::PythonPolicy(py::object policy) : policy_(std::move(policy)) {
 
 PythonPolicy::~PythonPolicy() {
   // Released with the GIL held: the simulator may drop the policy where the GIL is released.
-  py::gil_scoped_acquire gil;
-  policy_ = py::object();
-  decide_ = py::object();
-  observe_ = py::object();
-  begin_ = py::object();
-  end_ = py::object();
-  results_.release().dec_ref();
+  // Nothing may escape a destructor: a failure here (the interpreter shutting down) is ignored.
+  try {
+    py::gil_scoped_acquire gil;
+    policy_ = py::object();
+    decide_ = py::object();
+    observe_ = py::object();
+    begin_ = py::object();
+    end_ = py::object();
+    results_.release().dec_ref();
+  } catch (...) {
+  }
 }
 
 void PythonPolicy::begin_mission(const policies::MissionContext& context) {
