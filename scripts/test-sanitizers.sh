@@ -3,7 +3,7 @@
 # and runs them. The build is clang's with the libFuzzer targets in it (STAYGO_FUZZ), so
 # scripts/fuzz-all.sh can fuzz from the same build afterwards: `FUZZ_BUILD=build-asan
 # scripts/fuzz-all.sh 20`. -O1 -g1, warnings as errors, a unity build (fewer, larger files:
-# about half the compile time on two cores), ccache when present.
+# each header parsed once per target), ccache when present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${1:-build-asan}

@@ -41,13 +41,24 @@ int run(const Options& o) {
     config.params = parsed->params;
   }
   const auto fields = split_csv(o.home);
-  const auto lat = fields.size() == 2 ? parse_double(trim(fields[0])) : std::nullopt;
-  const auto lon = fields.size() == 2 ? parse_double(trim(fields[1])) : std::nullopt;
-  if (!lat || !lon || *lat < -90 || *lat > 90 || *lon < -180 || *lon > 180)
-    return input_error(fmt::format("--home {}: expected LAT,LON in degrees", o.home));
+  // Read into plain doubles: GCC 12 at -O1 (the ThreadSanitizer build) warns that an optional
+  // read after its check "may be used uninitialized".
+  double lat = 0.0;
+  double lon = 0.0;
+  bool home_ok = false;
+  if (fields.size() == 2) {
+    const auto parsed_lat = parse_double(trim(fields[0]));
+    const auto parsed_lon = parse_double(trim(fields[1]));
+    if (parsed_lat && parsed_lon) {
+      lat = *parsed_lat;
+      lon = *parsed_lon;
+      home_ok = lat >= -90 && lat <= 90 && lon >= -180 && lon <= 180;
+    }
+  }
+  if (!home_ok) return input_error(fmt::format("--home {}: expected LAT,LON in degrees", o.home));
   if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
-  config.home_lat_deg = *lat;
-  config.home_lon_deg = *lon;
+  config.home_lat_deg = lat;
+  config.home_lon_deg = lon;
   config.home_alt_msl_m = o.home_alt_m;
   config.sysid = static_cast<uint8_t>(o.sysid);
 
