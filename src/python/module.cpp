@@ -297,7 +297,7 @@ class ResolvedCache {
       items.emplace(std::move(name), std::move(text));
     }
     std::string key;
-    for (const auto& [name, text] : items) key += name + "=" + text + "\n";
+    for (const auto& [name, text] : items) key.append(name).append("=").append(text).append("\n");
     return key;
   }
 
