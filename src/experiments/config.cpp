@@ -247,7 +247,9 @@ Expected<SetupConfig> parse_setup_toml(std::istream& in, const std::string& sour
   try {
     root = toml::parse(in, source);
   } catch (const toml::parse_error& e) {
-    return Error{fmt::format("{}:{}: {}", source, e.source().begin.line, e.description())};
+    // toml++ quotes the text it saw, which may hold the line's newline: one printable line.
+    return Error{
+        fmt::format("{}:{}: {}", source, e.source().begin.line, quote_value(e.description(), 120))};
   }
   SetupConfig c;
   c.source = source;

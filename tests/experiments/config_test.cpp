@@ -52,6 +52,16 @@ TEST(SetupToml, ThePaperSetupReadsIntoTypedSettings) {
   EXPECT_EQ(s.scenarios.size(), 3u);
 }
 
+// Found by setup_toml_fuzz (scripts/fuzz-all.sh): toml++'s description quoted the newline it
+// saw after "i", so the message spanned two lines.
+TEST(SetupToml, ASyntaxErrorIsOneLineEvenWhenTheBadTextEndsTheLine) {
+  std::istringstream in("## a comment\nred = i\n[flight.params]\n");
+  const auto r = parse_setup_toml(in, "my.toml");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
+  EXPECT_EQ(r.error().message.rfind("my.toml:2: ", 0), 0U) << r.error().message;
+}
+
 TEST(SetupToml, UnknownSectionsAndKeysAreRefusedWithDidYouMean) {
   EXPECT_EQ(refusal("[mission]", "[mision]"),
             fmt::format("my.toml:{}: unknown section [mision] (did you mean 'mission'?)",
