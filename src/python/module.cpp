@@ -271,14 +271,8 @@ class ResolvedCache {
       CLI::App app;
       cli::SetupOptions setup;
       setup.add_to(app);
-      std::set<std::string> keys;
-      for (const auto* option : app.get_options()) {
-        auto name = option->get_name();
-        if (name.size() < 3 || name == "--help") continue;
-        std::replace(name.begin(), name.end(), '-', '_');
-        keys.insert(name.substr(2));
-      }
-      return keys;
+      const auto names = keyword_names(app);
+      return std::set<std::string>(names.begin(), names.end());
     }();
     std::map<std::string, std::string> items;  // sorted: the key does not depend on order
     for (const auto& [k, v] : options) {

@@ -31,6 +31,17 @@ std::string option_text(const py::handle& value) {
 
 }  // namespace
 
+std::vector<std::string> keyword_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const auto* o : app.get_options()) {
+    auto n = o->get_name();
+    if (n == "--help" || n.size() < 3) continue;
+    std::replace(n.begin(), n.end(), '-', '_');
+    names.push_back(n.substr(2));
+  }
+  return names;
+}
+
 void apply_options(CLI::App& app, const py::dict& options, const std::string& what) {
   std::vector<std::string> args;
   for (const auto& [key, value] : options) {
@@ -39,13 +50,7 @@ void apply_options(CLI::App& app, const py::dict& options, const std::string& wh
     std::string option = "--" + name;
     std::replace(option.begin(), option.end(), '_', '-');
     if (app.get_option_no_throw(option) == nullptr || option == "--help") {
-      std::vector<std::string> known;
-      for (const auto* o : app.get_options()) {
-        auto n = o->get_name();
-        if (n == "--help" || n.size() < 3) continue;
-        std::replace(n.begin(), n.end(), '-', '_');
-        known.push_back(n.substr(2));
-      }
+      const auto known = keyword_names(app);
       throw py::value_error(
           fmt::format("{}: unknown option '{}' (options: {})", what, name, fmt::join(known, ", ")));
     }

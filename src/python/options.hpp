@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "core/expected.hpp"
 
@@ -18,6 +19,9 @@ namespace staygo::python {
 // Sets the options declared on `app` from `options` (keyword -> value; None is left out).
 // Raises ValueError naming the keyword for an unknown keyword or a value the option refuses.
 void apply_options(CLI::App& app, const pybind11::dict& options, const std::string& what);
+
+// The keyword names of app's options ("--proc-time" is proc_time), without --help.
+std::vector<std::string> keyword_names(const CLI::App& app);
 
 // Raises the Python exception for a staygo error, with its message: FileNotFoundError for a
 // file that cannot be opened, ValueError otherwise.
