@@ -292,6 +292,11 @@ std::optional<Frame> Parser::next() {
       reject(stats_.unknown_msgid);
       continue;
     }
+    if (payload_len > info->max_len) {
+      // MAVLink 2 only truncates a payload, never pads it: no real frame of this id is longer.
+      reject(stats_.bad_length);
+      continue;
+    }
     if (avail < total) return std::nullopt;
     uint16_t crc = crc_x25(std::span(p + 1, header_len - 1 + payload_len));
     crc = crc_accumulate(info->crc_extra, crc);

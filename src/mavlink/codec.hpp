@@ -73,6 +73,7 @@ struct ParserStats {
   uint64_t bad_crc = 0;         // known id, checksum mismatch
   uint64_t unknown_msgid = 0;   // cannot be CRC-checked: dropped
   uint64_t bad_flags = 0;       // unknown incompatibility flags: dropped
+  uint64_t bad_length = 0;      // known id, payload longer than the message can be: dropped
   uint64_t signed_dropped = 0;  // valid CRC but signed: skipped whole (signing unsupported)
   uint64_t bytes_skipped = 0;   // bytes discarded while hunting for a start marker
 };
@@ -80,7 +81,9 @@ struct ParserStats {
 // Incremental parser: feed arbitrary chunks, take complete verified frames. After garbage, a
 // bad checksum, unknown flags or an unknown message id it drops the start byte and scans on
 // from the next byte, so a real frame right after (or inside) junk is still found. Frames with
-// an unknown message id are dropped, because their checksum cannot be verified.
+// an unknown message id are dropped, because their checksum cannot be verified, and so are
+// frames whose length exceeds their message's largest payload: such a start is junk, and
+// refusing it at the header keeps a false start from swallowing the real frames after it.
 class Parser {
  public:
   void feed(std::span<const uint8_t> bytes);

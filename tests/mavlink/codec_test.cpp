@@ -161,6 +161,23 @@ TEST(Parser, BadCrcIsDroppedAndNextFrameFound) {
   EXPECT_EQ(p.stats().bad_crc, 1u);
 }
 
+TEST(Parser, AStartClaimingMoreThanItsMessageCanHoldIsRefusedAtOnce) {
+  // A junk start marker naming a known id with a 254-byte payload: no MISSION_ITEM_REACHED is
+  // that long, so the parser must not wait for 254 bytes (swallowing the frame that follows)
+  // nor accept them on a lucky checksum.
+  const std::vector<uint8_t> junk = {
+      kMagicV2, 254, 0, 0, 7, 1, 1, static_cast<uint8_t>(MissionItemReached::kId), 0, 0};
+  const auto good = encode(MissionItemReached{42}, 1, 1, 8);
+  Parser p;
+  p.feed(junk);
+  p.feed(good);
+  auto fr = p.next();
+  ASSERT_TRUE(fr);
+  EXPECT_EQ(fr->msgid, MissionItemReached::kId);
+  EXPECT_EQ(fr->seq, 8);
+  EXPECT_EQ(p.stats().bad_length, 1u);
+}
+
 RC_GTEST_PROP(Codec, RoundTripsEveryMessage, (uint64_t seed)) {
   SplitMix64 rng(seed);
   const Message m = random_any_message(rng);
@@ -202,14 +219,23 @@ RC_GTEST_PROP(Parser, ResyncsOverGarbageAndAnyChunking, (uint64_t seed)) {
     at += n;
     while (auto f = p.next()) got.push_back(std::move(*f));
   }
-  // Every sent frame comes out, in order (a rare false frame in junk may come in between).
-  size_t j = 0;
+  // Every sent frame comes out, in order, with a rare false frame from the junk in between.
+  // Only a false frame that passed its checksum (MAVLink's 16-bit CRC: about 1 in 65 536 false
+  // starts of a known id and a possible length) may swallow real frames after it, so a lost
+  // frame must come with a false one delivered.
+  size_t matched = 0, false_frames = 0, j = 0;
   for (const Frame& f : got) {
-    if (j >= sent.size()) break;
     auto m = decode(f);
-    if (m && f.seq == j && same_fields(*m, sent[j])) ++j;
+    size_t k = j;
+    while (k < sent.size() && !(m && f.seq == k && same_fields(*m, sent[k]))) ++k;
+    if (k == sent.size()) {
+      ++false_frames;
+      continue;
+    }
+    ++matched;
+    j = k + 1;
   }
-  RC_ASSERT(j == sent.size());
+  RC_ASSERT(matched == sent.size() || false_frames > 0);
 }
 
 TEST(Decode, RejectsOverlongPayload) {
