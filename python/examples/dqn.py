@@ -1,12 +1,14 @@
 """DQN on the stay-or-go environment: the follow-up paper's (P25) RL baseline.
 
-    PYTHONPATH=build/python python3 python/examples/dqn.py [--steps N] [--traces K] [--quick]
+    PYTHONPATH=build/python python3 python/examples/dqn.py [--steps N] [--traces K] [--out DIR]
 
 Trains a deep Q-network (PyTorch, CPU; Debian's python3-torch) on staygo.env (several traces
 stepped at once), then evaluates the greedy agent as the decision benchmark evaluates a
 policy: on the benchmark's worlds and scenarios, traces 0..K-1 (trained on other traces),
 61 days, RI per mission against the oracle over days >= 1 (mean, median, worst), next to
-`learned`, `perceptron` and `adaptive` from staygo.bench() on the same traces and days.
+`learned`, `perceptron` and `adaptive`: its missions are handed to staygo.bench() as an
+external policy ("dqn"), which scores them against its oracle and, with --out, ranks dqn in
+the benchmark's report and figures (the same as `staygo bench --external dqn=FILE`).
 
 The agent sees what the environment observes (staygo.env.OBSERVATION): the POI, clock, procT,
 penaltyT, and the outcomes remembered at this POI and its neighbours; its memory is the
@@ -14,6 +16,7 @@ environment's (the last `history` days per POI and hour), its weights are fixed 
 """
 import argparse
 import json
+import os
 import sys
 import time
 
@@ -118,10 +121,10 @@ def train(steps, world="stable", scenarios=("out", "out-in", "in-out"), traces=r
     return agent
 
 
-def evaluate(agent, world="stable", scenario="out", traces=range(0, 2), days=61,
-             **env_options):
-    """RI (%) of every mission on days >= 1, the benchmark's way."""
-    ri = []
+def fly_missions(agent, world="stable", scenario="out", traces=range(0, 2), days=61,
+                 **env_options):
+    """Every mission of the greedy agent: (world, scenario, trace, day, mission time, RI %)."""
+    missions = []
     for k in traces:
         env = StayGoEnv(world=world, scenario=scenario, trace=k, days=days, **env_options)
         for day in range(days):
@@ -129,9 +132,15 @@ def evaluate(agent, world="stable", scenario="out", traces=range(0, 2), days=61,
             done = False
             while not done:
                 obs, _, done, _, info = env.step(int(agent.act(obs)))
-            if day >= 1:
-                ri.append(info["ri"])
-    return np.array(ri)
+            missions.append((world, scenario, k, day, info["mission_time_s"], info["ri"]))
+    return missions
+
+
+def evaluate(agent, world="stable", scenario="out", traces=range(0, 2), days=61,
+             **env_options):
+    """RI (%) of every mission on days >= 1, the benchmark's way."""
+    missions = fly_missions(agent, world, scenario, traces, days, **env_options)
+    return np.array([m[5] for m in missions if m[3] >= 1])
 
 
 def metrics(ri):
@@ -145,6 +154,10 @@ def main(argv=None):
     parser.add_argument("--traces", type=int, default=5, help="evaluation traces 0..K-1")
     parser.add_argument("--worlds", default=",".join(staygo.builtin_worlds()))
     parser.add_argument("--json", help="write the results here")
+    parser.add_argument("--out", help="write the benchmark (CSV, JSON, figures, report.md with "
+                        "dqn ranked) into this folder")
+    parser.add_argument("--missions-csv", help="the agent's missions for `staygo bench "
+                        "--external dqn=FILE` (default: OUT/dqn_missions.csv)")
     parser.add_argument("--threads", type=int, default=1, help="torch threads")
     args = parser.parse_args(argv)
     if torch is None:
@@ -160,21 +173,37 @@ def main(argv=None):
     train_cpu, train_wall = time.process_time() - t0, time.time() - w0
     print(f"trained on {args.steps} transitions (stable world, traces 100-107, 3 scenarios): "
           f"{train_cpu / 60:.1f} CPU min, {train_wall / 60:.1f} min wall")
+    # The agent's missions go to the benchmark as an external policy: it scores them against
+    # its own oracle and ranks "dqn" beside the built-in policies, in bench.json and, with
+    # --out, in the benchmark's report and figures.
+    missions_csv = args.missions_csv or (f"{args.out}/dqn_missions.csv" if args.out
+                                         else "dqn_missions.csv")
+    if args.out:
+        os.makedirs(args.out, exist_ok=True)
+    with open(missions_csv, "w") as f:
+        f.write("world,scenario,trace,day,mission_time_s\n")
+        for w in worlds:
+            for s in scenarios:
+                for m in fly_missions(agent, w, s, range(args.traces), 61):
+                    f.write(f"{m[0]},{m[1]},{m[2]},{m[3]},{m[4]!r}\n")
     bench = staygo.bench(worlds=worlds, policies=["learned", "perceptron", "adaptive"],
-                         traces=args.traces, days=61)
+                         traces=args.traces, days=61, external={"dqn": missions_csv},
+                         out=args.out or "", figures=bool(args.out))
     results = {"steps": args.steps, "train_cpu_min": train_cpu / 60,
-               "train_wall_min": train_wall / 60, "traces": args.traces, "worlds": {}}
+               "train_wall_min": train_wall / 60, "traces": args.traces,
+               "missions_csv": missions_csv, "worlds": {}}
     print(f"{'world':<9} {'policy':<11} mean / median / worst RI (%), days 1-60, "
           f"{args.traces} traces x 3 scenarios")
     for w in worlds:
-        ri = np.concatenate([evaluate(agent, w, s, range(args.traces)) for s in scenarios])
-        row = {"dqn": metrics(ri)}
-        for p in ("learned", "perceptron", "adaptive"):
+        row = {}
+        for p in ("dqn", "learned", "perceptron", "adaptive"):
             m = bench["worlds_metrics"][w]["policies"][p]["all_scenarios"]["ri_percent"]
             row[p] = {"mean": m["mean"], "median": m["median"], "worst": m["max"]}
         results["worlds"][w] = row
         for p, m in row.items():
             print(f"{w:<9} {p:<11} {m['mean']:.2f} / {m['median']:.2f} / {m['worst']:.1f}")
+    if args.out:
+        print(f"benchmark report with dqn: {args.out}/report.md")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=2)

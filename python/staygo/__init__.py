@@ -157,10 +157,14 @@ def reproduce(*, setup=None, traces=0, jobs=0, only=None, plan="", world="",
 
 
 def bench(*, setup=None, worlds=None, policies=None, traces=20, days=61, jobs=0, plan="",
-          params="", calibration="", out="", figures=True):
-    """The decision benchmark (``staygo bench``); returns bench.json as a dict."""
+          params="", calibration="", out="", figures=True, external=None):
+    """The decision benchmark (``staygo bench``); returns bench.json as a dict.
+
+    ``external={"dqn": "dqn_missions.csv"}`` ranks policies flown elsewhere (``--external``):
+    each CSV gives mission_time_s per world, scenario, trace and day, scored against the
+    benchmark's oracle (see python/examples/dqn.py)."""
     return _staygo._bench(setup, _list(worlds), _list(policies), traces, days, jobs, plan,
-                          params, calibration, out, figures)
+                          params, calibration, out, figures, dict(external or {}))
 
 
 class Advisor:

@@ -4,19 +4,81 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "benchmark/external.hpp"
+#include "core/text.hpp"
 #include "mission/plan_io.hpp"
 #include "policies/registry.hpp"
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
 namespace staygo::benchmark {
+
+namespace {
+
+std::optional<Error> check_external_name(const std::string& name,
+                                         const std::vector<std::string>& taken) {
+  const bool well_formed =
+      !name.empty() && name.size() <= 40 && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+      });
+  if (!well_formed)
+    return Error{
+        fmt::format("--external: '{}' is not a policy name (letters, digits, _ and -, "
+                    "at most 40)",
+                    quote_value(name))};
+  if (name == "oracle" || std::find(taken.begin(), taken.end(), name) != taken.end())
+    return Error{fmt::format("--external: the name '{}' is taken", name)};
+  return std::nullopt;
+}
+
+// An external policy's cells, from its file: each mission scored against the oracle flown on
+// the same events by the first flown policy's campaign (the oracle is the same for every
+// policy of a world, scenario, trace and day).
+Status fill_external(BenchResult& out, std::size_t policy) {
+  const std::string& file = out.policy_sources[policy];
+  auto missions = read_external_missions(file);
+  if (!missions) return missions.error();
+  for (std::size_t w = 0; w < out.worlds.size(); ++w) {
+    for (std::size_t s = 0; s < out.scenarios.size(); ++s) {
+      const BenchCell& flown = out.cell(w, s, 0);
+      BenchCell& cell = out.cells[(w * out.scenarios.size() + s) * out.policies.size() + policy];
+      for (std::size_t k = 0; k < flown.by_trace.size(); ++k) {
+        for (const sim::DayRow& oracle : flown.by_trace[k]) {
+          const auto it =
+              missions->find({out.worlds[w], out.scenarios[s], oracle.trace, oracle.day});
+          if (it == missions->end())
+            return Error{
+                fmt::format("{}: no mission for world {}, scenario {}, trace {}, day {} "
+                            "(the benchmark needs traces 0-{} and days 0-{} of every "
+                            "world and scenario it flies)",
+                            file, out.worlds[w], out.scenarios[s], oracle.trace, oracle.day,
+                            out.traces - 1, out.days - 1)};
+          const ExternalMission& m = it->second;
+          sim::DayRow row = oracle;
+          row.mission_time_s = m.mission_time_s;
+          row.ri_percent = sim::relative_increase_percent(m.mission_time_s, oracle.oracle_time_s);
+          row.daily_penalty_s = m.daily_penalty_s;
+          row.reset = m.reset;
+          row.go_count = m.go_count;
+          row.event_count = m.event_count;
+          cell.by_trace[k].push_back(row);
+        }
+      }
+    }
+  }
+  return Ok{};
+}
+
+}  // namespace
 
 Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -57,7 +119,15 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
       kinds.push_back(p);
     }
   }
-  for (const auto* k : kinds) out.policies.emplace_back(k->name);
+  for (const auto* k : kinds) {
+    out.policies.emplace_back(k->name);
+    out.policy_sources.emplace_back();
+  }
+  for (const auto& e : request.external) {
+    if (auto bad = check_external_name(e.name, out.policies)) return *bad;
+    out.policies.push_back(e.name);
+    out.policy_sources.push_back(e.csv_file);
+  }
 
   auto made = sim::MissionSetup::make(*plan, **model, setup.tasks);
   if (!made) return made.error();
@@ -69,7 +139,7 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
     for (std::size_t s = 0; s < setup.scenarios.size(); ++s) {
       auto start = sim::scenario_start_clock_s(setup.scenarios[s], *mission_setup, worlds[w]);
       if (!start) return start.error();
-      for (std::size_t p = 0; p < kinds.size(); ++p) {
+      for (std::size_t p = 0; p < out.policies.size(); ++p) {
         BenchCell cell;
         cell.world = w;
         cell.scenario = s;
@@ -87,15 +157,19 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
     for (int k = 0; k < request.traces; ++k)
       traces[w].push_back(world::generate_trace(worlds[w], static_cast<std::uint64_t>(k)));
 
+  // Every flown (cell, trace) is one task; the external policies' cells are filled after.
+  std::vector<std::size_t> flown_cells;
+  for (std::size_t c = 0; c < out.cells.size(); ++c)
+    if (out.cells[c].policy < kinds.size()) flown_cells.push_back(c);
   const auto trace_count = static_cast<std::size_t>(request.traces);
-  const std::size_t total = out.cells.size() * trace_count;
+  const std::size_t total = flown_cells.size() * trace_count;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::string failure;
   std::mutex failure_mutex;
   auto worker = [&] {
     for (std::size_t task = next++; task < total && !failed; task = next++) {
-      BenchCell& cell = out.cells[task / trace_count];
+      BenchCell& cell = out.cells[flown_cells[task / trace_count]];
       const auto k = task % trace_count;
       const world::World& w = worlds[cell.world];
       try {
@@ -119,6 +193,10 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   for (auto& t : threads) t.join();
   if (failed) return Error{failure};
   out.missions_flown = 2 * total * static_cast<std::size_t>(request.days);
+  for (std::size_t e = 0; e < request.external.size(); ++e) {
+    auto filled = fill_external(out, kinds.size() + e);
+    if (!filled) return filled.error();
+  }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;
 }

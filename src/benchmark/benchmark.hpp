@@ -12,6 +12,12 @@
 
 namespace staygo::benchmark {
 
+// A policy flown elsewhere, joining the benchmark under `name` (external.hpp).
+struct ExternalPolicy {
+  std::string name;
+  std::string csv_file;
+};
+
 struct BenchRequest {
   experiments::SetupConfig setup;     // plan, flight model, task times, scenarios, seeds
   std::string params_file;            // an ArduPilot parameter file over setup.params
@@ -20,6 +26,7 @@ struct BenchRequest {
   int traces = 20;                    // trace k from seed k (paper-setup §4)
   int days = 61;                      // days 0..days-1; a shorter world holds its last day
   int jobs = 1;
+  std::vector<ExternalPolicy> external;  // ranked after the flown policies, in this order
 };
 
 // One (world, scenario, policy): its campaigns, one per trace.
@@ -42,15 +49,17 @@ struct CellMetrics {
 };
 
 struct BenchResult {
-  std::vector<std::string> worlds;     // display names, in request order
-  std::vector<std::string> scenarios;  // the setup's
-  std::vector<std::string> policies;
-  std::vector<int> change_days;  // per world: first day differing from day 0, or -1
+  std::vector<std::string> worlds;          // display names, in request order
+  std::vector<std::string> scenarios;       // the setup's
+  std::vector<std::string> policies;        // the flown ones, then the external ones
+  std::vector<std::string> policy_sources;  // per policy: its CSV file if external, else ""
+  std::vector<int> change_days;             // per world: first day differing from day 0, or -1
   int traces = 0;
   int days = 0;
   int jobs = 1;
   std::vector<BenchCell> cells;    // world-major, then scenario, then policy
-  std::size_t missions_flown = 0;  // including the oracle's
+  std::size_t missions_flown = 0;  // including the oracle's; not the external policies'
+
   double wall_s = 0;
 
   const BenchCell& cell(std::size_t world, std::size_t scenario, std::size_t policy) const {

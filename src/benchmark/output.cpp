@@ -199,6 +199,11 @@ nlohmann::json bench_json(const BenchResult& r) {
   j["scenarios"] = r.scenarios;
   j["policies"] = r.policies;
   j["missions_flown"] = r.missions_flown;
+  // Only when there are some, so a benchmark of the built-in policies keeps its bytes.
+  nlohmann::json external = nlohmann::json::object();
+  for (std::size_t p = 0; p < r.policies.size(); ++p)
+    if (!r.policy_sources[p].empty()) external[r.policies[p]] = r.policy_sources[p];
+  if (!external.empty()) j["external_policies"] = external;
   j["metrics_note"] =
       "over every trace and every day >= 1: RI against the oracle with the true p of that day "
       "(paper-setup §5); quantiles linear between order statistics";
@@ -328,7 +333,15 @@ std::string bench_report(const BenchResult& r, const nlohmann::json&,
       r.scenarios.size(), fmt::join(r.scenarios, ", "), fmt::join(r.policies, ", "), r.traces,
       r.days - 1, r.missions_flown);
   md += "Policies:\n\n";
-  for (const auto& name : r.policies) {
+  for (std::size_t k = 0; k < r.policies.size(); ++k) {
+    const auto& name = r.policies[k];
+    if (!r.policy_sources[k].empty()) {
+      md += fmt::format(
+          "- `{}`: flown outside staygo bench; its mission times read from `{}` and scored "
+          "against this benchmark's oracle\n",
+          name, r.policy_sources[k]);
+      continue;
+    }
     const auto* p = policies::find_policy(name);
     md += fmt::format("- `{}`: {}\n", name, p ? std::string(p->description) : std::string());
   }

@@ -19,6 +19,7 @@ struct BenchOptions {
   std::string out_dir = "bench";
   std::vector<std::string> worlds;
   std::vector<std::string> policies;
+  std::vector<std::string> external;  // NAME=FILE.csv
   int traces = 20;
   int days = 61;
   int jobs = 0;  // 0: every core
@@ -47,6 +48,12 @@ int run_bench(const BenchOptions& o) {
   if (!o.calibration_file.empty()) request.setup.calibration_file = o.calibration_file;
   request.worlds = o.worlds;
   request.policies = o.policies;
+  for (const auto& spec : o.external) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+      return input_error(fmt::format("--external: '{}' is not NAME=FILE.csv", spec));
+    request.external.push_back({spec.substr(0, eq), spec.substr(eq + 1)});
+  }
   request.traces = o.traces;
   request.days = o.days;
   request.jobs =
@@ -84,6 +91,10 @@ const Registration registration{
       app.add_option("--policies", o->policies,
                      "Policies (default: every registered policy but the oracle)")
           ->delimiter(',');
+      app.add_option("--external", o->external,
+                     "NAME=FILE.csv: a policy flown elsewhere (e.g. python/examples/dqn.py), its "
+                     "mission times per world,scenario,trace,day scored against the oracle and "
+                     "ranked with the rest (repeatable)");
       app.add_option("--traces", o->traces, "Number of traces")
           ->capture_default_str()
           ->check(whole_number(1, 100000));

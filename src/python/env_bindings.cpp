@@ -12,6 +12,7 @@
 
 #include "python/env_core.hpp"
 #include "python/options.hpp"
+#include "sim/campaign.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -50,7 +51,7 @@ py::dict info(const EnvCore& env) {
   if (env.done()) {
     d["mission_time_s"] = env.mission_time_s();
     d["oracle_time_s"] = env.oracle_time_s();
-    d["ri"] = 100.0 * (env.mission_time_s() - env.oracle_time_s()) / env.oracle_time_s();
+    d["ri"] = sim::relative_increase_percent(env.mission_time_s(), env.oracle_time_s());
   }
   return d;
 }

@@ -552,8 +552,10 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
 py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>& worlds,
                const std::vector<std::string>& policies, int traces, int days, int jobs,
                const std::string& plan, const std::string& params, const std::string& calibration,
-               const std::string& out, bool figures) {
+               const std::string& out, bool figures,
+               const std::map<std::string, std::string>& external) {
   benchmark::BenchRequest request;
+  for (const auto& [name, file] : external) request.external.push_back({name, file});
   request.setup = setup ? setup->config : experiments::paper_setup();
   if (!plan.empty()) request.setup.plan = plan;
   if (!params.empty()) request.params_file = params;
@@ -815,7 +817,7 @@ PYBIND11_MODULE(_staygo, m) {
         py::arg("params"), py::arg("calibration"), py::arg("out"), py::arg("figures"));
   m.def("_bench", &bench, py::arg("setup"), py::arg("worlds"), py::arg("policies"),
         py::arg("traces"), py::arg("days"), py::arg("jobs"), py::arg("plan"), py::arg("params"),
-        py::arg("calibration"), py::arg("out"), py::arg("figures"));
+        py::arg("calibration"), py::arg("out"), py::arg("figures"), py::arg("external"));
 
   py::class_<Simulator>(m, "Simulator",
                         "A setup, world and scenario resolved once, to fly many missions fast.")

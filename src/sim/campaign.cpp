@@ -32,7 +32,7 @@ std::vector<DayRow> run_campaign(const MissionSetup& setup, const world::World& 
     row.start_clock_s = request.start_clock_s;
     row.mission_time_s = flown.mission_time_s;
     row.oracle_time_s = best.mission_time_s;
-    row.ri_percent = 100.0 * (flown.mission_time_s - best.mission_time_s) / best.mission_time_s;
+    row.ri_percent = relative_increase_percent(flown.mission_time_s, best.mission_time_s);
     row.daily_penalty_s = flown.daily_penalty_s;
     row.reset = report.memory_reset;
     for (const auto& v : flown.visits) {

@@ -26,6 +26,11 @@ struct DayRow {
   int event_count = 0;
 };
 
+// RI (paper-setup §5): how much longer a mission took than the oracle's on the same events, in %.
+inline double relative_increase_percent(double mission_time_s, double oracle_time_s) {
+  return 100.0 * (mission_time_s - oracle_time_s) / oracle_time_s;
+}
+
 struct CampaignRequest {
   double start_clock_s = 0;
   int trace_index = 0;  // also the policy's random stream

@@ -106,6 +106,18 @@ TEST(BenchCli, BadInputIsOneLineAndStatusTwo) {
   EXPECT_THAT(r.err, HasSubstr(world.string() + ":3: schedule.period_days"));
 
   EXPECT_EQ(run("bench --days 1 --out " + out.string()).status, 2);
+  r = run("bench --external dqn --traces 1 --days 3 --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("--external: 'dqn' is not NAME=FILE.csv"));
+  const auto missions = scratch("missions.csv");
+  std::ofstream(missions) << "world,scenario,trace,day,mission_time_s\nstable,out,0,0,1400\n"
+                             "stable,out,0,1,-3\n";
+  r = run("bench --worlds stable --policies wait --external dqn=" + missions.string() +
+          " --traces 1 --days 3 --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr(missions.string() + ":3: mission_time_s"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  fs::remove(missions);
   // A failed write: exit 1, naming the file.
   r =
       run("bench --worlds stable --policies wait --traces 1 --days 3 --no-figures --out "

@@ -361,6 +361,41 @@ def test_reproduce_summary_equals_cli(cli, tmp_path):
     assert got == expected
 
 
+def test_a_policy_flown_in_the_environment_joins_the_benchmark(tmp_path):
+    # Always staying, flown mission by mission in the RL environment and handed to the
+    # benchmark as an external policy, must score exactly as the benchmark's own `wait`: the
+    # environment and the benchmark agree on traces, start clocks, mission times and the oracle.
+    from staygo.env import StayGoEnv
+    worlds, days, traces = ["stable", "flip7"], 8, 2
+    missions = tmp_path / "stay.csv"
+    with open(missions, "w") as f:
+        f.write("world,scenario,trace,day,mission_time_s\n")
+        for world in worlds:
+            for scenario in ("out", "out-in", "in-out"):
+                for k in range(traces):
+                    env = StayGoEnv(world=world, scenario=scenario, trace=k, days=days)
+                    for day in range(days):
+                        env.reset()
+                        done = False
+                        while not done:
+                            _, _, done, _, info = env.step(0)
+                        f.write(f"{world},{scenario},{k},{day},{info['mission_time_s']!r}\n")
+    got = staygo.bench(worlds=worlds, policies=["wait", "go"], traces=traces, days=days,
+                       external={"stay_env": str(missions)}, out=str(tmp_path / "b"),
+                       figures=False)
+    assert got["external_policies"] == {"stay_env": str(missions)}
+    for world in worlds:
+        by_policy = got["worlds_metrics"][world]["policies"]
+        assert by_policy["stay_env"] == by_policy["wait"]
+        assert by_policy["stay_env"] != by_policy["go"]
+    with pytest.raises(ValueError, match="no mission for world stable, scenario out, trace 2"):
+        staygo.bench(worlds=worlds, policies=["wait"], traces=3, days=days,
+                     external={"stay_env": str(missions)})
+    with pytest.raises(FileNotFoundError):
+        staygo.bench(worlds=worlds, policies=["wait"], traces=1, days=days,
+                     external={"x": str(tmp_path / "absent.csv")})
+
+
 def test_bench_equals_cli(cli, tmp_path):
     out = tmp_path / "bench"
     cli("bench", "--worlds", "stable,flip7", "--policies", "wait,learned", "--traces", 2,
@@ -371,3 +406,54 @@ def test_bench_equals_cli(cli, tmp_path):
         d.pop("wall_time_s", None)
         d.pop("jobs", None)
     assert got == expected
+
+
+def _main_thread_ticks_during(call):
+    """Loop iterations the calling (main) thread makes while another thread runs `call`: a C++
+    call that keeps the GIL lets it run only in the few switch intervals around the call."""
+    import threading
+    started, done = threading.Event(), threading.Event()
+    calling = [False]
+
+    def work():
+        started.set()
+        calling[0] = True
+        call()
+        calling[0] = False
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    started.wait()
+    ticks = 0
+    while not done.is_set():
+        if calling[0]:
+            ticks += 1
+    worker.join()
+    return ticks
+
+
+def test_long_calls_release_the_gil():
+    # reproduce() and bench() return small dicts, so their time is the C++ work; run() and
+    # simulate() build DataFrames in Python after the call, which would blur the count.
+    import random
+    import sys
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1e-4)  # a held GIL then yields only ~0.1 ms windows
+    try:
+        # The control: a C call that holds the GIL (sorting a million ints, ~0.5 s here).
+        numbers = list(range(1_000_000))
+        random.Random(1).shuffle(numbers)
+        held = max(_main_thread_ticks_during(lambda: sorted(numbers)) for _ in range(2))
+        calls = {
+            "reproduce": lambda: staygo.reproduce(traces=3, jobs=1, figures=False),
+            "bench": lambda: staygo.bench(worlds=["stable", "flip7"],
+                                          policies=["learned", "perceptron"], traces=20,
+                                          days=61, jobs=1),
+        }
+        for name, call in calls.items():
+            ticks = _main_thread_ticks_during(call)
+            # Measured on an idle 2-core machine: held 2 000-80 000, reproduce 2-3 million.
+            assert ticks > 5 * max(held, 10_000), f"{name}: {ticks} ticks, held control {held}"
+    finally:
+        sys.setswitchinterval(old)
