@@ -11,6 +11,7 @@ packages=(
   python3-dev pybind11-dev python3-pandas python3-pytest python3-torch
   clang clang-format clang-tidy libclang-rt-14-dev ccache
   nodejs
+  parallel slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

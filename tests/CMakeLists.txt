@@ -52,3 +52,10 @@ set_tests_properties(cli.adversarial_inputs PROPERTIES TIMEOUT 3000)
 if(STAYGO_WITH_PYTHON)
   include(${CMAKE_CURRENT_SOURCE_DIR}/python/tests.cmake)
 endif()
+
+# staygo sweep from the command line: every grid error kind (exit 2, file:line: key), unsharded
+# against 3 shard processes merged (identical bytes), a shard killed half-way then rerun.
+add_test(NAME sweep.cli
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/cli_sweep_test.py
+                 $<TARGET_FILE:staygo>)
+set_tests_properties(sweep.cli PROPERTIES TIMEOUT 300)

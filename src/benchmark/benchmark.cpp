@@ -135,6 +135,11 @@ double quantile(std::vector<double> values, double q) {
 CellMetrics cell_metrics(const BenchCell& cell) { return pooled_metrics({&cell}); }
 
 CellMetrics pooled_metrics(const std::vector<const BenchCell*>& cells) {
+  return range_metrics(cells, 1, std::numeric_limits<int>::max());
+}
+
+CellMetrics range_metrics(const std::vector<const BenchCell*>& cells, int first_day,
+                          int last_day) {
   CellMetrics m;
   std::size_t days = 0, traces = 0;
   for (const auto* cell : cells) {
@@ -147,7 +152,7 @@ CellMetrics pooled_metrics(const std::vector<const BenchCell*>& cells) {
     for (const auto& trace : cell->by_trace) {
       for (const auto& row : trace) {
         m.mean_ri_by_day[static_cast<std::size_t>(row.day)] += row.ri_percent;
-        if (row.day < 1) continue;
+        if (row.day < first_day || row.day > last_day) continue;
         ri.push_back(row.ri_percent);
         minutes.push_back(row.mission_time_s / 60.0);
       }
@@ -167,7 +172,7 @@ CellMetrics pooled_metrics(const std::vector<const BenchCell*>& cells) {
   for (const auto* cell : cells)
     for (const auto& trace : cell->by_trace)
       for (const auto& row : trace)
-        if (row.day >= 1) m.max_time_min = std::max(m.max_time_min, row.mission_time_s / 60.0);
+        if (row.day >= first_day && row.day <= last_day) m.max_time_min = std::max(m.max_time_min, row.mission_time_s / 60.0);
   return m;
 }
 

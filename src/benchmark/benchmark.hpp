@@ -63,6 +63,10 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request);
 CellMetrics cell_metrics(const BenchCell& cell);
 // The metrics of several cells' missions pooled (e.g. one world and policy, every scenario).
 CellMetrics pooled_metrics(const std::vector<const BenchCell*>& cells);
+// The same over the missions of days first_day..last_day only (mean_ri_by_day keeps every
+// day): a sweep's metric days. pooled_metrics is days 1 and after.
+CellMetrics range_metrics(const std::vector<const BenchCell*>& cells, int first_day,
+                          int last_day);
 // The q-quantile (0..1) of values, linear between order statistics; NaN when empty.
 double quantile(std::vector<double> values, double q);
 

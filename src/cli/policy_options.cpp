@@ -3,10 +3,7 @@
 #include <fmt/core.h>
 
 #include "cli/settings_options.hpp"
-#include "policies/adaptive_policy.hpp"
-#include "policies/learned_policy.hpp"
-#include "policies/perceptron_policy.hpp"
-#include "policies/static_policies.hpp"
+#include "policies/registry.hpp"
 
 namespace staygo::cli {
 
@@ -98,29 +95,17 @@ Expected<storage::Advisor> open_store_advisor(const std::string& path,
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world) {
   using policies::PolicyKind;
+  auto made = policies::make_policy(options.settings, world);
+  if (made) return made;
   switch (options.policy()) {
-    case PolicyKind::learned: {
-      auto made = policies::LearnedPolicy::make(options.learner());
-      if (!made) return made.error();
-      return std::unique_ptr<policies::Policy>(std::move(*made));
-    }
-    case PolicyKind::perceptron:
-      // Every value was checked against its declaration when the option was read.
-      return std::unique_ptr<policies::Policy>(
-          std::make_unique<policies::PerceptronPolicy>(options.settings.perceptron));
-    case PolicyKind::adaptive: {
+    case PolicyKind::learned:
+      return made;
+    case PolicyKind::adaptive:
       // The options were checked one by one; this is the rule across two of them.
-      if (auto ok = policies::check(options.settings.adaptive); !ok)
-        return ok.error().prefixed("--low-prior-mean, --high-prior-mean");
-      return std::unique_ptr<policies::Policy>(
-          std::make_unique<policies::AdaptivePolicy>(options.settings.adaptive));
-    }
+      return made.error().prefixed("--low-prior-mean, --high-prior-mean");
     default:
-      break;
+      return made.error().prefixed("--policy");
   }
-  auto made = policies::make_static_policy(policies::to_string(options.policy()), world);
-  if (!made) return made.error().prefixed("--policy");
-  return made;
 }
 
 }  // namespace staygo::cli

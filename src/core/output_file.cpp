@@ -12,6 +12,7 @@
 #include <iostream>
 #include <string>
 #include <system_error>
+#include <utility>
 
 namespace staygo {
 
@@ -146,6 +147,85 @@ Status probe_output_file(const fs::path& path) {
   ::close(fd);
   ::unlink(probe.c_str());
   return Ok{};
+}
+
+Expected<StreamedOutputFile> StreamedOutputFile::create(const fs::path& path) {
+  if (path.empty()) return Error{"an output file name is empty"};
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  static std::atomic<unsigned> counter{0};
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fs::path temporary = folder / fmt::format(".{}.{}-{}.tmp", path.filename().string(),
+                                              ::getpid(), counter.fetch_add(1));
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return StreamedOutputFile(path, std::move(temporary), fd);
+    if (errno != EEXIST) return Error{ErrorCode::io_error, failure(path, "cannot create", errno).message};
+  }
+  return Error{ErrorCode::io_error,
+               failure(path, "cannot create a temporary file beside it", EEXIST).message};
+}
+
+StreamedOutputFile::StreamedOutputFile(StreamedOutputFile&& other) noexcept
+    : path_(std::move(other.path_)),
+      temporary_(std::move(other.temporary_)),
+      fd_(std::exchange(other.fd_, -1)),
+      buffer_(std::move(other.buffer_)) {}
+
+StreamedOutputFile& StreamedOutputFile::operator=(StreamedOutputFile&& other) noexcept {
+  if (this != &other) {
+    abandon();
+    path_ = std::move(other.path_);
+    temporary_ = std::move(other.temporary_);
+    fd_ = std::exchange(other.fd_, -1);
+    buffer_ = std::move(other.buffer_);
+  }
+  return *this;
+}
+
+StreamedOutputFile::~StreamedOutputFile() { abandon(); }
+
+void StreamedOutputFile::abandon() {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  ::unlink(temporary_.c_str());
+  fd_ = -1;
+}
+
+Status StreamedOutputFile::flush() {
+  if (fd_ < 0) return Error{ErrorCode::io_error, path_.string() + ": already closed"};
+  if (const int err = write_all(fd_, buffer_); err != 0) {
+    abandon();
+    return Error{ErrorCode::io_error, failure(path_, "cannot write", err).message};
+  }
+  buffer_.clear();
+  return Ok{};
+}
+
+Status StreamedOutputFile::write(std::string_view content) {
+  buffer_.append(content);
+  if (buffer_.size() < (std::size_t{1} << 16)) return Ok{};
+  return flush();
+}
+
+Status StreamedOutputFile::commit() {
+  if (auto ok = flush(); !ok) return ok;
+  const auto fail = [&](std::string_view what, int err) -> Status {
+    abandon();
+    return Error{ErrorCode::io_error, failure(path_, what, err).message};
+  };
+  if (::fsync(fd_) != 0) return fail("cannot flush", errno);
+  const int fd = std::exchange(fd_, -1);
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(temporary_.c_str());
+    return Error{ErrorCode::io_error, failure(path_, "cannot close", err).message};
+  }
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(temporary_.c_str());
+    return Error{ErrorCode::io_error, failure(path_, "cannot replace", err).message};
+  }
+  const fs::path folder = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
+  return sync_folder(path_, folder);
 }
 
 Status close_standard_output() {

@@ -9,6 +9,7 @@
 // replaced by a rename and is written in place, every write and the close checked.
 // A symbolic link is followed: the file it points to is replaced, the link is kept.
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "core/expected.hpp"
@@ -22,6 +23,36 @@ Status write_output_file(const std::filesystem::path& path, std::string_view con
 // new file (one is created and removed). A device or FIFO is only checked to exist. The
 // error reads as write_output_file's would.
 Status probe_output_file(const std::filesystem::path& path);
+
+// A regular file written in pieces (a sweep shard's results, cell by cell) with the same
+// guarantee, without holding the whole content in memory: the pieces go to a temporary file
+// beside `path` (a name starting with '.'), commit() fsyncs it and renames it over `path`.
+// Before commit(), or when the process dies, `path` is untouched; the destructor of an
+// uncommitted file removes its temporary (a killed process leaves it behind, never the name).
+class StreamedOutputFile {
+ public:
+  static Expected<StreamedOutputFile> create(const std::filesystem::path& path);
+  StreamedOutputFile(StreamedOutputFile&& other) noexcept;
+  StreamedOutputFile& operator=(StreamedOutputFile&& other) noexcept;
+  StreamedOutputFile(const StreamedOutputFile&) = delete;
+  StreamedOutputFile& operator=(const StreamedOutputFile&) = delete;
+  ~StreamedOutputFile();
+
+  // Buffered; a failed write is reported here or by commit(), naming `path`.
+  Status write(std::string_view content);
+  Status commit();
+
+ private:
+  StreamedOutputFile(std::filesystem::path path, std::filesystem::path temporary, int fd)
+      : path_(std::move(path)), temporary_(std::move(temporary)), fd_(fd) {}
+  Status flush();
+  void abandon();
+
+  std::filesystem::path path_;
+  std::filesystem::path temporary_;
+  int fd_ = -1;
+  std::string buffer_;
+};
 
 // Flushes and closes standard output (C stdio and std::cout), for the end of a command: a
 // failed write, flush or close anywhere since the start is an error naming "standard output".

@@ -10,6 +10,7 @@
 
 #include "core/text.hpp"
 #include "experiments/paper_setup_text.hpp"
+#include "experiments/toml_value.hpp"
 #include "mission/task_settings.hpp"
 
 namespace staygo::experiments {
@@ -21,10 +22,7 @@ const std::string& paper_setup_toml() {
 
 namespace st = staygo::settings;
 
-namespace {
-
-// A TOML node as the value the settings model checks (a table is not a value).
-std::optional<st::Value> value_of(const toml::node& node) {
+std::optional<st::Value> setting_value(const toml::node& node) {
   if (const auto* i = node.as_integer()) return st::Value(static_cast<std::int64_t>(i->get()));
   if (const auto* d = node.as_floating_point()) return st::Value(d->get());
   if (const auto* t = node.as_string()) return st::Value(t->get());
@@ -32,7 +30,7 @@ std::optional<st::Value> value_of(const toml::node& node) {
   if (const auto* a = node.as_array()) {
     st::Value::List items;
     for (const auto& item : *a) {
-      auto v = value_of(item);
+      auto v = setting_value(item);
       if (!v) return std::nullopt;
       items.push_back(std::move(*v));
     }
@@ -40,6 +38,8 @@ std::optional<st::Value> value_of(const toml::node& node) {
   }
   return std::nullopt;  // a table, a date or a time
 }
+
+namespace {
 
 std::vector<st::Field<SetupConfig>> plus(std::vector<st::Field<SetupConfig>> a,
                                          std::vector<st::Field<SetupConfig>> b) {
@@ -144,7 +144,7 @@ class SetupReader {
         return at(&node, fmt::format("unknown key {} in [{}]{}", name, schema.section(),
                                      st::did_you_mean(name, schema.names())));
       }
-      const auto value = value_of(node);
+      const auto value = setting_value(node);
       const std::string qualified = schema.section() + "." + name;
       if (!value) return at(&node, fmt::format("{}: a table is not a value", qualified));
       // TOML is typed: traces = "20" is a mistake the command line's text cannot make.

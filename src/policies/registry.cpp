@@ -53,6 +53,26 @@ const RegisteredPolicy* find_policy(std::string_view name) {
   return nullptr;
 }
 
+Expected<std::unique_ptr<Policy>> make_policy(const PolicySettings& settings,
+                                              const world::World& world) {
+  switch (settings.policy) {
+    case PolicyKind::learned: {
+      auto made = LearnedPolicy::make(settings.learner);
+      if (!made) return made.error();
+      return std::unique_ptr<Policy>(std::move(*made));
+    }
+    case PolicyKind::perceptron:
+      return std::unique_ptr<Policy>(std::make_unique<PerceptronPolicy>(settings.perceptron));
+    case PolicyKind::adaptive: {
+      if (auto ok = check(settings.adaptive); !ok) return ok.error();
+      return std::unique_ptr<Policy>(std::make_unique<AdaptivePolicy>(settings.adaptive));
+    }
+    default:
+      break;
+  }
+  return make_static_policy(to_string(settings.policy), world);
+}
+
 std::string policy_names() {
   std::string out;
   for (const auto& p : kPolicies) out += fmt::format("{}{}", out.empty() ? "" : ", ", p.name);

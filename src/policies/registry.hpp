@@ -6,7 +6,9 @@
 #include <span>
 #include <string_view>
 
+#include "core/expected.hpp"
 #include "policies/policy.hpp"
+#include "policies/policy_settings.hpp"
 
 namespace staygo::world {
 class World;
@@ -33,5 +35,11 @@ std::span<const RegisteredPolicy> registered_policies();
 const RegisteredPolicy* find_policy(std::string_view name);
 // "wait, go, random, oracle, learned, perceptron": for error messages and --help.
 std::string policy_names();
+
+// The policy `settings.policy` with the settings given (the learner's, the perceptron's, the
+// adaptive policy's): what --policy flies and a sweep's cells fly. Errors: a static policy's
+// refusal, or the adaptive settings' rule across two of them (check(AdaptiveConfig)).
+Expected<std::unique_ptr<Policy>> make_policy(const PolicySettings& settings,
+                                              const world::World& world);
 
 }  // namespace staygo::policies

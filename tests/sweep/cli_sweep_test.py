@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""staygo sweep from the command line, as a user runs it:
+
+- every kind of grid error exits 2 with one line naming the file, line and key, and does no
+  work (the output folder is not even created);
+- a grid run unsharded and in 3 shards (one process each), merged: identical bytes;
+- a shard killed half-way leaves nothing counted as done: merge names it (exit 1), a rerun of
+  it completes, complete shards are skipped untouched, and the merge equals the unsharded run.
+
+usage: cli_sweep_test.py STAYGO_BINARY
+"""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+
+STAYGO = os.path.abspath(sys.argv[1])
+FAILURES = []
+
+
+def check(condition, what):
+    if not condition:
+        FAILURES.append(what)
+        print("FAIL:", what)
+
+
+def run(*args, **kw):
+    return subprocess.run([STAYGO, *args], capture_output=True, text=True, **kw)
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+SMALL = """[sweep]
+traces = 2
+days = 8
+metrics = ["mean_ri", "median_ri", "worst_ri", "gain", "resets"]
+baseline = "wait"
+[axes]
+proc_time_s = [6, 10]
+WPNAV_SPEED = { from = 300, to = 500, step = 100 }
+policy = ["learned", "go"]
+"""
+
+# (grid text, the line and key the one-line message must start with after the file name)
+BAD = [
+    ("[axes]\nproc_tme_s = [1, 2]\n", ":2: axes.proc_tme_s: unknown setting"),
+    ("[axes]\nproc_time_s = [6, -1]\n", ":2: axes.proc_time_s: -1 is outside"),
+    ("[axes]\n\nmemory = [\"12\", 0]\n", ":3: axes.memory: 0 is outside"),
+    ("[axes]\nWPNAV_SPEED = { from = 1, to = 9, step = -1 }\n", ":2: axes.WPNAV_SPEED: step"),
+    ("[axes]\npolicy = [\"learned\", \"lerned\"]\n", ":2: axes.policy: "),
+    ("[axes]\nplan = [\"paper\", \"no-such-plan.csv\"]\n", ":2: axes.plan: "),
+    ("[axes]\nworld = [\"stable\", \"no-such-world\"]\n", ":2: axes.world: "),
+    ("[sweep]\ndayz = 3\n", ":2: sweep.dayz: unknown key"),
+    ("[sweep]\ntraces = 1.5\n", ":2: sweep.traces: "),
+    ("[sweep]\nmetrics = [\"gain\"]\n", ":2: sweep.metrics: gain needs sweep.baseline"),
+    ("[sweep]\nzip = [[\"proc_time_s\", \"memory\"]]\n[axes]\nproc_time_s = [1, 2]\nmemory = [1, 2, 3]\n",
+     ":2: sweep.zip: "),
+    ("[sweep]\nheatmaps = [[\"proc_time_s\", \"nope\"]]\n[axes]\nproc_time_s = [1, 2]\n",
+     ":2: sweep.heatmaps: nope is not an axis"),
+    ("[sweeps]\n", ":1: sweeps: unknown section"),
+    ("[axes]\nproc_time_s = [6, \n", ":2: "),
+]
+
+
+def main():
+    tmp = tempfile.mkdtemp(prefix="staygo_cli_sweep_")
+    try:
+        # Grid errors: exit 2, one line, file:line: key, no folder made.
+        for i, (text, want) in enumerate(BAD):
+            grid = os.path.join(tmp, f"bad{i}.toml")
+            with open(grid, "w") as f:
+                f.write(text)
+            out = os.path.join(tmp, f"bad_out{i}")
+            r = run("sweep", grid, "--out", out)
+            lines = r.stderr.strip().splitlines()
+            check(r.returncode == 2, f"{want}: exit {r.returncode}, want 2")
+            check(len(lines) == 1, f"{want}: {len(lines)} lines on stderr: {r.stderr!r}")
+            check(r.stderr.startswith(f"staygo: {grid}{want}"), f"got {r.stderr!r}, want {grid}{want}")
+            check(not os.path.exists(out), f"{want}: the output folder was created")
+        # Option errors: exit 2.
+        grid = os.path.join(tmp, "small.toml")
+        with open(grid, "w") as f:
+            f.write(SMALL)
+        for shard in ["3/3", "1", "a/b"]:
+            r = run("sweep", grid, "--out", os.path.join(tmp, "x"), "--shard", shard)
+            check(r.returncode == 2 and r.stderr.startswith("staygo: --shard"), f"--shard {shard}: {r.stderr!r}")
+        env = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
+        r = run("sweep", grid, "--out", os.path.join(tmp, "x"), "--shard", "auto", env=env)
+        check(r.returncode == 2 and "SLURM_ARRAY_TASK_ID" in r.stderr, f"--shard auto outside Slurm: {r.stderr!r}")
+        env.update(SLURM_ARRAY_TASK_ID="1", SLURM_ARRAY_TASK_MIN="0", SLURM_ARRAY_TASK_MAX="2",
+                   SLURM_ARRAY_TASK_COUNT="3")
+        auto_dir = os.path.join(tmp, "auto")
+        r = run("sweep", grid, "--out", auto_dir, "--shard", "auto", env=env)
+        check(r.returncode == 0 and os.path.exists(os.path.join(auto_dir, "shards", "shard-1-of-3.tsv")),
+              f"--shard auto as Slurm task 1 of 0-2: {r.stderr!r}")
+
+        # Unsharded against 3 shards, one process each.
+        one = os.path.join(tmp, "one")
+        r = run("sweep", grid, "--out", one, "--jobs", "2")
+        check(r.returncode == 0, f"unsharded: {r.stderr}")
+        three = os.path.join(tmp, "three")
+        procs = [subprocess.Popen([STAYGO, "sweep", grid, "--out", three, "--shard", f"{i}/3", "--jobs", "1"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE) for i in range(3)]
+        for p in procs:
+            p.communicate()
+            check(p.returncode == 0, "a shard failed")
+        r = run("sweep", "merge", three)
+        check(r.returncode == 0, f"merge: {r.stderr}")
+        for name in ["sweep.csv", "sweep.json"]:
+            check(read(os.path.join(one, name)) == read(os.path.join(three, name)), f"{name} differs")
+        rows = read(os.path.join(one, "sweep.csv")).decode().splitlines()
+        check(len(rows) == 13 and rows[0] == "cell,proc_time_s,WPNAV_SPEED,policy,mean_ri,median_ri,worst_ri,gain,resets",
+              f"sweep.csv: {rows[:2]}")
+
+        # A shard killed half-way. A grid long enough that the shard is still running when its
+        # first progress line (10 %) is read: 2 shards of 30 cells of 16 traces x 41 days.
+        kill_grid = os.path.join(tmp, "kill.toml")
+        with open(kill_grid, "w") as f:
+            f.write("[sweep]\ntraces = 16\ndays = 41\nmetrics = [\"mean_ri\", \"worst_ri\"]\n"
+                    "[axes]\nproc_time_s = { from = 2, to = 31, step = 1 }\nmemory = [8, 16]\n")
+        whole = os.path.join(tmp, "kill_whole")
+        r = run("sweep", kill_grid, "--out", whole, "--jobs", "2", "--quiet")
+        check(r.returncode == 0, f"unsharded kill grid: {r.stderr}")
+        split = os.path.join(tmp, "kill_split")
+        p = subprocess.Popen([STAYGO, "sweep", kill_grid, "--out", split, "--shard", "1/2", "--jobs", "1"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        first = p.stderr.readline()
+        check("10%" in first, f"first progress line: {first!r}")
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        check(p.returncode == -signal.SIGKILL, f"the shard ended before it was killed ({p.returncode})")
+        check(not os.path.exists(os.path.join(split, "shards", "shard-1-of-2.tsv")),
+              "a killed shard left its result file")
+        r = run("sweep", kill_grid, "--out", split, "--shard", "0/2", "--quiet")
+        check(r.returncode == 0, f"shard 0/2: {r.stderr}")
+        r = run("sweep", "merge", split)
+        check(r.returncode == 1 and "shard 1/2 missing" in r.stderr and len(r.stderr.splitlines()) == 1,
+              f"merge before the rerun: {r.returncode} {r.stderr!r}")
+        check(not os.path.exists(os.path.join(split, "sweep.csv")), "merge wrote with a shard missing")
+        shard0 = os.path.join(split, "shards", "shard-0-of-2.tsv")
+        before = os.stat(shard0)
+        r = run("sweep", kill_grid, "--out", split, "--shard", "0/2")
+        check(r.returncode == 0 and "already complete" in r.stdout, f"rerun of a complete shard: {r.stdout!r}")
+        after = os.stat(shard0)
+        check((before.st_ino, before.st_mtime_ns) == (after.st_ino, after.st_mtime_ns),
+              "a complete shard was rewritten")
+        r = run("sweep", kill_grid, "--out", split, "--shard", "1/2", "--quiet")
+        check(r.returncode == 0, f"rerun of the killed shard: {r.stderr}")
+        r = run("sweep", "merge", split)
+        check(r.returncode == 0, f"merge after the rerun: {r.stderr}")
+        for name in ["sweep.csv", "sweep.json"]:
+            check(read(os.path.join(whole, name)) == read(os.path.join(split, name)),
+                  f"{name} after kill and rerun differs from the unsharded run")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if FAILURES:
+        print(f"{len(FAILURES)} failures")
+        return 1
+    print("ok")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+set(TEST_EXTRA_LIBS staygo_policies staygo_sim)
