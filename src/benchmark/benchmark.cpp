@@ -138,8 +138,7 @@ CellMetrics pooled_metrics(const std::vector<const BenchCell*>& cells) {
   return range_metrics(cells, 1, std::numeric_limits<int>::max());
 }
 
-CellMetrics range_metrics(const std::vector<const BenchCell*>& cells, int first_day,
-                          int last_day) {
+CellMetrics range_metrics(const std::vector<const BenchCell*>& cells, int first_day, int last_day) {
   CellMetrics m;
   std::size_t days = 0, traces = 0;
   for (const auto* cell : cells) {
@@ -172,7 +171,8 @@ CellMetrics range_metrics(const std::vector<const BenchCell*>& cells, int first_
   for (const auto* cell : cells)
     for (const auto& trace : cell->by_trace)
       for (const auto& row : trace)
-        if (row.day >= first_day && row.day <= last_day) m.max_time_min = std::max(m.max_time_min, row.mission_time_s / 60.0);
+        if (row.day >= first_day && row.day <= last_day)
+          m.max_time_min = std::max(m.max_time_min, row.mission_time_s / 60.0);
   return m;
 }
 

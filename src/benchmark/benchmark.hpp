@@ -65,8 +65,7 @@ CellMetrics cell_metrics(const BenchCell& cell);
 CellMetrics pooled_metrics(const std::vector<const BenchCell*>& cells);
 // The same over the missions of days first_day..last_day only (mean_ri_by_day keeps every
 // day): a sweep's metric days. pooled_metrics is days 1 and after.
-CellMetrics range_metrics(const std::vector<const BenchCell*>& cells, int first_day,
-                          int last_day);
+CellMetrics range_metrics(const std::vector<const BenchCell*>& cells, int first_day, int last_day);
 // The q-quantile (0..1) of values, linear between order statistics; NaN when empty.
 double quantile(std::vector<double> values, double q);
 

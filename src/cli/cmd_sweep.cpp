@@ -55,7 +55,8 @@ class Progress {
 };
 
 int run_sweep(const SweepOptions& o) {
-  if (o.grid_file.empty()) return input_error("sweep: give a grid file (staygo sweep GRID.toml --out DIR)");
+  if (o.grid_file.empty())
+    return input_error("sweep: give a grid file (staygo sweep GRID.toml --out DIR)");
   if (o.out_dir.empty()) return input_error("--out: give the results' folder");
   auto grid = sweep::load_grid(o.grid_file);
   if (!grid) return input_error(grid.error().message);

@@ -154,11 +154,12 @@ Expected<StreamedOutputFile> StreamedOutputFile::create(const fs::path& path) {
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   static std::atomic<unsigned> counter{0};
   for (int attempt = 0; attempt < 100; ++attempt) {
-    fs::path temporary = folder / fmt::format(".{}.{}-{}.tmp", path.filename().string(),
-                                              ::getpid(), counter.fetch_add(1));
+    fs::path temporary = folder / fmt::format(".{}.{}-{}.tmp", path.filename().string(), ::getpid(),
+                                              counter.fetch_add(1));
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) return StreamedOutputFile(path, std::move(temporary), fd);
-    if (errno != EEXIST) return Error{ErrorCode::io_error, failure(path, "cannot create", errno).message};
+    if (errno != EEXIST)
+      return Error{ErrorCode::io_error, failure(path, "cannot create", errno).message};
   }
   return Error{ErrorCode::io_error,
                failure(path, "cannot create a temporary file beside it", EEXIST).message};

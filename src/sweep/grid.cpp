@@ -102,13 +102,12 @@ const st::Schema<SweepSettings>& sweep_settings() {
                           .description = "The days the metrics pool, A-B (default: 1 to the "
                                          "last day; day 0 has no experience)"},
                  &SweepSettings::metric_days),
-        st::choice(st::Info{.name = "figure_metric",
-                            .description = "The metric the figures show"},
+        st::choice(st::Info{.name = "figure_metric", .description = "The metric the figures show"},
                    &SweepSettings::figure_metric, metric_choices())};
     // baseline: the policy setting's own declaration, under another name.
     auto baseline = policies::policy_settings().find("policy");
-    auto nested = st::nest(
-        st::Schema<policies::PolicySettings>("policy", {*baseline}), &SweepSettings::baseline);
+    auto nested = st::nest(st::Schema<policies::PolicySettings>("policy", {*baseline}),
+                           &SweepSettings::baseline);
     nested.front().info.name = "baseline";
     nested.front().info.option.clear();
     nested.front().info.description = "The policy the gain metric compares with";
@@ -181,8 +180,8 @@ class GridReader {
   }
 
   Status read_sweep(Grid& grid, const toml::table& table, SweepSettings& s,
-                    const toml::node*& metrics, const toml::node*& zip,
-                    const toml::node*& heatmaps, const toml::node*& metric_days) const {
+                    const toml::node*& metrics, const toml::node*& zip, const toml::node*& heatmaps,
+                    const toml::node*& metric_days) const {
     const auto& schema = sweep_settings();
     std::vector<std::string> keys = schema.names();
     keys.insert(keys.end(), {"metrics", "zip", "heatmaps"});
@@ -225,9 +224,10 @@ class GridReader {
     const bool list_kind = info.kind == st::Kind::numbers || info.kind == st::Kind::counts;
     if (const auto* range = node.as_table()) {
       if (auto ok = read_range(*range, name, values); !ok) return ok;
-    } else if (const auto* array = node.as_array(); array && (!list_kind || (!array->empty() &&
-                                                                             (*array)[0].is_array()))) {
-      if (array->empty()) return at(&node, fmt::format("{}: an axis needs at least one value", name));
+    } else if (const auto* array = node.as_array();
+               array && (!list_kind || (!array->empty() && (*array)[0].is_array()))) {
+      if (array->empty())
+        return at(&node, fmt::format("{}: an axis needs at least one value", name));
       for (const auto& item : *array) {
         auto v = experiments::setting_value(item);
         if (!v) return at(&item, fmt::format("{}: a table is not a value", name));
@@ -263,8 +263,8 @@ class GridReader {
     for (const auto& [key, node] : range) {
       const std::string k(key.str());
       if (std::find(keys.begin(), keys.end(), k) == keys.end())
-        return at(&node, fmt::format("{}: unknown key {} in a range (keys: from, to, step){}",
-                                     name, k, st::did_you_mean(k, keys)));
+        return at(&node, fmt::format("{}: unknown key {} in a range (keys: from, to, step){}", name,
+                                     k, st::did_you_mean(k, keys)));
     }
     double x[3] = {0, 0, 0};
     bool integral = true;
@@ -317,8 +317,8 @@ class GridReader {
           if (grid.axes[a].name == *text) id = a;
         if (id == grid.axes.size()) {
           if (fixed.count(*text))
-            return at(&item, fmt::format("sweep.{}: {} has one value: it is not an axis", key,
-                                         *text));
+            return at(&item,
+                      fmt::format("sweep.{}: {} has one value: it is not an axis", key, *text));
           std::vector<std::string> names;
           for (const auto& a : grid.axes) names.push_back(a.name);
           return at(&item, fmt::format("sweep.{}: {} is not an axis of [axes]{}", key, *text,
@@ -364,7 +364,8 @@ Status check_files(Grid& grid, const GridReader& reader) {
       return fail("run.scenario", s.error());
   for (const auto& table : calibrations) {
     if (table.empty()) continue;
-    if (auto t = flight::load_calibration_table(table); !t) return fail("flight.calibration", t.error());
+    if (auto t = flight::load_calibration_table(table); !t)
+      return fail("flight.calibration", t.error());
   }
   for (const auto& plan_name : plans) {
     auto plan = mission::load_plan(plan_name);
@@ -431,21 +432,20 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
   grid.hash = fnv1a(text);
   const GridReader reader(source);
   SweepSettings s;
-  const toml::node *metrics = nullptr, *zip = nullptr, *heatmaps = nullptr,
-                   *metric_days = nullptr;
+  const toml::node *metrics = nullptr, *zip = nullptr, *heatmaps = nullptr, *metric_days = nullptr;
   const toml::table* axes = nullptr;
   for (const auto& [key, node] : root) {
     const std::string name(key.str());
     if (name == "sweep" && node.is_table()) {
-      if (auto ok = reader.read_sweep(grid, *node.as_table(), s, metrics, zip, heatmaps,
-                                      metric_days);
+      if (auto ok =
+              reader.read_sweep(grid, *node.as_table(), s, metrics, zip, heatmaps, metric_days);
           !ok)
         return ok.error();
     } else if (name == "axes" && node.is_table()) {
       axes = node.as_table();
     } else {
-      return reader.at(&node, fmt::format("{}: unknown section (sections: [sweep], [axes]){}",
-                                          name, st::did_you_mean(name, {"sweep", "axes"})));
+      return reader.at(&node, fmt::format("{}: unknown section (sections: [sweep], [axes]){}", name,
+                                          st::did_you_mean(name, {"sweep", "axes"})));
     }
   }
   grid.traces = s.traces;
@@ -473,8 +473,7 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
       if (!i) return reader.at(&item, fmt::format("sweep.metrics: {}", i.error().message));
       const auto m = metric_choices()[*i].second;
       if (std::find(grid.metrics.begin(), grid.metrics.end(), m) != grid.metrics.end())
-        return reader.at(&item,
-                         fmt::format("sweep.metrics: {} is named twice", to_string(m)));
+        return reader.at(&item, fmt::format("sweep.metrics: {} is named twice", to_string(m)));
       grid.metrics.push_back(m);
     }
   } else {
@@ -485,8 +484,7 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
   if (wants_gain && !grid.baseline)
     return reader.at(metrics, "sweep.metrics: gain needs sweep.baseline (a policy, e.g. \"wait\")");
   if (!wants_gain) grid.baseline.reset();  // flown only for the gain
-  if (std::find(grid.metrics.begin(), grid.metrics.end(), grid.figure_metric) ==
-      grid.metrics.end())
+  if (std::find(grid.metrics.begin(), grid.metrics.end(), grid.figure_metric) == grid.metrics.end())
     grid.figure_metric = grid.metrics.front();
 
   // [axes]: in file order; one value is a fixed setting, two or more an axis.
@@ -507,8 +505,8 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
         return reader.at(&node, fmt::format("axes.{}: unknown setting{}", name,
                                             st::did_you_mean(name, axis_names())));
       if (!qualified_seen.insert(setting->qualified).second)
-        return reader.at(&node, fmt::format("axes.{}: {} is given twice", name,
-                                            setting->qualified));
+        return reader.at(&node,
+                         fmt::format("axes.{}: {} is given twice", name, setting->qualified));
       Axis axis;
       if (auto ok = reader.read_axis(*setting, name, node, axis); !ok) return ok.error();
       if (axis.values.size() == 1) {
@@ -534,8 +532,8 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
         return reader.at(node, "sweep.zip: a zip group names two axes or more");
       for (auto a : groups[g]) {
         if (group_of[a] >= 0)
-          return reader.at(node, fmt::format("sweep.zip: {} is in two zip groups",
-                                             grid.axes[a].name));
+          return reader.at(node,
+                           fmt::format("sweep.zip: {} is in two zip groups", grid.axes[a].name));
         group_of[a] = static_cast<int>(g);
         if (grid.axes[a].values.size() != grid.axes[groups[g].front()].values.size())
           return reader.at(node,
@@ -559,7 +557,8 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
     }
   }
   double cells = 1;
-  for (const auto& d : grid.dimensions) cells *= static_cast<double>(grid.axes[d.front()].values.size());
+  for (const auto& d : grid.dimensions)
+    cells *= static_cast<double>(grid.axes[d.front()].values.size());
   if (cells > 1e9)
     return reader.at(axes, fmt::format("[axes]: {:.0f} cells: a grid has at most 10^9", cells));
   if (heatmaps) {

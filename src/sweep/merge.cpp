@@ -60,9 +60,9 @@ nlohmann::ordered_json sweep_json(const Grid& grid,
   j["traces"] = grid.traces;
   j["days"] = grid.days;
   j["metric_days"] = {grid.first_metric_day, grid.last_metric_day};
-  j["baseline"] = grid.baseline ? nlohmann::ordered_json(std::string(
-                                      policies::to_string(*grid.baseline)))
-                                : nlohmann::ordered_json(nullptr);
+  j["baseline"] = grid.baseline
+                      ? nlohmann::ordered_json(std::string(policies::to_string(*grid.baseline)))
+                      : nlohmann::ordered_json(nullptr);
   auto& axes = j["axes"] = nlohmann::ordered_json::array();
   for (const auto& a : grid.axes)
     axes.push_back({{"name", a.name}, {"setting", a.qualified}, {"values", a.labels}});

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <charconv>
+#include <chrono>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -217,9 +217,8 @@ Status prepare(const Grid& grid, const CellConfig& config, const std::vector<std
     cache.mission = std::move(*made);
     cache.mission_key = mission_key;
   }
-  const auto world_key = key_of(grid, indices, [](const std::string& q) {
-    return q == "mission.plan" || q == "run.world";
-  });
+  const auto world_key = key_of(
+      grid, indices, [](const std::string& q) { return q == "mission.plan" || q == "run.world"; });
   if (!cache.world || world_key != cache.world_key) {
     auto w = world::load_world(config.run.world, cache.plan);
     if (!w) return w.error();
@@ -365,7 +364,8 @@ std::vector<std::string_view> split_tabs(std::string_view line) {
   std::vector<std::string_view> out;
   for (std::size_t at = 0;;) {
     const auto tab = line.find('\t', at);
-    out.push_back(line.substr(at, tab == std::string_view::npos ? std::string_view::npos : tab - at));
+    out.push_back(
+        line.substr(at, tab == std::string_view::npos ? std::string_view::npos : tab - at));
     if (tab == std::string_view::npos) return out;
     at = tab + 1;
   }
@@ -442,18 +442,18 @@ Expected<ShardRun> run_shard(const Grid& grid, const fs::path& dir, ShardId shar
   std::error_code ec;
   fs::create_directories(dir / "shards", ec);
   if (ec)
-    return Error{ErrorCode::io_error,
-                 fmt::format("{}: cannot create the folder: {}", (dir / "shards").string(),
-                             ec.message())};
+    return Error{ErrorCode::io_error, fmt::format("{}: cannot create the folder: {}",
+                                                  (dir / "shards").string(), ec.message())};
   // The grid beside its results, so merge reads the same grid; another grid's folder is refused.
   const fs::path grid_copy = dir / "grid.toml";
   if (fs::exists(grid_copy)) {
     std::ifstream in(grid_copy, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (text != grid.text)
-      return Error{fmt::format("{}: holds the results of another grid ({} differs from {}); use "
-                               "another --out",
-                               dir.string(), grid_copy.string(), grid.source)};
+      return Error{
+          fmt::format("{}: holds the results of another grid ({} differs from {}); use "
+                      "another --out",
+                      dir.string(), grid_copy.string(), grid.source)};
   } else if (auto ok = write_output_file(grid_copy, grid.text); !ok) {
     return Error{ErrorCode::io_error, ok.error().message};
   }

@@ -52,12 +52,12 @@ struct Axis {
 };
 
 struct Grid {
-  std::string source;  // the file name as given
-  std::string text;    // its bytes (a sweep copies them beside its results)
-  std::uint64_t hash = 0;  // FNV-1a of the text: shards of one grid carry the same hash
-  CellConfig base;         // the paper setup with the grid's fixed values
-  int traces = 1;          // per cell: traces 0..traces-1 (trace k from seed k)
-  int days = 31;           // days 0..days-1 flown per trace
+  std::string source;        // the file name as given
+  std::string text;          // its bytes (a sweep copies them beside its results)
+  std::uint64_t hash = 0;    // FNV-1a of the text: shards of one grid carry the same hash
+  CellConfig base;           // the paper setup with the grid's fixed values
+  int traces = 1;            // per cell: traces 0..traces-1 (trace k from seed k)
+  int days = 31;             // days 0..days-1 flown per trace
   int first_metric_day = 1;  // the metrics pool days first..last
   int last_metric_day = 30;
   std::vector<Metric> metrics;
@@ -96,8 +96,7 @@ struct ShardId {
 Expected<ShardId> parse_shard(std::string_view text);
 // From a Slurm array task's environment: I = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN (0
 // when MIN is not set), N = SLURM_ARRAY_TASK_COUNT or MAX - MIN + 1. `getenv` is the lookup.
-Expected<ShardId> shard_from_environment(
-    const std::function<const char*(const char*)>& getenv);
+Expected<ShardId> shard_from_environment(const std::function<const char*(const char*)>& getenv);
 
 // The estimated cost of a cell, in static-policy missions (README: "Cost balance").
 double estimated_cost(const Grid& grid, std::size_t cell);

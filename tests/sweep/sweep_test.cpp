@@ -37,8 +37,8 @@ std::string read(const fs::path& p) {
 
 fs::path fresh_dir(const std::string& name) {
   // A folder of this process's own: another build's tests may run at the same time.
-  const auto dir = fs::temp_directory_path() /
-                   ("staygo_sweep_test_" + std::to_string(::getpid()) + "_" + name);
+  const auto dir =
+      fs::temp_directory_path() / ("staygo_sweep_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   return dir;
 }
@@ -109,26 +109,37 @@ struct BadGrid {
 
 TEST(SweepGrid, EveryKindOfErrorNamesTheLineAndTheKey) {
   const std::vector<BadGrid> bad{
-      {"[sweep]\ntraces = 2\n[axes]\nproc_tme_s = [1, 2]\n", "b.toml:4: axes.proc_tme_s: unknown setting (did you mean 'proc_time_s'?)"},
+      {"[sweep]\ntraces = 2\n[axes]\nproc_tme_s = [1, 2]\n",
+       "b.toml:4: axes.proc_tme_s: unknown setting (did you mean 'proc_time_s'?)"},
       {"[axes]\nproc_time_s = [6, -1]\n", "b.toml:2: axes.proc_time_s: -1 is outside"},
       {"[axes]\nproc_time_s = [6, \"10\"]\n", "b.toml:2: axes.proc_time_s: '10' is text"},
       {"[axes]\nmemory = [0, 12]\n", "b.toml:2: axes.memory: 0 is outside"},
       {"[axes]\nregressor = [\"tree\", \"forest\"]\n", "b.toml:2: axes.regressor:"},
       {"[axes]\npolicy = [\"learned\", \"wiat\"]\n", "b.toml:2: axes.policy:"},
-      {"[axes]\nWPNAV_SPEED = { from = 300, to = 200, step = 100 }\n", "b.toml:2: axes.WPNAV_SPEED: to is below from"},
-      {"[axes]\nWPNAV_SPEED = { from = 300, to = 500, step = 0 }\n", "b.toml:2: axes.WPNAV_SPEED: step must be positive"},
-      {"[axes]\nWPNAV_SPEED = { from = 300, to = 500 }\n", "b.toml:2: axes.WPNAV_SPEED: a range needs"},
+      {"[axes]\nWPNAV_SPEED = { from = 300, to = 200, step = 100 }\n",
+       "b.toml:2: axes.WPNAV_SPEED: to is below from"},
+      {"[axes]\nWPNAV_SPEED = { from = 300, to = 500, step = 0 }\n",
+       "b.toml:2: axes.WPNAV_SPEED: step must be positive"},
+      {"[axes]\nWPNAV_SPEED = { from = 300, to = 500 }\n",
+       "b.toml:2: axes.WPNAV_SPEED: a range needs"},
       {"[axes]\nproc_time_s = [6, 6]\n", "b.toml:2: axes.proc_time_s: the value 6 is given twice"},
-      {"[sweep]\ntrace = 2\n", "b.toml:2: sweep.trace: unknown key in [sweep] (did you mean 'traces'?)"},
+      {"[sweep]\ntrace = 2\n",
+       "b.toml:2: sweep.trace: unknown key in [sweep] (did you mean 'traces'?)"},
       {"[sweep]\ntraces = 0\n", "b.toml:2: sweep.traces: 0 is outside"},
       {"[sweep]\ndays = 10\nmetric_days = \"5-20\"\n", "b.toml:3: sweep.metric_days:"},
       {"[sweep]\nmetrics = [\"mean_ri\", \"best\"]\n", "b.toml:2: sweep.metrics:"},
       {"[sweep]\nmetrics = [\"gain\"]\n", "b.toml:2: sweep.metrics: gain needs sweep.baseline"},
       {"[sweep]\nbaseline = \"nope\"\n", "b.toml:2: sweep.baseline:"},
-      {"[sweep]\nzip = [[\"a\", \"proc_time_s\"]]\n[axes]\nproc_time_s = [1, 2]\n", "b.toml:2: sweep.zip: a is not an axis"},
-      {"[sweep]\nzip = [[\"memory\", \"proc_time_s\"]]\n[axes]\nproc_time_s = [1, 2]\nmemory = [1, 2, 3]\n", "b.toml:2: sweep.zip: proc_time_s has 2 values but memory has 3"},
-      {"[sweep]\nheatmaps = [[\"proc_time_s\"]]\n[axes]\nproc_time_s = [1, 2]\n", "b.toml:2: sweep.heatmaps: a heatmap names two axes"},
-      {"[sweep]\nheatmaps = [[\"proc_time_s\", \"memory\"]]\n[axes]\nproc_time_s = [1, 2]\nmemory = 3\n", "b.toml:2: sweep.heatmaps: memory has one value"},
+      {"[sweep]\nzip = [[\"a\", \"proc_time_s\"]]\n[axes]\nproc_time_s = [1, 2]\n",
+       "b.toml:2: sweep.zip: a is not an axis"},
+      {"[sweep]\nzip = [[\"memory\", \"proc_time_s\"]]\n[axes]\nproc_time_s = [1, 2]\nmemory = [1, "
+       "2, 3]\n",
+       "b.toml:2: sweep.zip: proc_time_s has 2 values but memory has 3"},
+      {"[sweep]\nheatmaps = [[\"proc_time_s\"]]\n[axes]\nproc_time_s = [1, 2]\n",
+       "b.toml:2: sweep.heatmaps: a heatmap names two axes"},
+      {"[sweep]\nheatmaps = [[\"proc_time_s\", \"memory\"]]\n[axes]\nproc_time_s = [1, 2]\nmemory "
+       "= 3\n",
+       "b.toml:2: sweep.heatmaps: memory has one value"},
       {"[axess]\n", "b.toml:1: axess: unknown section"},
       {"[axes]\nplan = [\"paper\", \"/nonexistent/plan.csv\"]\n", "b.toml:2: axes.plan: "},
       {"[axes]\nworld = [\"stable\", \"/nonexistent/w.toml\"]\n", "b.toml:2: axes.world: "},
@@ -149,9 +160,8 @@ TEST(SweepShards, ParsedFromTheOptionAndFromSlurm) {
   EXPECT_FALSE(parse_shard("4/4"));
   EXPECT_FALSE(parse_shard("1"));
   EXPECT_FALSE(parse_shard("-1/3"));
-  std::map<std::string, std::string> env{{"SLURM_ARRAY_TASK_ID", "7"},
-                                         {"SLURM_ARRAY_TASK_MIN", "5"},
-                                         {"SLURM_ARRAY_TASK_MAX", "8"}};
+  std::map<std::string, std::string> env{
+      {"SLURM_ARRAY_TASK_ID", "7"}, {"SLURM_ARRAY_TASK_MIN", "5"}, {"SLURM_ARRAY_TASK_MAX", "8"}};
   const auto lookup = [&](const char* name) -> const char* {
     auto at = env.find(name);
     return at == env.end() ? nullptr : at->second.c_str();
@@ -274,11 +284,10 @@ TEST(SweepRun, MergedFilesAreTheSameForAnySplitAndThreads) {
   const auto three = fresh_dir("three");
   std::size_t progress_calls = 0;
   for (int i = 0; i < 3; ++i) {
-    auto s = run_shard(*grid, three, {i, 3}, 2,
-                       [&](std::size_t done, std::size_t total) {
-                         EXPECT_LE(done, total);
-                         ++progress_calls;
-                       });
+    auto s = run_shard(*grid, three, {i, 3}, 2, [&](std::size_t done, std::size_t total) {
+      EXPECT_LE(done, total);
+      ++progress_calls;
+    });
     ASSERT_TRUE(s) << s.error().message;
     EXPECT_FALSE(s->skipped);
   }
