@@ -19,6 +19,7 @@ struct SweepOptions {
   std::string shard;
   int jobs = 0;  // 0: every core
   bool quiet = false;
+  bool no_figures = false;
   std::string merge_dir;
 };
 
@@ -86,7 +87,7 @@ int run_sweep(const SweepOptions& o) {
                  run->cells, grid->cell_count(), run->wall_s, run->campaign_s, jobs);
   }
   if (sharded) return 0;
-  auto written = sweep::merge(o.out_dir);
+  auto written = sweep::merge(o.out_dir, {!o.no_figures, jobs});
   if (!written) return failure(written.error());
   if (!o.quiet) {
     fmt::print("wrote:\n");
@@ -96,7 +97,9 @@ int run_sweep(const SweepOptions& o) {
 }
 
 int run_merge(const SweepOptions& o) {
-  auto written = sweep::merge(o.merge_dir);
+  const int jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  auto written = sweep::merge(o.merge_dir, {!o.no_figures, jobs});
   if (!written) return failure(written.error());
   if (!o.quiet) {
     fmt::print("wrote:\n");
@@ -120,10 +123,17 @@ const Registration registration{
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
           ->check(whole_number(1, 1024));
       app.add_flag("--quiet", o->quiet, "No progress and no summary");
+      app.add_flag("--no-figures", o->no_figures,
+                   "Unsharded: merge into sweep.csv and sweep.json only (no gnuplot)");
       auto* merge = app.add_subcommand(
-          "merge", "Check that every shard in DIR is complete and write sweep.csv, sweep.json");
+          "merge",
+          "Check that every shard in DIR is complete and write sweep.csv, sweep.json and the "
+          "figures (a heatmap per pair of the grid's heatmaps, a line plot per axis)");
       merge->add_option("dir", o->merge_dir, "The results' folder")->required();
       merge->add_flag("--quiet", o->quiet, "Print nothing");
+      merge->add_flag("--no-figures", o->no_figures, "sweep.csv and sweep.json only (no gnuplot)");
+      merge->add_option("--jobs", o->jobs, "gnuplot processes at once (default: every core)")
+          ->check(whole_number(1, 1024));
       return [o, merge] { return merge->parsed() ? run_merge(*o) : run_sweep(*o); };
     },
     12};

@@ -5,12 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <map>
 #include <regex>
 #include <set>
 #include <system_error>
+#include <thread>
 
 #include "core/output_file.hpp"
+#include "report/report.hpp"
 #include "sweep/sweep.hpp"
 #include "sweep/sweep_internal.hpp"
 
@@ -82,9 +86,50 @@ nlohmann::ordered_json sweep_json(const Grid& grid,
   return j;
 }
 
+Status write_figures(const fs::path& dir, const Grid& grid,
+                     const std::vector<std::vector<double>>& values, int jobs,
+                     std::vector<std::string>* written) {
+  const auto figures = sweep_figures(grid, values);
+  if (figures.empty()) return Ok{};
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec)
+    return Error{ErrorCode::io_error,
+                 fmt::format("{}: cannot create the folder: {}", dir.string(), ec.message())};
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    return Error{ErrorCode::not_found,
+                 "figures: gnuplot is not on PATH (install gnuplot-nox, or merge --no-figures)"};
+  for (const auto& f : figures) {
+    for (const auto& [ext, text] : {std::pair{".dat", &f.dat}, std::pair{".gp", &f.script}}) {
+      const auto path = dir / (f.name + ext);
+      if (auto ok = write_output_file(path, *text); !ok)
+        return Error{ErrorCode::io_error, ok.error().message};
+      written->push_back(path.string());
+    }
+  }
+  // gnuplot processes in parallel, each figure's status and files in its own slot.
+  std::vector<Status> status(figures.size(), Ok{});
+  std::vector<std::map<std::string, std::string>> images(figures.size());
+  std::vector<std::vector<std::string>> files(figures.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < figures.size(); i = next++)
+      status[i] = experiments::run_gnuplot(dir, figures[i].name, &images[i], &files[i]);
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    if (!status[i]) return Error{ErrorCode::io_error, status[i].error().message};
+    written->insert(written->end(), files[i].begin(), files[i].end());
+  }
+  return Ok{};
+}
+
 }  // namespace
 
-Expected<std::vector<std::string>> merge(const fs::path& dir) {
+Expected<std::vector<std::string>> merge(const fs::path& dir, const MergeOptions& options) {
   const fs::path grid_file = dir / "grid.toml";
   if (!fs::exists(grid_file))
     return Error{ErrorCode::not_found,
@@ -132,6 +177,10 @@ Expected<std::vector<std::string>> merge(const fs::path& dir) {
       if (auto ok = write_output_file(json, sweep_json(*grid, values).dump(1) + "\n"); !ok)
         return Error{ErrorCode::io_error, ok.error().message};
       written.push_back(json.string());
+      if (options.figures) {
+        if (auto ok = write_figures(dir / "figures", *grid, values, options.jobs, &written); !ok)
+          return ok.error();
+      }
       return written;
     }
     if (present.size() >= best_present) {

@@ -145,10 +145,29 @@ Status check_shard(const Grid& grid, const std::filesystem::path& file, ShardId 
 
 // ---- merging -----------------------------------------------------------------------------
 
+// One gnuplot figure: its data file, its script (reading NAME.dat, writing NAME.png and
+// NAME.svg in its folder) and a caption.
+struct SweepFigure {
+  std::string name;
+  std::string caption;
+  std::string dat;
+  std::string script;
+};
+// A heatmap per pair of grid.heatmaps and a line plot per axis, of grid.figure_metric averaged
+// over the other axes; `values[cell]` holds the cell's metrics in grid.metrics order.
+std::vector<SweepFigure> sweep_figures(const Grid& grid,
+                                       const std::vector<std::vector<double>>& values);
+
+struct MergeOptions {
+  bool figures = true;  // off: sweep.csv and sweep.json only (no gnuplot)
+  int jobs = 1;         // gnuplot processes at once
+};
+
 // Reads DIR/grid.toml and every shard of it in DIR/shards, checks that all N are present and
-// complete (the error names the missing ones), and writes DIR/sweep.csv and DIR/sweep.json.
-// Returns the files written.
-Expected<std::vector<std::string>> merge(const std::filesystem::path& dir);
+// complete (the error names the missing ones), and writes DIR/sweep.csv, DIR/sweep.json and
+// DIR/figures (each figure's .dat, .gp, .png, .svg). Returns the files written.
+Expected<std::vector<std::string>> merge(const std::filesystem::path& dir,
+                                         const MergeOptions& options = {});
 
 // The staygo version written in each manifest.
 std::string_view version();

@@ -111,7 +111,12 @@ def main():
             check(p.returncode == 0, "a shard failed")
         r = run("sweep", "merge", three)
         check(r.returncode == 0, f"merge: {r.stderr}")
-        for name in ["sweep.csv", "sweep.json"]:
+        figures = sorted(os.listdir(os.path.join(one, "figures")))
+        check(figures == sorted(os.listdir(os.path.join(three, "figures"))), "the figures differ")
+        want = [f"{n}.{e}" for n in ["line_WPNAV_SPEED", "line_policy", "line_proc_time_s"]
+                for e in ["dat", "gp", "png", "svg"]]
+        check(figures == want, f"figures: {figures}")
+        for name in ["sweep.csv", "sweep.json"] + [os.path.join("figures", f) for f in figures]:
             check(read(os.path.join(one, name)) == read(os.path.join(three, name)), f"{name} differs")
         rows = read(os.path.join(one, "sweep.csv")).decode().splitlines()
         check(len(rows) == 13 and rows[0] == "cell,proc_time_s,WPNAV_SPEED,policy,mean_ri,median_ri,worst_ri,gain,resets",
@@ -124,7 +129,7 @@ def main():
             f.write("[sweep]\ntraces = 16\ndays = 41\nmetrics = [\"mean_ri\", \"worst_ri\"]\n"
                     "[axes]\nproc_time_s = { from = 2, to = 31, step = 1 }\nmemory = [8, 16]\n")
         whole = os.path.join(tmp, "kill_whole")
-        r = run("sweep", kill_grid, "--out", whole, "--jobs", "2", "--quiet")
+        r = run("sweep", kill_grid, "--out", whole, "--jobs", "2", "--quiet", "--no-figures")
         check(r.returncode == 0, f"unsharded kill grid: {r.stderr}")
         split = os.path.join(tmp, "kill_split")
         p = subprocess.Popen([STAYGO, "sweep", kill_grid, "--out", split, "--shard", "1/2", "--jobs", "1"],
@@ -138,7 +143,7 @@ def main():
               "a killed shard left its result file")
         r = run("sweep", kill_grid, "--out", split, "--shard", "0/2", "--quiet")
         check(r.returncode == 0, f"shard 0/2: {r.stderr}")
-        r = run("sweep", "merge", split)
+        r = run("sweep", "merge", split, "--no-figures")
         check(r.returncode == 1 and "shard 1/2 missing" in r.stderr and len(r.stderr.splitlines()) == 1,
               f"merge before the rerun: {r.returncode} {r.stderr!r}")
         check(not os.path.exists(os.path.join(split, "sweep.csv")), "merge wrote with a shard missing")
@@ -151,7 +156,7 @@ def main():
               "a complete shard was rewritten")
         r = run("sweep", kill_grid, "--out", split, "--shard", "1/2", "--quiet")
         check(r.returncode == 0, f"rerun of the killed shard: {r.stderr}")
-        r = run("sweep", "merge", split)
+        r = run("sweep", "merge", split, "--no-figures")
         check(r.returncode == 0, f"merge after the rerun: {r.stderr}")
         for name in ["sweep.csv", "sweep.json"]:
             check(read(os.path.join(whole, name)) == read(os.path.join(split, name)),

@@ -15,6 +15,8 @@
 #include <set>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "benchmark/benchmark.hpp"
 #include "policies/learned_policy.hpp"
 #include "policies/registry.hpp"
@@ -43,7 +45,7 @@ fs::path fresh_dir(const std::string& name) {
   return dir;
 }
 
-const char* kSmall = R"([sweep]
+const std::string kSmall = R"([sweep]
 traces = 2
 days = 8
 metric_days = "2-7"
@@ -280,7 +282,7 @@ TEST(SweepRun, MergedFilesAreTheSameForAnySplitAndThreads) {
   auto r = run_shard(*grid, one, {0, 1}, 1);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->cells, grid->cell_count());
-  ASSERT_TRUE(merge(one));
+  ASSERT_TRUE(merge(one, {false, 1}));
   const auto three = fresh_dir("three");
   std::size_t progress_calls = 0;
   for (int i = 0; i < 3; ++i) {
@@ -294,7 +296,7 @@ TEST(SweepRun, MergedFilesAreTheSameForAnySplitAndThreads) {
   EXPECT_EQ(progress_calls, grid->cell_count());
   // A shard missing: named, nothing written.
   fs::rename(shard_file(three, {1, 3}), three / "kept.tsv");
-  auto missing = merge(three);
+  auto missing = merge(three, {false, 1});
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("shard 1/3 missing"), std::string::npos)
       << missing.error().message;
@@ -304,11 +306,46 @@ TEST(SweepRun, MergedFilesAreTheSameForAnySplitAndThreads) {
   auto again = run_shard(*grid, three, {1, 3}, 1);
   ASSERT_TRUE(again);
   EXPECT_TRUE(again->skipped);
-  ASSERT_TRUE(merge(three));
+  ASSERT_TRUE(merge(three, {false, 1}));
   EXPECT_EQ(read(one / "sweep.csv"), read(three / "sweep.csv"));
   EXPECT_EQ(read(one / "sweep.json"), read(three / "sweep.json"));
   const auto csv = read(one / "sweep.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(grid->cell_count() + 1));
+}
+
+TEST(SweepFigures, MarginalMeansOfTheFigureMetric) {
+  auto grid =
+      parse_grid(std::string(kSmall).replace(
+                     kSmall.find("baseline"), 0,
+                     "heatmaps = [[\"policy\", \"proc_time_s\"]]\nfigure_metric = \"gain\"\n"),
+                 "g.toml");
+  ASSERT_TRUE(grid) << grid.error().message;
+  // Values made up per cell: the figures only average them.
+  std::vector<std::vector<double>> values(grid->cell_count());
+  for (std::size_t c = 0; c < values.size(); ++c)
+    values[c] = {0, 0, 0, static_cast<double>(c * c % 7) + 0.25 * static_cast<double>(c), 0};
+  const auto figures = sweep_figures(*grid, values);
+  ASSERT_EQ(figures.size(), 1U + 3U);  // the heatmap, a line per axis
+  EXPECT_EQ(figures[0].name, "heatmap_policy_proc_time_s");
+  EXPECT_EQ(figures[1].name, "line_proc_time_s");
+  // The heatmap's cell (policy go = 1, procT 10 = 1): the mean over WPNAV_SPEED's 3 values of
+  // cells c = proc * 6 + speed * 2 + policy.
+  double sum = 0;
+  for (int speed = 0; speed < 3; ++speed)
+    sum += values[static_cast<std::size_t>(6 + speed * 2 + 1)][3];
+  const std::string want = fmt::format("1 1 {:.6f}\n", sum / 3);
+  EXPECT_NE(figures[0].dat.find(want), std::string::npos) << figures[0].dat;
+  // The WPNAV_SPEED line at 400 (index 1): mean, least and largest over 4 cells.
+  std::vector<double> at;
+  for (int proc = 0; proc < 2; ++proc)
+    for (int policy = 0; policy < 2; ++policy)
+      at.push_back(values[static_cast<std::size_t>(proc * 6 + 2 + policy)][3]);
+  const std::string line =
+      fmt::format("1 {:.6f} {:.6f} {:.6f}\n", std::accumulate(at.begin(), at.end(), 0.0) / 4,
+                  *std::min_element(at.begin(), at.end()), *std::max_element(at.begin(), at.end()));
+  EXPECT_NE(figures[2].dat.find(line), std::string::npos) << figures[2].dat;
+  EXPECT_NE(figures[0].script.find("heatmap_policy_proc_time_s.png"), std::string::npos);
+  EXPECT_NE(figures[0].script.find("heatmap_policy_proc_time_s.svg"), std::string::npos);
 }
 
 TEST(SweepRun, AShardCutShortOrOfAnotherGridDoesNotCount) {
@@ -329,7 +366,7 @@ TEST(SweepRun, AShardCutShortOrOfAnotherGridDoesNotCount) {
   EXPECT_FALSE(rerun->skipped);
   EXPECT_EQ(read(file), whole);
   // Another grid in the same folder is refused.
-  auto other = parse_grid(std::string(kSmall) + "memory = [4, 8]\n", "h.toml");
+  auto other = parse_grid(kSmall + "memory = [4, 8]\n", "h.toml");
   ASSERT_TRUE(other) << other.error().message;
   auto refused = run_shard(*other, dir, {1, 2}, 1);
   ASSERT_FALSE(refused);
