@@ -22,7 +22,8 @@ enum class ErrorCode {
   store_newer,      // a staygo store of a newer schema than this build knows
   link_timeout,     // the vehicle did not answer (no HEARTBEAT, no ACK) in time
   link_lost,        // the link closed or went silent during a mission
-  vehicle_refused,  // the autopilot refused a command or mode, or left the mission's mode
+  vehicle_refused,  // the autopilot refused a command or mode, or disarmed in flight
+  pilot_override,   // someone else (the pilot, another GCS) switched the vehicle's mode
   internal,         // a failure that is a bug in staygo
 };
 
@@ -48,6 +49,8 @@ constexpr std::string_view to_string(ErrorCode code) {
       return "link_lost";
     case ErrorCode::vehicle_refused:
       return "vehicle_refused";
+    case ErrorCode::pilot_override:
+      return "pilot_override";
     case ErrorCode::internal:
       return "internal";
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/text.hpp"
@@ -58,6 +59,19 @@ std::optional<double> ThresholdDetector::feed(double t_s, double distance, doubl
 }
 
 namespace {
+
+// The vehicle must still be in `mode` (the one staygo set) and armed; another mode is the
+// pilot's or another GCS's choice (pilot_override), which staygo must not fight.
+Status still_in(const VehicleLink& link, uint32_t mode) {
+  if (link.mode() != mode)
+    return Error{ErrorCode::pilot_override,
+                 fmt::format("the vehicle left {} (now mode {} {}, set by the pilot or "
+                             "another GCS) at vehicle time {:.1f} s",
+                             ml::copter_mode_name(mode), link.mode(),
+                             ml::copter_mode_name(link.mode()), link.now_s())};
+  if (!link.armed()) return Error{ErrorCode::vehicle_refused, "the vehicle disarmed in flight"};
+  return Ok{};
+}
 
 // Pumps the link until `done` holds; fails at the vehicle-time deadline or when `check` fails.
 Status wait_for(VehicleLink& link, const std::function<Expected<bool>()>& done, double deadline_s,
@@ -134,7 +148,7 @@ Expected<TakeoffTimes> prepare_and_take_off(VehicleLink& link, const ExecutorOpt
                                std::abs(p.vel_ned_mps.z()));
         return at.has_value();
       },
-      *sent + timeout_s, "the takeoff");
+      *sent + timeout_s, "the takeoff", [&] { return still_in(link, ml::copter_mode::guided); });
   if (!s) return s.error();
   out.at_altitude_s = *at;
   return out;
@@ -144,9 +158,14 @@ Expected<std::pair<double, double>> land(VehicleLink& link, double deadline_afte
   auto sent = link.set_mode(ml::copter_mode::land);
   if (!sent) return sent.error().prefixed("landing");
   const double t = *sent;
+  // Disarmed on touchdown is a landing; another mode before it is the pilot's.
   auto s = wait_for(
       link, [&]() -> Expected<bool> { return link.on_ground_seen_s() >= t; }, t + deadline_after_s,
-      "the landing");
+      "the landing",
+      [&]() -> Status {
+        if (link.mode() != ml::copter_mode::land) return still_in(link, ml::copter_mode::land);
+        return Ok{};
+      });
   if (!s) return s.error();
   return std::pair{t, link.on_ground_seen_s()};
 }
@@ -199,7 +218,7 @@ class LinkedVehicle {
   double fly_back(int poi, double depart_s, double model_s);
   double arrival();
   void hold_until(double t_s) {
-    if (ok()) keep(link_.wait_until(vehicle_of(t_s)));
+    if (ok()) keep(watched_wait(vehicle_of(t_s)));
   }
   void start_processing(int poi, int hour, double clock_s, double start_s) {
     if (ok()) keep(processing_.start(poi, hour, clock_s, vehicle_of(start_s)));
@@ -224,6 +243,7 @@ class LinkedVehicle {
   }
   Eigen::Vector3d ned_of(int poi) const;
   Status in_flight_check() const;
+  Status watched_wait(double vehicle_s, const std::function<bool()>& stop = {});
   double command_leg(int to, double model_s, std::string what);
   void feed_leg();
 
@@ -248,13 +268,21 @@ Eigen::Vector3d LinkedVehicle::ned_of(int poi) const {
           ground_.z() - options_.mission_alt_m};
 }
 
-Status LinkedVehicle::in_flight_check() const {
-  if (link_.mode() != ml::copter_mode::guided)
-    return Error{ErrorCode::vehicle_refused,
-                 fmt::format("the vehicle left GUIDED (now mode {} {})", link_.mode(),
-                             ml::copter_mode_name(link_.mode()))};
-  if (!link_.armed()) return Error{ErrorCode::vehicle_refused, "the vehicle disarmed in flight"};
-  return Ok{};
+// In flight staygo only ever sets GUIDED (BRAKE, RTL and LAND come after it stops).
+Status LinkedVehicle::in_flight_check() const { return still_in(link_, ml::copter_mode::guided); }
+
+// Waits until vehicle time `vehicle_s` (or `stop`) watching the vehicle on every message it
+// sends: a mode change or a disarm ends the wait when it is seen (a lost link already ends
+// every pump), never only when the wait is over, however long the sensing, processing or
+// action takes.
+Status LinkedVehicle::watched_wait(double vehicle_s, const std::function<bool()>& stop) {
+  Status seen = Ok{};
+  auto waited = link_.wait_until(vehicle_s, [&] {
+    if (airborne_) seen = in_flight_check();
+    return !seen || (stop && stop());
+  });
+  if (!waited) return waited;
+  return seen;
 }
 
 double LinkedVehicle::take_off(double command_clock_s) {
@@ -348,7 +376,7 @@ sim::ResultSeen LinkedVehicle::await_result(const sim::LegCost* flying) {
     // A replayed result is due at a known vehicle time: wait for exactly that.
     Status waited = Ok{};
     if (const auto due = processing_.due_s()) {
-      waited = link_.wait_until(*due, arrived);
+      waited = watched_wait(*due, arrived);
     } else {
       waited = link_.pump(2);
     }
@@ -390,8 +418,14 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
   const auto observe = [&](const policies::VisitOutcome& visit) { policy.observe(visit); };
   while (!flow.done()) flow.apply(policy.decide(flow.visit()), observe);
   if (const Status& s = vehicle.status(); !s) {
-    log_(fmt::format("mission aborted: {}", s.error().message));
     processing.cancel();
+    if (s.error().code == ErrorCode::pilot_override) {
+      // The pilot's choice stands: no BRAKE, no RTL over it; the mission is abandoned.
+      log_(fmt::format("mission abandoned: {}; staygo stopped commanding the vehicle",
+                       s.error().message));
+      return s.error();
+    }
+    log_(fmt::format("mission aborted: {}", s.error().message));
     // A lost link may still carry commands one way; the autopilot's failsafe does the rest.
     safe_action(link_, vehicle.airborne() || !link_.on_ground(), log_);
     return s.error();

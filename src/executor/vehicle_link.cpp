@@ -225,7 +225,15 @@ Expected<double> VehicleLink::command(uint16_t command, std::array<float, 7> par
     uint8_t result = 0;
     auto got = await_ack(command, local_now_s() + options_.ack_timeout_s, result);
     if (!got) return got.error();
-    if (*got && result == static_cast<uint8_t>(ml::MavResult::accepted)) return sent_s;
+    if (*got && result == static_cast<uint8_t>(ml::MavResult::accepted)) {
+      // Armed or disarmed from the ACK on, not from the next HEARTBEAT (up to 1 s later): the
+      // in-flight checks right after the takeoff command must not see the old state.
+      if (command == ml::cmd::component_arm_disarm) {
+        armed_ = params[0] == 1.0F;
+        if (armed_) was_armed_ = true;
+      }
+      return sent_s;
+    }
     last = *got ? fmt::format("refused ({})", result_name(result))
                 : fmt::format("not acknowledged within {:g} s", options_.ack_timeout_s);
     last_code = *got ? ErrorCode::vehicle_refused : ErrorCode::link_timeout;
@@ -239,6 +247,10 @@ Expected<double> VehicleLink::set_mode(uint32_t custom_mode) {
   if (!r)
     return Error{r.error().code, fmt::format("mode {} ({}): {}", ml::copter_mode_name(custom_mode),
                                              custom_mode, r.error().message)};
+  // ArduPilot acknowledges DO_SET_MODE once the mode has changed, and a HEARTBEAT sent before
+  // that arrives before the ACK: so the mode is ours now, not at the next HEARTBEAT (up to 1 s
+  // later, when a mode check would take our own change for the pilot's).
+  mode_ = custom_mode;
   return r;
 }
 

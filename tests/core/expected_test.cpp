@@ -32,10 +32,10 @@ TEST(Error, TravelsThroughExpectedWithItsCode) {
 TEST(Error, EveryCodeHasItsOwnName) {
   std::set<std::string_view> names;
   const ErrorCode all[] = {
-      ErrorCode::invalid_input,   ErrorCode::not_found,     ErrorCode::io_error,
-      ErrorCode::store_locked,    ErrorCode::store_corrupt, ErrorCode::store_foreign,
-      ErrorCode::store_newer,     ErrorCode::link_timeout,  ErrorCode::link_lost,
-      ErrorCode::vehicle_refused, ErrorCode::internal};
+      ErrorCode::invalid_input,   ErrorCode::not_found,      ErrorCode::io_error,
+      ErrorCode::store_locked,    ErrorCode::store_corrupt,  ErrorCode::store_foreign,
+      ErrorCode::store_newer,     ErrorCode::link_timeout,   ErrorCode::link_lost,
+      ErrorCode::vehicle_refused, ErrorCode::pilot_override, ErrorCode::internal};
   for (auto code : all) names.insert(to_string(code));
   EXPECT_EQ(names.size(), std::size(all));
   EXPECT_EQ(names.count("unknown"), 0u);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 
+#include "core/splitmix64.hpp"
 #include "executor/calibrate.hpp"
 #include "executor/mission_executor.hpp"
 #include "fake_vehicle.hpp"
@@ -249,6 +250,50 @@ TEST(Executor, LinkLossIsDetectedAndReported) {
   EXPECT_NE(flown.result.error().message.find("link lost: no HEARTBEAT from the vehicle for 0.5 s"),
             std::string::npos)
       << flown.result.error().message;
+}
+
+// A pilot (a second GCS) switches the vehicle to LOITER at moments spread over the whole
+// mission: takeoff, legs, sensing, processing, the actions, the landing. Each time the mission
+// is abandoned within about one HEARTBEAT (1 s) of the switch, never at the end of a wait,
+// and staygo sends nothing after it (no BRAKE, no RTL over the pilot's choice).
+TEST(Executor, APilotsModeChangeIsSeenAtOnceAndRespected) {
+  const auto model = flight::make_kinematic_model({}, flight::Profile::guided);
+  const sim::MissionSetup setup(small_plan(), *model, {1.0, 30.0, 5.0});
+  const sim::FixedEvents events({true, false, true, false});
+  double mission_end_s = 0;
+  {
+    SimulatedVehicle vehicle;
+    policies::ScriptedPolicy policy({Decision::wait, Decision::go});
+    ReplayedProcessing processing(events, 30.0);
+    auto flown = fly_on(vehicle, setup, policy, processing);
+    ASSERT_TRUE(flown.result.has_value()) << flown.result.error().message;
+    mission_end_s = vehicle.clock().now_s();
+  }
+  SplitMix64 rng(2026);
+  for (int k = 0; k < 12; ++k) {
+    const double at_s = 2.0 + (mission_end_s - 4.0) * rng.next_unit();
+    SimulatedVehicle vehicle;
+    vehicle.pilot_sets_mode_at(at_s, mavlink::copter_mode::loiter);
+    policies::ScriptedPolicy policy({Decision::wait, Decision::go});
+    ReplayedProcessing processing(events, 30.0);
+    auto flown = fly_on(vehicle, setup, policy, processing);
+    ASSERT_FALSE(flown.result.has_value()) << "switch at " << at_s << " s went unnoticed";
+    EXPECT_EQ(flown.result.error().code, ErrorCode::pilot_override)
+        << at_s << " s: " << flown.result.error().message;
+    EXPECT_NE(flown.result.error().message.find("LOITER"), std::string::npos);
+    const double switched_s = vehicle.pilot_switched_s();
+    ASSERT_FALSE(std::isnan(switched_s));
+    EXPECT_LE(vehicle.clock().now_s() - switched_s, 1.2) << "switch at " << at_s << " s";
+    EXPECT_EQ(vehicle.mode(), mavlink::copter_mode::loiter) << at_s << " s";
+    EXPECT_TRUE(vehicle.armed());
+    for (const auto& c : vehicle.log()) {
+      EXPECT_NE(c, "176:17") << at_s << " s: BRAKE over the pilot";
+      EXPECT_NE(c, "176:6") << at_s << " s: RTL over the pilot";
+    }
+    ASSERT_FALSE(flown.errors.empty());
+    EXPECT_NE(flown.errors.back().find("mission abandoned"), std::string::npos)
+        << flown.errors.back();
+  }
 }
 
 TEST(Calibrate, EmulatorGivesBackTheFlightModel) {

@@ -9,6 +9,7 @@
 //    far more often than `staygo vehicle` does, so telemetry is dense even at a high speedup.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -57,6 +58,14 @@ class SimulatedVehicle {
   bool armed() const { return link_->vehicle().armed(); }
   // From simulated time t_s on, nothing the vehicle sends arrives (a lost link).
   void silent_from(double t_s) { link_->silent_from_s = t_s; }
+  // At simulated time t_s a second GCS (system 254: the pilot's radio or QGroundControl)
+  // sends DO_SET_MODE `mode` to the vehicle, as a pilot switching to LOITER does.
+  void pilot_sets_mode_at(double t_s, uint32_t mode) {
+    link_->pilot_at_s = t_s;
+    link_->pilot_mode = mode;
+  }
+  // When the pilot's command reached the vehicle (NaN: not yet).
+  double pilot_switched_s() const { return link_->pilot_switched_s; }
 
  private:
   class Link final : public mavlink::EmulatedLink {
@@ -65,13 +74,29 @@ class SimulatedVehicle {
     Deny deny;
     std::vector<std::string> log;
     double silent_from_s = std::numeric_limits<double>::infinity();
+    double pilot_at_s = std::numeric_limits<double>::infinity();
+    uint32_t pilot_mode = 0;
+    double pilot_switched_s = std::numeric_limits<double>::quiet_NaN();
 
    protected:
     void from_gcs(const mavlink::Message& m, uint8_t sysid,
                   std::vector<mavlink::Message>& replies) override {
       if (screen(m, deny, log, replies)) EmulatedLink::from_gcs(m, sysid, replies);
     }
-    bool reaches_gcs(const mavlink::Message&) override { return clock().now_s() < silent_from_s; }
+    // Called for every message the vehicle sends (at its telemetry rate): the pilot's command
+    // goes in at the first one from pilot_at_s on; its acknowledgement goes to the pilot.
+    bool reaches_gcs(const mavlink::Message&) override {
+      if (clock().now_s() >= pilot_at_s && std::isnan(pilot_switched_s)) {
+        pilot_switched_s = clock().now_s();
+        mavlink::CommandLong c;
+        c.command = mavlink::cmd::do_set_mode;
+        c.param1 = 1;  // MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+        c.param2 = static_cast<float>(pilot_mode);
+        std::vector<mavlink::Message> to_the_pilot;
+        EmulatedLink::from_gcs(c, 254, to_the_pilot);
+      }
+      return clock().now_s() < silent_from_s;
+    }
   };
   Link* link_ = nullptr;
   std::unique_ptr<mavlink::Connection> connection_;
