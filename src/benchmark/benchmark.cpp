@@ -89,6 +89,8 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
 
   const auto trace_count = static_cast<std::size_t>(request.traces);
   const std::size_t total = out.cells.size() * trace_count;
+  // Every policy of a (world, scenario) is compared with the same oracle campaign per trace.
+  sim::SharedOracle oracle(worlds.size() * setup.scenarios.size() * trace_count);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::string failure;
@@ -104,8 +106,12 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
         campaign.start_clock_s = cell.start_clock_s;
         campaign.trace_index = static_cast<int>(k);
         campaign.last_day = request.days - 1;
+        const world::Trace& trace = traces[cell.world][k];
+        const std::size_t oracle_key =
+            (cell.world * setup.scenarios.size() + cell.scenario) * trace_count + k;
         cell.by_trace[k] =
-            sim::run_campaign(*mission_setup, w, traces[cell.world][k], *policy, campaign);
+            sim::run_campaign(*mission_setup, trace, *policy, campaign,
+                              oracle.times(oracle_key, *mission_setup, w, trace, campaign));
       } catch (const std::exception& e) {
         std::lock_guard lock(failure_mutex);
         failure = e.what();

@@ -180,10 +180,7 @@ std::string bench_csv(const BenchResult& r) {
     for (const auto& trace : cell.by_trace) {
       for (const auto& row : trace) {
         out += prefix;
-        fmt::format_to(std::back_inserter(out),
-                       "{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{}\n", row.trace, row.day,
-                       row.start_clock_s, row.mission_time_s, row.oracle_time_s, row.ri_percent,
-                       row.reset ? 1 : 0, row.daily_penalty_s, row.go_count, row.event_count);
+        sim::append_csv_fields(out, row);
       }
     }
   }

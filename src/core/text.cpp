@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 
 namespace staygo {
 
@@ -201,7 +202,24 @@ std::string format_clock(double clock_s, int decimals) {
   return fmt::format("{:02}:{:02}:{:02}.{:0{}}", h, m, s, frac, decimals);
 }
 
-int hour_of(double clock_s) {
+void append_fixed(std::string& out, double value, int decimals) {
+  char buffer[64];
+  const auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
+  if (ec == std::errc()) {
+    out.append(buffer, end);
+  } else {  // too long for the buffer (|value| near 1e50 or more): fmt sizes its own
+    fmt::format_to(std::back_inserter(out), "{:.{}f}", value, decimals);
+  }
+}
+
+void append_int(std::string& out, long long value) {
+  char buffer[24];  // 19 digits and a sign
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  out.append(buffer, end);
+}
+
+int hour_of_far(double clock_s) {
   // In doubles, so a huge clock cannot overflow a conversion; exact for whole hours.
   if (!std::isfinite(clock_s)) return 0;
   const double h = std::fmod(std::floor(clock_s / 3600.0), 24.0);

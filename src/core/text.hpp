@@ -1,5 +1,6 @@
 #pragma once
 // Small text helpers shared by every file reader: ranges, clock times, CSV fields, numbers.
+#include <cmath>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -28,8 +29,26 @@ Expected<IntRange> parse_int_range(std::string_view text, int lo = kIntMin, int 
 Expected<double> parse_clock(std::string_view text);
 // Seconds since midnight (may exceed a day) -> "HH:MM:SS.sss" (hours wrap at 24).
 std::string format_clock(double clock_s, int decimals = 3);
-// Hour of day 0..23 of a clock time in seconds since midnight.
-int hour_of(double clock_s);
+// hour_of for a clock beyond ±2^53 hours or not finite (0), in doubles.
+int hour_of_far(double clock_s);
+// Hour of day 0..23 of a clock time in seconds since midnight. Inline: the simulator asks it at
+// every visit (with fmod out of line it was 7 % of `staygo reproduce`'s instructions, callgrind).
+inline int hour_of(double clock_s) {
+  const double hours = std::floor(clock_s / 3600.0);
+  // Whole hours within ±2^53 fit a long long exactly: the same answer as fmod(hours, 24).
+  if (hours >= -9007199254740992.0 && hours <= 9007199254740992.0) {
+    const long long h = static_cast<long long>(hours) % 24;
+    return static_cast<int>(h < 0 ? h + 24 : h);
+  }
+  return hour_of_far(clock_s);
+}
+
+// Appends `value` with `decimals` digits after the point: the very bytes of fmt's "{:.Nf}" (both
+// print the exact binary value correctly rounded, ties to even; "nan", "inf"), without parsing
+// a format string per number: the reproduction's CSVs hold half a million numbers.
+void append_fixed(std::string& out, double value, int decimals);
+// Appends a whole number in decimal, as fmt's "{}".
+void append_int(std::string& out, long long value);
 
 std::string_view trim(std::string_view s);
 // Splits one CSV line on commas (no quoting: staygo's CSV files never need it).

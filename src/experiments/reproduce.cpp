@@ -10,6 +10,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "mission/plan_io.hpp"
 #include "policies/static_policies.hpp"
@@ -270,8 +271,27 @@ Traces generate_traces(const Worlds& worlds, int count) {
   return traces;
 }
 
+// Runs that fly in the same world, scenario and procT share their oracle campaigns: each run's
+// group, numbered in order of first use.
+struct OracleGroups {
+  std::vector<std::size_t> of_run;
+  std::size_t count = 0;
+};
+
+OracleGroups group_oracles(const std::vector<Run>& runs) {
+  std::map<std::tuple<bool, std::string, double>, std::size_t> index;
+  OracleGroups groups;
+  for (const auto& run : runs) {
+    auto it = index.try_emplace({run.changing_world, run.scenario, run.proc_s}, index.size()).first;
+    groups.of_run.push_back(it->second);
+  }
+  groups.count = index.size();
+  return groups;
+}
+
 // Every (run, trace) is a task; each writes only its own slot, so the result does not
-// depend on the number of threads or their timing.
+// depend on the number of threads or their timing. The oracle campaign a task needs is
+// flown by the first task that needs it (SharedOracle).
 class CampaignTasks {
  public:
   CampaignTasks(std::vector<Run>& runs, int traces, const Worlds& worlds, const Traces& trace_sets,
@@ -281,7 +301,9 @@ class CampaignTasks {
         worlds_(worlds),
         trace_sets_(trace_sets),
         setups_(setups),
-        total_(runs.size() * traces_) {}
+        total_(runs.size() * traces_),
+        oracle_groups_(group_oracles(runs)),
+        oracle_(oracle_groups_.count * traces_) {}
 
   // One worker: flies tasks until none is left.
   void work() {
@@ -305,8 +327,14 @@ class CampaignTasks {
       campaign.start_clock_s = run.start_clock_s;
       campaign.trace_index = k;
       campaign.last_day = w.day_count() - 1;
+      const sim::MissionSetup& setup = *setups_.by_proc.at(run.proc_s);
+      const auto oracle_times =
+          oracle_.times(oracle_groups_.of_run[r] * traces_ + static_cast<std::size_t>(k), setup, w,
+                        trace, campaign);
       run.by_trace[static_cast<std::size_t>(k)] =
-          sim::run_campaign(*setups_.by_proc.at(run.proc_s), w, trace, **policy, campaign);
+          sim::run_campaign(setup, trace, **policy, campaign, oracle_times);
+      // Each mission and its oracle comparison, as the experiments define them (a shared
+      // oracle campaign counts once per run that compares with it).
       missions_ += 2 * static_cast<std::size_t>(w.day_count());
       ++done_;
     }
@@ -324,6 +352,8 @@ class CampaignTasks {
   const Traces& trace_sets_;
   const MissionSetups& setups_;
   std::size_t total_;
+  OracleGroups oracle_groups_;
+  sim::SharedOracle oracle_;  // [group * traces + trace]
   std::atomic<std::size_t> next_{0};
   std::atomic<std::size_t> done_{0};
   std::atomic<std::size_t> missions_{0};

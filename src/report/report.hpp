@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/expected.hpp"
 #include "experiments/reproduce.hpp"
@@ -28,6 +29,11 @@ Status write_file(const std::filesystem::path& path, const std::string& text,
 // first line, or names the image it could not write.
 Status run_gnuplot(const std::filesystem::path& dir, const std::string& name,
                    std::map<std::string, std::string>* images, std::vector<std::string>* written);
+// The same for several figures drawn in order by one gnuplot process (each script from a fresh
+// session; every image has the bytes a gnuplot of its own draws): (*images)[i] for names[i].
+Status run_gnuplot_batch(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                         std::vector<std::map<std::string, std::string>>* images,
+                         std::vector<std::string>* written);
 
 // Files written, in order, for the caller to list.
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,

@@ -15,15 +15,21 @@ std::string experiment_csv(const Reproduction& r, std::size_t experiment) {
   std::string out =
       "experiment,config,world,scenario,proc_time_s,trace,day,start_clock_s,mission_time_s,"
       "oracle_time_s,ri_percent,reset,daily_penalty_s,go_count,event_count\n";
+  std::size_t rows = 0;
+  for (const auto& c : r.cells.at(experiment))
+    for (const auto& trace : r.runs.at(c.run).by_trace) rows += trace.size();
+  out.reserve(out.size() + rows * 128);  // a row is about 100 bytes
   for (const auto& c : r.cells.at(experiment)) {
     const Run& run = r.runs.at(c.run);
     const char* world = run.changing_world ? "changing" : "stable";
+    // The cell's columns once, then each row's (with fmt::format per row the CSVs were 15 % of
+    // the reproduction's instructions, callgrind).
+    const std::string prefix =
+        fmt::format("{},{},{},{},{:.6f},", def.id, c.policy, world, c.scenario, c.proc_s);
     for (const auto& trace : run.by_trace) {
       for (const auto& row : trace) {
-        out += fmt::format("{},{},{},{},{:.6f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{}\n",
-                           def.id, c.policy, world, c.scenario, c.proc_s, row.trace, row.day,
-                           row.start_clock_s, row.mission_time_s, row.oracle_time_s, row.ri_percent,
-                           row.reset ? 1 : 0, row.daily_penalty_s, row.go_count, row.event_count);
+        out += prefix;
+        sim::append_csv_fields(out, row);
       }
     }
   }

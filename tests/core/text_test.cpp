@@ -1,4 +1,10 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
 
 #include "core/splitmix64.hpp"
 #include "core/text.hpp"
@@ -18,6 +24,65 @@ TEST(SplitMix64, UnitDrawIsTop53BitsScaled) {
   SplitMix64 a(42), b(42);
   const auto x = a.next();
   EXPECT_EQ(b.next_unit(), static_cast<double>(x >> 11) / 9007199254740992.0);
+}
+
+// append_fixed must write fmt's "{:.Nf}" bytes: the CSVs are compared byte for byte.
+TEST(Text, AppendFixedWritesFmtsBytes) {
+  const auto check = [](double v, int decimals) {
+    std::string out = "x,";
+    append_fixed(out, v, decimals);
+    std::string want = "x,";
+    want += fmt::format("{:.{}f}", v, decimals);
+    EXPECT_EQ(out, want) << v;
+  };
+  SplitMix64 rng(7);
+  for (int i = 0; i < 20000; ++i) {
+    // Any bit pattern (every exponent), and ordinary mission-sized values.
+    const std::uint64_t bits = rng.next();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    check(v, 6);
+    check((rng.next_unit() - 0.5) * 2e5, 6);
+    check((rng.next_unit() - 0.5) * 2e5, 3);
+  }
+  // Exact ties at the last digit (k / 128 has 7 decimals): fmt rounds them to even.
+  for (int k = -3000; k <= 3000; ++k) check(k / 128.0, 6);
+  for (double v :
+       {0.0, -0.0, -1e-9, 0.5e-6, 1e300, -1e300, 1e22, std::numeric_limits<double>::quiet_NaN(),
+        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::max(), std::numeric_limits<double>::denorm_min()})
+    check(v, 6);
+}
+
+TEST(Text, AppendIntWritesDecimal) {
+  for (long long v : {0LL, 7LL, -7LL, 1234567890123LL, std::numeric_limits<long long>::min(),
+                      std::numeric_limits<long long>::max()}) {
+    std::string out;
+    append_int(out, v);
+    EXPECT_EQ(out, fmt::format("{}", v));
+  }
+}
+
+// hour_of's integer path against the formula in doubles it replaces.
+TEST(Text, HourOfMatchesTheDoubleFormula) {
+  const auto formula = [](double t) {
+    if (!std::isfinite(t)) return 0;
+    const double h = std::fmod(std::floor(t / 3600.0), 24.0);
+    return static_cast<int>(h < 0 ? h + 24.0 : h);
+  };
+  SplitMix64 rng(3);
+  for (int i = 0; i < 20000; ++i) {
+    const double t = (rng.next_unit() - 0.5) * 4e6;
+    EXPECT_EQ(hour_of(t), formula(t)) << t;
+    const std::uint64_t bits = rng.next();
+    double any;
+    std::memcpy(&any, &bits, sizeof any);
+    EXPECT_EQ(hour_of(any), formula(any)) << any;
+  }
+  for (double t :
+       {0.0, -0.0, -0.5, 3599.999, 3600.0, -3600.0, 86400.0, 1e300, -1e300, 3.3e19, -3.3e19,
+        std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    EXPECT_EQ(hour_of(t), formula(t)) << t;
 }
 
 TEST(Text, ParsesRanges) {

@@ -491,5 +491,52 @@ TEST(Report, FiguresAndSelfContainedHtml) {
   fs::remove_all(a);
 }
 
+// One gnuplot process draws every figure (run_gnuplot_batch): each PNG and SVG must have the
+// bytes a gnuplot of its own draws from the same script (the svg terminal's colour state is
+// reset between figures).
+TEST(Report, BatchedFiguresAreThoseOfOneGnuplotEach) {
+  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not on PATH";
+  const auto r = synthetic();
+  const auto a = temp_dir("batch");
+  auto written = write_report(r, summarize(r), {a.string(), true});
+  ASSERT_TRUE(written) << written.error().message;
+  const fs::path figures = fs::absolute(a / "figures");
+  for (std::size_t e = 0; e < r.experiments.size(); ++e) {
+    const std::string name = figure_data(r, e).name;
+    const fs::path alone = a / ("alone-" + name);
+    fs::create_directories(alone);
+    const std::string cmd =
+        fmt::format("cd '{}' && gnuplot -e \"set loadpath '{}'\" '{}' 2>&1", alone.string(),
+                    figures.string(), (figures / (name + ".gp")).string());
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    for (const char* ext : {".png", ".svg"}) {
+      const std::string own = slurp(alone / (name + ext));
+      ASSERT_FALSE(own.empty()) << name << ext;
+      EXPECT_TRUE(own == slurp(figures / (name + ext))) << name << ext;
+    }
+  }
+  fs::remove_all(a);
+}
+
+// A failing script is named in the error, even when it is not the batch's first.
+TEST(Report, BatchNamesTheFigureGnuplotFailedOn) {
+  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not on PATH";
+  const auto dir = temp_dir("batchfail");
+  fs::create_directories(dir);
+  std::ofstream(dir / "good.gp") << "set terminal pngcairo\nset output 'good.png'\nplot x\n"
+                                    "set terminal svg\nset output 'good.svg'\nplot x\n";
+  std::ofstream(dir / "bad.gp") << "plot no_such_function(x)\n";
+  std::vector<std::map<std::string, std::string>> images;
+  std::vector<std::string> written;
+  const auto status = run_gnuplot_batch(dir, {"good", "bad"}, &images, &written);
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find("figure bad: gnuplot failed"), std::string::npos)
+      << status.error().message;
+  EXPECT_NE(status.error().message.find("no_such_function"), std::string::npos)
+      << status.error().message;
+  EXPECT_EQ(status.error().message.find('\n'), std::string::npos) << status.error().message;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace staygo::experiments

@@ -1,8 +1,11 @@
 #include "sim/simulator.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/splitmix64.hpp"
 #include "core/text.hpp"
@@ -173,6 +176,44 @@ TEST(Campaign, RelativeIncreaseIsAgainstTheOracleOnTheSameEvents) {
     EXPECT_DOUBLE_EQ(row.oracle_time_s, best.mission_time_s);
     EXPECT_NEAR(row.ri_percent, 100 * (row.mission_time_s / best.mission_time_s - 1), 1e-9);
   }
+}
+
+// The shared oracle is the same oracle: a campaign compared with oracle_campaign's times (flown
+// once, through SharedOracle) has the rows of one that flies its own oracle beside it.
+TEST(Campaign, SharedOracleGivesTheRowsOfTheOracleFlownBeside) {
+  const testing::AffineFlight model;
+  const auto plan = line_plan(8, 50);
+  const MissionSetup setup(plan, model, {1, 10, 5});
+  world::World w("test", 6, 8, 0.4);
+  const auto trace = world::generate_trace(w, 5);
+  const CampaignRequest request{9 * 3600.0, 5, 5, 1};
+  SharedOracle shared(2);
+  const auto times = shared.times(1, setup, w, trace, request);
+  ASSERT_EQ(times.size(), 5u);
+  EXPECT_EQ(shared.times(1, setup, w, trace, request).data(), times.data());  // flown once
+  for (const char* name : {"go", "random"}) {
+    auto a = policies::make_static_policy(name, w);
+    auto b = policies::make_static_policy(name, w);
+    const auto beside = run_campaign(setup, w, trace, **a, request);
+    const auto against = run_campaign(setup, trace, **b, request, times);
+    ASSERT_EQ(beside.size(), against.size());
+    for (std::size_t d = 0; d < beside.size(); ++d) {
+      EXPECT_EQ(beside[d].oracle_time_s, against[d].oracle_time_s);
+      EXPECT_EQ(beside[d].mission_time_s, against[d].mission_time_s);
+      EXPECT_EQ(beside[d].ri_percent, against[d].ri_percent);
+    }
+  }
+  policies::WaitPolicy wait;
+  EXPECT_THROW(run_campaign(setup, trace, wait, request, times.first(4)), std::logic_error);
+}
+
+// The CSV fields of a row, against fmt formatting them one by one.
+TEST(Campaign, CsvFieldsAreTheRowsNumbers) {
+  DayRow row{3, 12, 28800.0, 1560.5450001, 1406.715, 10.935406249, 242.3399999, true, 30, 15};
+  std::string out;
+  append_csv_fields(out, row);
+  EXPECT_EQ(out, fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{}\n", 3, 12, 28800.0,
+                             1560.5450001, 1406.715, 10.935406249, 1, 242.3399999, 30, 15));
 }
 
 }  // namespace
