@@ -17,7 +17,9 @@
 
 #include "benchmark/benchmark.hpp"
 #include "core/output_file.hpp"
+#include "core/splitmix64.hpp"
 #include "core/text.hpp"
+#include "flight/flight_model.hpp"
 #include "mission/plan_io.hpp"
 #include "policies/registry.hpp"
 #include "sim/campaign.hpp"
@@ -105,11 +107,10 @@ double policy_weight(policies::PolicyKind kind) {
   using policies::PolicyKind;
   switch (kind) {
     case PolicyKind::learned:
-      return 10;
     case PolicyKind::adaptive:
-      return 14;
+      return 6.5;
     case PolicyKind::perceptron:
-      return 3;
+      return 12;
     default:
       return 1;
   }
@@ -145,10 +146,18 @@ std::vector<std::size_t> shard_cells(const Grid& grid, ShardId shard) {
   for (std::size_t c = 0; c < n; ++c) cost[c] = estimated_cost(grid, c);
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  // Longest processing time first: the costliest cell to the least loaded shard; ties go to the
-  // lower cell, the lower shard, so every shard computes the same split.
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  // Longest processing time first: the costliest cell to the least loaded shard. Cells of equal
+  // estimated cost are taken in an order scrambled by SplitMix64 of their index (then by index),
+  // so that what the estimate leaves out (memory H, procT) does not alias with the axes' order
+  // (dealing a product's cells in turn would give one shard every other memory value). Ties
+  // between shards go to the lower one: every shard computes the same split.
+  std::vector<std::uint64_t> scramble(n);
+  for (std::size_t c = 0; c < n; ++c) scramble[c] = SplitMix64(c).next();
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (cost[a] != cost[b]) return cost[a] > cost[b];
+    if (scramble[a] != scramble[b]) return scramble[a] < scramble[b];
+    return a < b;
+  });
   using Load = std::pair<double, int>;
   std::priority_queue<Load, std::vector<Load>, std::greater<>> loads;
   for (int s = 0; s < shard.count; ++s) loads.emplace(0.0, s);
@@ -165,15 +174,62 @@ std::vector<std::size_t> shard_cells(const Grid& grid, ShardId shard) {
 
 // ---- one cell ----------------------------------------------------------------------------
 
+namespace {
+
+// The flight model's answers kept per question: cells that differ in procT (or the plan) ask
+// the same legs again, and a kinematic leg is a 400 Hz integration. The answers are the
+// model's own, so a memoised model flies exactly as the model does.
+class MemoizedFlightModel final : public flight::FlightModel {
+ public:
+  explicit MemoizedFlightModel(std::unique_ptr<flight::FlightModel> model)
+      : model_(std::move(model)) {}
+  double takeoff_time_s() const override {
+    if (!takeoff_s_) takeoff_s_ = model_->takeoff_time_s();
+    return *takeoff_s_;
+  }
+  double land_time_s() const override {
+    if (!land_s_) land_s_ = model_->land_time_s();
+    return *land_s_;
+  }
+  double leg_time_s(double distance_m) const override {
+    auto [at, added] = legs_.try_emplace(distance_m, 0.0);
+    if (added) at->second = model_->leg_time_s(distance_m);
+    return at->second;
+  }
+  double penalty_time_s(double leg_m, double proc_s) const override {
+    auto [at, added] = penalties_.try_emplace({leg_m, proc_s}, 0.0);
+    if (added) at->second = model_->penalty_time_s(leg_m, proc_s);
+    return at->second;
+  }
+  std::string describe() const override { return model_->describe(); }
+  Status check_takeoff() const override { return model_->check_takeoff(); }
+  Status check_land() const override { return model_->check_land(); }
+  Status check_leg(double distance_m) const override { return model_->check_leg(distance_m); }
+  Status check_penalty(double leg_m, double proc_s) const override {
+    return model_->check_penalty(leg_m, proc_s);
+  }
+
+ private:
+  std::unique_ptr<flight::FlightModel> model_;
+  mutable std::optional<double> takeoff_s_, land_s_;
+  mutable std::map<double, double> legs_;
+  mutable std::map<std::pair<double, double>, double> penalties_;
+};
+
+}  // namespace
+
+// One worker's setup of the cell before, each part with the axis values it was made from.
 struct CellCache {
-  std::string mission_key;
+  std::optional<std::string> plan_key;
   mission::Plan plan;
+  std::optional<std::string> flight_key;
   std::unique_ptr<flight::FlightModel> flight;
+  std::optional<std::string> mission_key;
   std::unique_ptr<sim::MissionSetup> mission;
-  std::string world_key;
+  std::optional<std::string> world_key;
   std::optional<world::World> world;
   std::vector<world::Trace> traces;
-  std::string start_key;
+  std::optional<std::string> start_key;
   double start_clock_s = 0;
 };
 
@@ -200,26 +256,40 @@ std::string key_of(const Grid& grid, const std::vector<std::size_t>& indices,
 
 Status prepare(const Grid& grid, const CellConfig& config, const std::vector<std::size_t>& indices,
                CellCache& cache) {
+  const auto plan_key =
+      key_of(grid, indices, [](const std::string& q) { return q == "mission.plan"; });
+  const auto flight_key =
+      key_of(grid, indices, [](const std::string& q) { return starts_with(q, "flight."); });
   const auto mission_key = key_of(grid, indices, [](const std::string& q) {
     return starts_with(q, "mission.") || starts_with(q, "flight.");
   });
-  if (!cache.mission || mission_key != cache.mission_key) {
-    cache.mission.reset();
-    cache.world.reset();
+  const auto world_key = key_of(
+      grid, indices, [](const std::string& q) { return q == "mission.plan" || q == "run.world"; });
+  const auto start_key = mission_key + "|" + world_key + "|" + config.run.scenario;
+  if (cache.plan_key != plan_key) {
+    cache.mission_key.reset();
+    cache.world_key.reset();
     auto plan = mission::load_plan(config.setup.plan);
     if (!plan) return plan.error();
     cache.plan = std::move(*plan);
+    cache.plan_key = plan_key;
+  }
+  if (cache.flight_key != flight_key) {
+    cache.mission_key.reset();
     auto model = experiments::make_flight_model(config.setup);
     if (!model) return model.error();
-    cache.flight = std::move(*model);
+    cache.flight = std::make_unique<MemoizedFlightModel>(std::move(*model));
+    cache.flight_key = flight_key;
+  }
+  if (cache.mission_key != mission_key) {
+    cache.start_key.reset();
     auto made = sim::MissionSetup::make(cache.plan, *cache.flight, config.setup.tasks);
     if (!made) return made.error();
     cache.mission = std::move(*made);
     cache.mission_key = mission_key;
   }
-  const auto world_key = key_of(
-      grid, indices, [](const std::string& q) { return q == "mission.plan" || q == "run.world"; });
-  if (!cache.world || world_key != cache.world_key) {
+  if (cache.world_key != world_key) {
+    cache.start_key.reset();
     auto w = world::load_world(config.run.world, cache.plan);
     if (!w) return w.error();
     cache.world = w->extended(grid.days);
@@ -227,10 +297,8 @@ Status prepare(const Grid& grid, const CellConfig& config, const std::vector<std
     for (int k = 0; k < grid.traces; ++k)
       cache.traces.push_back(world::generate_trace(*cache.world, static_cast<std::uint64_t>(k)));
     cache.world_key = world_key;
-    cache.start_key.clear();
   }
-  const auto start_key = mission_key + "|" + world_key + "|" + config.run.scenario;
-  if (start_key != cache.start_key) {
+  if (cache.start_key != start_key) {
     auto scenario = sim::find_scenario(config.setup.scenarios, config.run.scenario);
     if (!scenario) return scenario.error();
     auto start = sim::scenario_start_clock_s(*scenario, *cache.mission, *cache.world);
