@@ -275,6 +275,30 @@ TEST(SweepCell, MetricsEqualCampaignsFlownDirectly) {
   EXPECT_GT(gain, 0) << "the learned policy saves time over Wait";
 }
 
+TEST(SweepCell, ACellFliesTheSameAfterAnyOtherCell) {
+  // The cache keeps the plan, flight timings, world and traces of the cell before: every cell
+  // flown after the others equals the cell flown alone.
+  auto grid = parse_grid(R"([sweep]
+traces = 2
+days = 6
+[axes]
+scenario = ["out", "in-out"]
+proc_time_s = [4, 12]
+WPNAV_SPEED = [300, 600]
+world = ["stable", "changing"]
+)",
+                         "c.toml");
+  ASSERT_TRUE(grid) << grid.error().message;
+  auto shared = make_cell_cache();
+  for (std::size_t c = grid->cell_count(); c-- > 0;) {
+    auto after = run_cell(*grid, c, *shared);
+    auto fresh = make_cell_cache();
+    auto alone = run_cell(*grid, c, *fresh);
+    ASSERT_TRUE(after && alone) << c;
+    EXPECT_EQ(after->values, alone->values) << "cell " << c;
+  }
+}
+
 TEST(SweepRun, MergedFilesAreTheSameForAnySplitAndThreads) {
   auto grid = parse_grid(kSmall, "g.toml");
   ASSERT_TRUE(grid);
