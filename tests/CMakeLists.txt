@@ -62,11 +62,13 @@ set_tests_properties(sweep.cli PROPERTIES TIMEOUT 300)
 
 # The engines, for real: GNU parallel in 3 shards, and a single-node Slurm cluster started on
 # this machine (munged, slurmctld, slurmd) running a 4-task job array; both merged and compared
-# with an unsharded run. The Slurm test needs root and is skipped (77) only without it.
+# with an unsharded run. The Slurm test needs root and is skipped (77) only without it. Both test
+# the engines, not staygo's memory: not run again in the sanitizer build.
 add_test(NAME sweep.parallel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/parallel_test.sh $<TARGET_FILE:staygo>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(sweep.parallel PROPERTIES TIMEOUT 120)
+set_tests_properties(sweep.parallel PROPERTIES TIMEOUT 120 LABELS no_sanitizer)
 add_test(NAME sweep.slurm
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/cluster/test-slurm-local.sh $<TARGET_FILE:staygo>)
-set_tests_properties(sweep.slurm PROPERTIES TIMEOUT 110 LABELS slurm SKIP_RETURN_CODE 77)
+set_tests_properties(sweep.slurm PROPERTIES TIMEOUT 110 LABELS "slurm;no_sanitizer"
+                     SKIP_RETURN_CODE 77)

@@ -26,7 +26,15 @@ chmod 700 "$work"
 pids=()
 cleanup() {
   local status=$?
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  # Jobs first (their slurmstepd outlive slurmd), then the daemons, newest first.
+  if [ -n "${SLURM_CONF:-}" ] && [ "${#pids[@]}" -ge 3 ]; then
+    timeout 5 scancel --partition=staygo 2>/dev/null || true
+    for _ in $(seq 1 50); do
+      [ -z "$(timeout 5 squeue -h -p staygo 2>/dev/null)" ] && break
+      sleep 0.2
+    done
+  fi
+  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill "${pids[$i]}" 2>/dev/null || true; done
   for pid in "${pids[@]}"; do
     for _ in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -9 "$pid" 2>/dev/null || true
@@ -98,8 +106,8 @@ pids+=($!)
 slurmd -D -f "$SLURM_CONF" >"$work/slurmd.stdout.log" 2>&1 &
 pids+=($!)
 state=""
-for _ in $(seq 1 300); do
-  state=$(sinfo -h -N -o %T 2>/dev/null | head -n 1 || true)
+for _ in $(seq 1 150); do
+  state=$(timeout 5 sinfo -h -N -o %T 2>/dev/null | head -n 1 || true)
   [ "$state" = "idle" ] && break
   sleep 0.2
 done
@@ -119,7 +127,8 @@ WPNAV_SPEED = [300, 500]
 policy = ["learned", "go", "perceptron", "adaptive"]
 EOF
 "$staygo" sweep "$work/grid.toml" --out "$work/whole" --jobs 2 --quiet
-STAYGO="$staygo" sbatch --wait --array=0-3 --chdir="$work/out" --output="$work/out/%A_%a.out" \
+# Bounded here, below ctest's timeout, so that a hung job still ends in the trap's cleanup.
+STAYGO="$staygo" timeout 50 sbatch --wait --array=0-3 --chdir="$work/out" --output="$work/out/%A_%a.out" \
   "$here/sweep.sbatch" "$work/grid.toml" "$work/sharded" >"$work/sbatch.log"
 
 for i in 0 1 2 3; do
