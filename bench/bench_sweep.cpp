@@ -51,17 +51,16 @@ void BM_LearnedCampaignDirect(benchmark::State& state) {
 }
 BENCHMARK(BM_LearnedCampaignDirect)->Unit(benchmark::kMicrosecond);
 
-// The same campaign as sweep cells: an axis (the learner's seed, which the stable world's
-// reset1 never draws on) that leaves the flight timings, world and traces of the cell before.
-void BM_SweepCellLearned(benchmark::State& state) {
-  auto grid = staygo::sweep::parse_grid(R"([sweep]
+// Runs the cells of a one-trace, 31-day learned grid in turn, each after the one before (the
+// cell cache keeps what the axes leave unchanged).
+void run_cells_in_turn(benchmark::State& state, const std::string& axes) {
+  const std::string text = R"([sweep]
 traces = 1
 days = 31
 metrics = ["mean_ri", "median_ri", "worst_ri", "resets"]
 [axes]
-seed = { from = 0, to = 99, step = 1 }
-)",
-                                        "cell.toml");
+)" + axes;
+  auto grid = staygo::sweep::parse_grid(text, "cell.toml");
   auto cache = staygo::sweep::make_cell_cache();
   std::size_t cell = 0;
   for (auto _ : state) {
@@ -70,25 +69,17 @@ seed = { from = 0, to = 99, step = 1 }
     cell = (cell + 1) % grid->cell_count();
   }
 }
+
+// The same campaign as sweep cells: an axis (the learner's seed, which the stable world's
+// reset1 never draws on) that leaves the flight timings, world and traces of the cell before.
+void BM_SweepCellLearned(benchmark::State& state) {
+  run_cells_in_turn(state, "seed = { from = 0, to = 99, step = 1 }\n");
+}
 BENCHMARK(BM_SweepCellLearned)->Unit(benchmark::kMicrosecond);
 
 // Cells whose procT changes every time: the flight timings are computed again for each.
 void BM_SweepCellLearnedNewProcT(benchmark::State& state) {
-  auto grid = staygo::sweep::parse_grid(R"([sweep]
-traces = 1
-days = 31
-metrics = ["mean_ri", "median_ri", "worst_ri", "resets"]
-[axes]
-proc_time_s = { from = 1, to = 20, step = 1 }
-)",
-                                        "cell.toml");
-  auto cache = staygo::sweep::make_cell_cache();
-  std::size_t cell = 0;
-  for (auto _ : state) {
-    auto result = staygo::sweep::run_cell(*grid, cell, *cache);
-    benchmark::DoNotOptimize(result->values.data());
-    cell = (cell + 1) % grid->cell_count();
-  }
+  run_cells_in_turn(state, "proc_time_s = { from = 1, to = 20, step = 1 }\n");
 }
 BENCHMARK(BM_SweepCellLearnedNewProcT)->Unit(benchmark::kMicrosecond);
 

@@ -115,18 +115,12 @@ std::string panels_script(const std::string& name, const std::vector<std::string
                         k ? ", \\\n     " : "", colours[k], quoted(series_titles[k]));
   }
   body += "\nunset multiplot\n";
-  std::string out = fmt::format(
-      "# {}\n# Written by staygo bench; restyle and run `gnuplot {}.gp` in this folder.\n"
-      "set encoding utf8\n"
-      "set terminal pngcairo size 1500,500 noenhanced font 'Sans,12'\nset output {}\n",
-      name, name, quoted(name + ".png"));
-  out += body;
-  out += fmt::format(
-      "reset\nset encoding utf8\nset terminal svg size 1500,500 noenhanced font 'Sans,12'\n"
-      "set output {}\n",
-      quoted(name + ".svg"));
-  out += body + "unset output\n";
-  return out;
+  return experiments::png_and_svg_script(
+      fmt::format("# {}\n# Written by staygo bench; restyle and run `gnuplot {}.gp` in this "
+                  "folder.\n",
+                  name, name),
+      "size 1500,500 noenhanced font 'Sans,12'", quoted(name + ".png"), quoted(name + ".svg"),
+      body);
 }
 
 std::pair<double, double> range_from_zero(const std::vector<double>& values) {

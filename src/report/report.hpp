@@ -23,6 +23,13 @@ struct ReportOptions {
 Status write_file(const std::filesystem::path& path, const std::string& text,
                   std::vector<std::string>* written);
 
+// A gnuplot script that draws `body` twice, to a PNG (pngcairo) and then an SVG with the same
+// `terminal_options` ("size 1500,500 noenhanced font 'Sans,12'"), as run_gnuplot expects:
+// `header` is its opening comment lines; the output paths come quoted for gnuplot.
+std::string png_and_svg_script(const std::string& header, const std::string& terminal_options,
+                               const std::string& png_quoted, const std::string& svg_quoted,
+                               const std::string& body);
+
 // Runs the gnuplot script DIR/NAME.gp in a private folder inside DIR, checks that NAME.png and
 // NAME.svg are complete, and only then writes them to DIR (their bytes into (*images)[".png"] /
 // [".svg"], their paths appended to *written). An error names the figure and quotes gnuplot's

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "report/report.hpp"
 #include "report/report_rows.hpp"
 #include "report/summary.hpp"
 
@@ -289,21 +290,22 @@ std::string figure_script(const FigureData& f) {
   }
   body += "\nunset multiplot\n";
 
-  std::string out = fmt::format(
-      "# {}: {}\n# Written by staygo reproduce; restyle and run `gnuplot {}.gp` in this folder.\n"
-      "set encoding utf8\n",
-      f.name, f.caption, f.name);
-  out +=
-      fmt::format("set terminal pngcairo size 1500,500 noenhanced font 'Sans,12'\nset output {}\n",
-                  quoted(f.name + ".png"));
-  out += body;
-  out += fmt::format(
-      "reset\nset encoding utf8\nset terminal svg size 1500,500 noenhanced font 'Sans,12'\n"
-      "set output {}\n",
-      quoted(f.name + ".svg"));
-  out += body;
-  out += "unset output\n";
-  return out;
+  return png_and_svg_script(
+      fmt::format("# {}: {}\n# Written by staygo reproduce; restyle and run `gnuplot {}.gp` in "
+                  "this folder.\n",
+                  f.name, f.caption, f.name),
+      "size 1500,500 noenhanced font 'Sans,12'", quoted(f.name + ".png"), quoted(f.name + ".svg"),
+      body);
+}
+
+std::string png_and_svg_script(const std::string& header, const std::string& terminal_options,
+                               const std::string& png_quoted, const std::string& svg_quoted,
+                               const std::string& body) {
+  // `reset` between the two: the SVG starts from gnuplot's defaults, as the PNG did.
+  return fmt::format(
+      "{}set encoding utf8\nset terminal pngcairo {}\nset output {}\n{}"
+      "reset\nset encoding utf8\nset terminal svg {}\nset output {}\n{}unset output\n",
+      header, terminal_options, png_quoted, body, terminal_options, svg_quoted, body);
 }
 
 }  // namespace staygo::experiments

@@ -8,6 +8,7 @@
 #include <cctype>
 #include <limits>
 
+#include "report/report.hpp"
 #include "sweep/sweep_internal.hpp"
 
 namespace staygo::sweep {
@@ -40,18 +41,12 @@ std::string tics(const Axis& axis) {
 
 // The script drawn twice: PNG then SVG, as run_gnuplot expects (report.hpp).
 std::string both_terminals(const std::string& name, const std::string& body) {
-  std::string out = fmt::format(
-      "# {}\n# Written by staygo sweep merge; restyle and run `gnuplot {}.gp` in this folder.\n"
-      "set encoding utf8\nset terminal pngcairo size 900,650 noenhanced font 'Sans,11'\n"
-      "set output {}\n",
-      name, name, gp_quoted(name + ".png"));
-  out += body;
-  out += fmt::format(
-      "reset\nset encoding utf8\nset terminal svg size 900,650 noenhanced font 'Sans,11'\n"
-      "set output {}\n",
-      gp_quoted(name + ".svg"));
-  out += body + "unset output\n";
-  return out;
+  return experiments::png_and_svg_script(
+      fmt::format("# {}\n# Written by staygo sweep merge; restyle and run `gnuplot {}.gp` in "
+                  "this folder.\n",
+                  name, name),
+      "size 900,650 noenhanced font 'Sans,11'", gp_quoted(name + ".png"), gp_quoted(name + ".svg"),
+      body);
 }
 
 std::string unit_of(Metric m) { return m == Metric::resets ? "resets per trace" : "%"; }
