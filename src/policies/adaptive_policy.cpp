@@ -114,7 +114,11 @@ std::array<double, 2> AdaptivePolicy::predictions(int poi, int hour) const {
 }
 
 double AdaptivePolicy::change_prior() const {
-  if (observed_ == 0) return config_.change_hazard_mission;
+  // The mission hazard is learned: the mean of its Beta posterior, from the smoothed changes at
+  // the first POI of every past mission (src/policies/README.md, model item 5).
+  if (observed_ == 0)
+    return (config_.change_prior_count * config_.change_hazard_mission + change_starts_) /
+           (config_.change_prior_count + change_missions_);
   return config_.change_persistence * change_filtered_ +
          config_.change_hazard_visit * (1 - change_filtered_);
 }
@@ -146,6 +150,7 @@ void AdaptivePolicy::begin_mission(const MissionContext& context) {
     change_after_.assign(static_cast<std::size_t>(n), 0);
     smoothed_.assign(static_cast<std::size_t>(n), 0);
     high_events_ = high_visits_ = low_events_ = low_visits_ = 0;
+    change_starts_ = change_missions_ = 0;
     mission_ = 0;
     set_levels();
   }
@@ -222,6 +227,8 @@ MissionReport AdaptivePolicy::end_mission(const MissionOutcome& /*outcome*/) {
     }
     for (std::size_t k = 0; k < visited; ++k)
       if (smoothed_[k] >= config_.declare_threshold) declared_ = true;
+    change_starts_ += smoothed_[0];
+    change_missions_ += 1;
   }
   // The levels learn from today's results, each weighed by its cell's posterior class (online
   // EM): the class prior of the cell at the visit (pooled, swapped with the smoothed change

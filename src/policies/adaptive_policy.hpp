@@ -33,11 +33,11 @@ namespace staygo::policies {
 
 struct AdaptiveConfig {
   // Probability that a cell's class swaps between two missions (the cell's own forgetting).
-  double cell_switch = 0.01;
+  double cell_switch = 0.015;
   // s: prior probability that two consecutive POIs of the plan, at the same hour, differ in class.
   double neighbour_switch = 0.05;
   // Prior probability that the world changed at the first POI of a mission.
-  double change_hazard_mission = 0.002;
+  double change_hazard_mission = 0.004;
   // Prior probability that a change starts at a POI, given none at the POI before.
   double change_hazard_visit = 0.0005;
   // Probability that the POI after a changed one has changed too.
@@ -50,6 +50,9 @@ struct AdaptiveConfig {
   double low_prior_mean = 0.2;
   double high_prior_mean = 0.7;
   double level_prior_count = 2;
+  // Strength (pseudo-missions) of the mission hazard's Beta prior, whose mean is
+  // change_hazard_mission: the hazard is learned from the changes seen at missions' starts.
+  double change_prior_count = 20;
 
   bool operator==(const AdaptiveConfig&) const = default;
 };
@@ -128,6 +131,9 @@ class AdaptivePolicy final : public Policy {
   std::vector<double> change_after_;      // per visit, after its result
   std::vector<double> smoothed_;          // scratch of end_mission
   bool declared_ = false;
+  // The mission hazard's evidence: changes at a mission's first POI (smoothed) and missions.
+  double change_starts_ = 0;
+  double change_missions_ = 0;
 };
 
 }  // namespace staygo::policies

@@ -168,6 +168,15 @@ const st::Schema<AdaptiveConfig>& adaptive_settings() {
                               .max = 1e15,  // the tests pin the levels with 1e13
                               .min_open = true},
                      &AdaptiveConfig::level_prior_count),
+          st::number(st::Info{.name = "change_prior_count",
+                              .option = "--change-prior-count",
+                              .unit = "missions",
+                              .description = "Adaptive: strength of the mission hazard's Beta "
+                                             "prior (pseudo-missions; 1e15: never learnt)",
+                              .min = 0,
+                              .max = 1e15,
+                              .min_open = true},
+                     &AdaptiveConfig::change_prior_count),
       }};
   return schema;
 }

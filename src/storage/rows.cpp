@@ -22,10 +22,10 @@ std::string column_of(const std::string& setting) {
 
 std::optional<SettingsRow> read_settings(SQLite::Database& db, int version) {
   // The settings this version has columns for (the adaptive policy's: version 5 on); the
-  // others keep their declared defaults (settings_of), and stay out of the checksum.
+  // others keep the values they were flown with (settings_of), and stay out of the checksum.
   std::vector<const settings::Field<Settings>*> fields;
   for (const auto& f : store_settings().fields())
-    if (version >= 5 || !is_adaptive_setting(f.info.name)) fields.push_back(&f);
+    if (f.info.name == "policy" || column_since(f.info.name) <= version) fields.push_back(&f);
   std::string columns;
   for (const auto* field : fields) {
     const auto& f = *field;
@@ -58,6 +58,8 @@ SettingsRow row_of(const Settings& settings) {
 
 std::pair<Settings, std::vector<std::string>> settings_of(const SettingsRow& row) {
   std::pair<Settings, std::vector<std::string>> out;
+  // An adaptive setting without a column (an older store) is the value it was flown with.
+  out.first.adaptive = adaptive_as_flown_before();
   for (const auto& [name, value] : row.values)
     if (auto ok = store_settings().set(out.first, name, value); !ok)
       out.second.push_back(name + ": " + ok.error().message);

@@ -96,32 +96,44 @@ void migrate_to_v4(SQLite::Database& db) {
   db.exec("PRAGMA user_version = 4");
 }
 
-void migrate_to_v5(SQLite::Database& db, const Settings* created) {
-  // The adaptive policy's settings (policies/policy_settings.hpp adaptive_settings()), one
-  // column each. An older store flew the adaptive policy with the declared defaults: they are
-  // the columns' defaults. Then the settings checksum, now over these columns too.
-  const policies::AdaptiveConfig defaults;
+namespace {
+
+// Adds the adaptive settings whose columns come with `version` (store.hpp column_since): each
+// older store gets the value it was flown with, a new one its own; then the settings checksum,
+// now over these columns too.
+void add_adaptive_columns(SQLite::Database& db, int version, const Settings* created) {
+  const policies::AdaptiveConfig& flown = adaptive_as_flown_before();
   for (const auto& f : policies::adaptive_settings().fields()) {
+    if (column_since(f.info.name) != version) continue;
     db.exec(fmt::format("ALTER TABLE settings ADD COLUMN {} REAL NOT NULL DEFAULT {}", f.info.name,
-                        settings::to_text(f.get(defaults))));
+                        settings::to_text(f.get(flown))));
+    if (created == nullptr) continue;
+    SQLite::Statement set(db, fmt::format("UPDATE settings SET {} = ? WHERE id = 1", f.info.name));
+    const settings::Value v = f.get(created->adaptive);
+    const auto* d = std::get_if<double>(&v.data);
+    if (d == nullptr) throw std::logic_error("an adaptive setting that is not a number");
+    set.bind(1, *d);
+    set.exec();
   }
-  if (created != nullptr) {
-    for (const auto& f : policies::adaptive_settings().fields()) {
-      SQLite::Statement set(db,
-                            fmt::format("UPDATE settings SET {} = ? WHERE id = 1", f.info.name));
-      const settings::Value v = f.get(created->adaptive);
-      const auto* d = std::get_if<double>(&v.data);
-      if (d == nullptr) throw std::logic_error("an adaptive setting that is not a number");
-      set.bind(1, *d);
-      set.exec();
-    }
-  }
-  if (const auto row = rows::read_settings(db, 5)) {
+  if (const auto row = rows::read_settings(db, version)) {
     SQLite::Statement set(db, "UPDATE settings SET checksum = ? WHERE id = 1");
     set.bind(1, static_cast<std::int64_t>(rows::checksum(*row)));
     set.exec();
   }
-  db.exec("PRAGMA user_version = 5");
+  db.exec(fmt::format("PRAGMA user_version = {}", version));
+}
+
+}  // namespace
+
+// The adaptive policy's settings (policies/policy_settings.hpp adaptive_settings()), one
+// column each, but change_prior_count.
+void migrate_to_v5(SQLite::Database& db, const Settings* created) {
+  add_adaptive_columns(db, 5, created);
+}
+
+// change_prior_count, the strength of the learned mission hazard's prior.
+void migrate_to_v6(SQLite::Database& db, const Settings* created) {
+  add_adaptive_columns(db, 6, created);
 }
 
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
@@ -148,6 +160,7 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   }
   if (version < 4 && target >= 4) migrate_to_v4(db);
   if (version < 5 && target >= 5) migrate_to_v5(db, created ? &settings : nullptr);
+  if (version < 6 && target >= 6) migrate_to_v6(db, created ? &settings : nullptr);
   transaction.commit();
 }
 

@@ -38,7 +38,8 @@ void migrate_to_v2(SQLite::Database& db);
 void migrate_to_v3(SQLite::Database& db);
 void migrate_to_v4(SQLite::Database& db);
 // `created`: the settings of a store being created (its adaptive settings are written), else
-// nullptr (an older store: the declared defaults).
+// nullptr (an older store: the values it was flown with, store.hpp adaptive_as_flown_before()).
 void migrate_to_v5(SQLite::Database& db, const Settings* created);
+void migrate_to_v6(SQLite::Database& db, const Settings* created);
 
 }  // namespace staygo::storage::schema

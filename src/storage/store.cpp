@@ -47,6 +47,23 @@ bool is_adaptive_setting(const std::string& name) {
   return policies::adaptive_settings().find(name) != nullptr;
 }
 
+int column_since(const std::string& name) {
+  if (name == "policy") return 3;
+  if (name == "change_prior_count") return 6;
+  return is_adaptive_setting(name) ? 5 : 1;
+}
+
+const policies::AdaptiveConfig& adaptive_as_flown_before() {
+  static const policies::AdaptiveConfig flown = [] {
+    policies::AdaptiveConfig c;
+    c.cell_switch = 0.01;
+    c.change_hazard_mission = 0.002;
+    c.change_prior_count = 1e15;
+    return c;
+  }();
+  return flown;
+}
+
 std::string describe(const Settings& settings) {
   if (settings.policy != policies::PolicyKind::adaptive) return policies::describe(settings);
   const auto& schema = policies::adaptive_settings();

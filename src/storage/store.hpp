@@ -38,7 +38,8 @@ namespace staygo::storage {
 struct Settings : policies::LearnerSettings {
   // learned | adaptive: the policies that learn from a store (schema version 3 on).
   policies::PolicyKind policy = policies::PolicyKind::learned;
-  // The adaptive policy's settings (schema version 5 on; older stores: the declared defaults).
+  // The adaptive policy's settings (schema version 5 on, change_prior_count 6 on; a setting an
+  // older store has no column for: adaptive_as_flown_before()).
   policies::AdaptiveConfig adaptive;
 
   bool operator==(const Settings&) const = default;
@@ -47,6 +48,13 @@ struct Settings : policies::LearnerSettings {
 const settings::Schema<Settings>& store_settings();
 // Whether a store setting is one of the adaptive policy's (a column since schema version 5).
 bool is_adaptive_setting(const std::string& name);
+// The schema version whose settings table first has the column of a setting (1 for the
+// learner's, 3 for policy, 5 or 6 for the adaptive policy's).
+int column_since(const std::string& name);
+// The adaptive settings an older store was flown with where it has no column for them: the
+// defaults of the builds before schema version 6 (cell_switch 0.01, change_hazard_mission
+// 0.002) and change_prior_count 1e15, i.e. a hazard that is never learnt, as those builds did.
+const policies::AdaptiveConfig& adaptive_as_flown_before();
 // "tree, H = 12, reset1, opT = 1800 s", or "adaptive" with the settings that differ from the
 // declared defaults ("adaptive (cell_switch 0.05)").
 std::string describe(const Settings& settings);
@@ -69,9 +77,10 @@ struct MissionRecord {
 // missions.visit_count, so a half-written mission is detectable, missions.stream, and a unique
 // index on (fingerprint, day, start_clock_s), so a mission cannot be stored twice), 3 (adds
 // settings.policy: learned for every older store), 4 (adds a checksum to every mission and
-// to the settings; storage/rows.hpp) and 5 (adds the adaptive policy's settings: the declared
-// defaults for every older store, which flew the adaptive policy with them).
-inline constexpr int kSchemaVersion = 5;
+// to the settings; storage/rows.hpp), 5 (adds the adaptive policy's settings: for every older
+// store the values it flew the adaptive policy with, adaptive_as_flown_before()) and 6 (adds
+// change_prior_count: 1e15 for every older store, whose hazard was never learnt).
+inline constexpr int kSchemaVersion = 6;
 
 enum class OpenMode {
   create_if_missing,  // read-write: creates a new store, migrates an older one

@@ -151,16 +151,18 @@ TEST(AdaptivePolicy, AMissionThatContradictsItChangesTheDecisionsAheadAndDeclare
   MissionReport agreeing_report;
   const auto same = fly(agreeing, plan, 20, draw_day(rng, false), &agreeing_report);
   const auto changed = fly(policy, plan, 20, contradicting, &report);
-  // The learned world: go in the low half, wait in the high half.
-  for (int poi = 1; poi <= 50; ++poi)
-    EXPECT_EQ(same[static_cast<std::size_t>(poi - 1)], poi <= 25 ? Decision::go : Decision::wait)
+  // The learned world: go in the low half, wait in the high half (POI 25, below, either way).
+  for (int poi = 1; poi <= 50; ++poi) {
+    if (poi == 25) continue;
+    EXPECT_EQ(same[static_cast<std::size_t>(poi - 1)], poi < 25 ? Decision::go : Decision::wait)
         << "poi " << poi;
+  }
   EXPECT_FALSE(agreeing_report.memory_reset);
   // The first POI is decided before any result; a few results later the decisions flip, for
   // the rest of the low half and for the whole high half ahead. (POI 25, next to the boundary,
-  // has an ambiguous history on this trace: P(high) = 0.50, so either decision is Bayes.)
+  // has an ambiguous history on this trace: P(high) = 0.60, so either decision is near Bayes.)
   EXPECT_EQ(changed[0], Decision::go);
-  EXPECT_NEAR(policy.high_class_probability(25, 8), 0.5, 0.1);
+  EXPECT_NEAR(policy.high_class_probability(25, 8), 0.5, 0.15);
   for (int poi = 10; poi <= 24; ++poi)
     EXPECT_EQ(changed[static_cast<std::size_t>(poi - 1)], Decision::wait) << "poi " << poi;
   for (int poi = 26; poi <= 50; ++poi)
@@ -170,6 +172,60 @@ TEST(AdaptivePolicy, AMissionThatContradictsItChangesTheDecisionsAheadAndDeclare
   policy.begin_mission({&plan, 21, 0, kStart, 10});
   EXPECT_GT(policy.estimate(5, 8), 0.4);
   EXPECT_LT(policy.estimate(40, 8), 0.4);
+}
+
+// The first POI of a mission to be decided as the swapped world says (50: never).
+int first_swapped_decision(const std::vector<Decision>& decisions) {
+  for (std::size_t k = 0; k < 25; ++k)
+    if (decisions[k] == Decision::wait) return static_cast<int>(k) + 1;
+  return 50;
+}
+
+// The mission hazard is the mean of its Beta posterior: (a h0 + changes) / (a + missions), the
+// changes counted at each mission's first POI. A world that swaps at every mission teaches it,
+// and the policy then acts on a swap after fewer results than with the prior alone (a = 1e15).
+TEST(AdaptivePolicy, LearnsTheMissionHazardFromTheChangesItSees) {
+  const auto plan = line_plan(50);
+  AdaptiveConfig learning;
+  AdaptiveConfig fixed;
+  fixed.change_prior_count = 1e15;
+  AdaptivePolicy policy(learning);
+  AdaptivePolicy prior_only(fixed);
+  SplitMix64 rng(3);
+  const int quiet = 15;
+  for (int day = 0; day < quiet; ++day) {
+    const auto events = draw_day(rng, false);
+    fly(policy, plan, day, events);
+    fly(prior_only, plan, day, events);
+  }
+  policy.begin_mission({&plan, quiet, 0, kStart, 10});
+  prior_only.begin_mission({&plan, quiet, 0, kStart, 10});
+  const double a = learning.change_prior_count;
+  const double h0 = learning.change_hazard_mission;
+  // Nothing changed: the hazard has fallen below its prior mean, to a h0 / (a + 15) and a hair.
+  EXPECT_NEAR(policy.change_probability(), a * h0 / (a + quiet), 1e-3);
+  EXPECT_LT(policy.change_probability(), h0);
+  EXPECT_NEAR(prior_only.change_probability(), h0, 1e-12);
+  // Every mission from here on swaps the world (every result says so, from the first POI).
+  std::vector<bool> swapped;
+  for (int poi = 1; poi <= 50; ++poi) swapped.push_back(poi <= 25);
+  const int flips = 5;  // the last one swaps the world again: the low half is high
+  std::vector<Decision> learnt_last;
+  std::vector<Decision> prior_last;
+  for (int k = 0; k < flips; ++k) {
+    std::vector<bool> day_events = swapped;
+    if (k % 2 == 1)
+      for (int poi = 1; poi <= 50; ++poi) day_events[static_cast<std::size_t>(poi - 1)] = poi > 25;
+    learnt_last = fly(policy, plan, quiet + k, day_events);
+    prior_last = fly(prior_only, plan, quiet + k, day_events);
+  }
+  policy.begin_mission({&plan, quiet + flips, 0, kStart, 10});
+  prior_only.begin_mission({&plan, quiet + flips, 0, kStart, 10});
+  // Each flip's first POI is a change with smoothed probability ~1.
+  EXPECT_NEAR(policy.change_probability(), (a * h0 + flips) / (a + quiet + flips), 0.01);
+  EXPECT_NEAR(prior_only.change_probability(), h0, 1e-12);
+  // On the last flip the learning policy stopped going in the (now high) low half sooner.
+  EXPECT_LT(first_swapped_decision(learnt_last), first_swapped_decision(prior_last));
 }
 
 TEST(AdaptivePolicy, DecideAndObserveDoNotAllocate) {

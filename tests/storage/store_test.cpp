@@ -268,8 +268,9 @@ TEST(Store, ANewStoreKeepsItsAdaptiveSettings) {
 }
 
 // A version-4 store (the build before the adaptive settings were stored) reads, read-only,
-// with its checksums as they were, and migrates to the declared defaults it was flown with.
-TEST(Store, MigratesAVersion4AdaptiveStoreToTheDeclaredDefaults) {
+// with its checksums as they were, and migrates to the settings it was flown with: the
+// defaults of that build (cell_switch 0.01, change_hazard_mission 0.002), no hazard learning.
+TEST(Store, MigratesAVersion4AdaptiveStoreToTheSettingsItWasFlownWith) {
   TempDir dir;
   const auto path = dir.file("v4.db");
   Settings settings;
@@ -282,6 +283,11 @@ TEST(Store, MigratesAVersion4AdaptiveStoreToTheDeclaredDefaults) {
                                "name = 'cell_switch'")
                      .getInt());
   }
+  policies::AdaptiveConfig flown;
+  flown.cell_switch = 0.01;
+  flown.change_hazard_mission = 0.002;
+  flown.change_prior_count = 1e15;
+  ASSERT_EQ(adaptive_as_flown_before(), flown);
   OpenOptions read_only;
   read_only.mode = OpenMode::read_only;
   {
@@ -289,7 +295,7 @@ TEST(Store, MigratesAVersion4AdaptiveStoreToTheDeclaredDefaults) {
     ASSERT_TRUE(old) << old.error().message;
     EXPECT_EQ(old->schema_version(), 4);
     EXPECT_TRUE(old->problems().empty()) << old->problem_summary();
-    EXPECT_EQ(old->settings().adaptive, policies::AdaptiveConfig{});
+    EXPECT_EQ(old->settings().adaptive, flown);
   }
   // Options for a new store do not reach an existing one.
   OpenOptions options;
@@ -297,10 +303,60 @@ TEST(Store, MigratesAVersion4AdaptiveStoreToTheDeclaredDefaults) {
   options.settings_for_new.adaptive.cell_switch = 0.2;
   auto store = Store::open(path, options);
   ASSERT_TRUE(store) << store.error().message;
-  EXPECT_EQ(store->schema_version(), 5);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
+  settings.adaptive = flown;
   EXPECT_EQ(store->settings(), settings);
   EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
-  EXPECT_EQ(describe(store->settings()), "adaptive");
+  EXPECT_EQ(describe(store->settings()),
+            "adaptive (cell_switch 0.01, change_hazard_mission 0.002, change_prior_count 1e+15)");
+}
+
+// A version-5 store keeps the adaptive settings it recorded and gains change_prior_count 1e15
+// (its hazard was never learnt), with a settings checksum over the new column.
+TEST(Store, MigratesAVersion5AdaptiveStoreKeepingItsSettings) {
+  TempDir dir;
+  const auto path = dir.file("v5.db");
+  Settings settings;
+  settings.policy = policies::PolicyKind::adaptive;
+  settings.adaptive.cell_switch = 0.05;
+  settings.adaptive.change_hazard_visit = 0.003;
+  {
+    SQLite::Database db(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    schema::migrate(db, 5, settings);
+    ASSERT_EQ(schema::user_version(db), 5);
+    ASSERT_FALSE(db.execAndGet("SELECT count(*) FROM pragma_table_info('settings') WHERE "
+                               "name = 'change_prior_count'")
+                     .getInt());
+    EXPECT_EQ(db.execAndGet("SELECT cell_switch FROM settings").getDouble(), 0.05);
+  }
+  OpenOptions read_only;
+  read_only.mode = OpenMode::read_only;
+  {
+    auto old = Store::open(path, read_only);
+    ASSERT_TRUE(old) << old.error().message;
+    EXPECT_EQ(old->schema_version(), 5);
+    EXPECT_TRUE(old->problems().empty()) << old->problem_summary();
+    EXPECT_EQ(old->settings().adaptive.change_prior_count, 1e15);
+  }
+  auto store = Store::open(path);
+  ASSERT_TRUE(store) << store.error().message;
+  EXPECT_EQ(store->schema_version(), 6);
+  EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
+  EXPECT_EQ(store->settings().adaptive.cell_switch, 0.05);
+  EXPECT_EQ(store->settings().adaptive.change_hazard_visit, 0.003);
+  EXPECT_EQ(store->settings().adaptive.change_hazard_mission, 0.004);  // as created in v5
+  EXPECT_EQ(store->settings().adaptive.change_prior_count, 1e15);
+  store = Error{"closed"};
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("UPDATE settings SET change_prior_count = 30");
+  }
+  // The checksum covers the new column: an edit behind the store's back is a problem.
+  OpenOptions check;
+  check.mode = OpenMode::read_only;
+  auto edited = Store::open(path, check);
+  ASSERT_TRUE(edited) << edited.error().message;
+  EXPECT_FALSE(edited->problems().empty());
 }
 
 TEST(Store, RefusesANewerSchemaWithoutTouchingIt) {
