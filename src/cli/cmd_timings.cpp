@@ -12,6 +12,7 @@
 #include "cli/setup_options.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
+#include "flight/timings.hpp"
 
 namespace {
 
@@ -96,10 +97,20 @@ int run(const Options& opt) {
   for (double d : kLegs_m)
     out["leg_s"][key(d)] = value(model->check_leg(d), [&] { return model->leg_time_s(d); });
   out["penalty_leg_m"] = kPenaltyLeg_m;
+  // AUTO legs start STAYGO_AUTO_START_DELAY after their command, so procT has two origins:
+  // penalty_s counts it from the vehicle leaving (as the SITL table does), mission_penalty_s
+  // from the go command (what a mission waits, what simulate and fly use). GUIDED and tables:
+  // one and the same.
+  const bool auto_model = calibration_file.empty() && *profile == flight::Profile::auto_mission;
   out["penalty_s"] = nlohmann::json::object();
+  out["mission_penalty_s"] = nlohmann::json::object();
   for (double p : kProcs_s) {
-    out["penalty_s"][key(p)] = value(model->check_penalty(kPenaltyLeg_m, p),
-                                     [&] { return model->penalty_time_s(kPenaltyLeg_m, p); });
+    const Status answers = model->check_penalty(kPenaltyLeg_m, p);
+    out["mission_penalty_s"][key(p)] =
+        value(answers, [&] { return model->penalty_time_s(kPenaltyLeg_m, p); });
+    out["penalty_s"][key(p)] =
+        auto_model ? nlohmann::json(flight::auto_penalty_after_leaving_s(params, kPenaltyLeg_m, p))
+                   : out["mission_penalty_s"][key(p)];
   }
   if (opt.json) {
     fmt::print("{}\n", out.dump(2));
@@ -116,6 +127,15 @@ int run(const Options& opt) {
   fmt::print("  penalty on a {:g} m leg (return commanded procT after leaving)\n", kPenaltyLeg_m);
   for (double p : kProcs_s) {
     fmt::print("    procT {:>3g} s       {}\n", p, cell(out["penalty_s"][key(p)]));
+  }
+  if (auto_model) {
+    fmt::print(
+        "  penalty in a mission (return commanded procT after the go command; the leg starts\n"
+        "  STAYGO_AUTO_START_DELAY {:g} s after it): what simulate and fly use\n",
+        params.auto_start_delay_s);
+    for (double p : kProcs_s) {
+      fmt::print("    procT {:>3g} s       {}\n", p, cell(out["mission_penalty_s"][key(p)]));
+    }
   }
   return 0;
 }

@@ -145,4 +145,33 @@ bool AutoMotion::arrived() const {
          vehicle_.vel_mps.norm() < params_.arrival_speed_mps;
 }
 
+AutoNavigator::AutoNavigator(const FlightParams& params, const Vector3d& hover_pos_m)
+    : params_(params), motion_(params, hover_pos_m) {}
+
+void AutoNavigator::set_current_item(const Vector3d& dest_m) {
+  if (leg_pending() || motion_.reached_destination()) {
+    leg_starts_at_s_ = time_s_ + params_.auto_start_delay_s;
+    pending_dest_m_ = dest_m;
+    return;
+  }
+  motion_.set_destination(dest_m);
+}
+
+void AutoNavigator::step(double dt_s) {
+  if (!(dt_s > 0.0)) return;
+  // Half a step of tolerance, so a delay of k loop steps starts the leg on step k.
+  if (pending_dest_m_ && time_s_ >= leg_starts_at_s_ - 0.5 * dt_s) {
+    motion_ = AutoMotion(params_, motion_.vehicle().pos_m);
+    motion_.set_destination(*pending_dest_m_);
+    pending_dest_m_.reset();
+  }
+  motion_.step(dt_s);
+  time_s_ += dt_s;
+}
+
+bool AutoNavigator::arrived() const {
+  return (vehicle().pos_m - destination_m()).norm() <= params_.arrival_radius_m &&
+         vehicle().vel_mps.norm() < params_.arrival_speed_mps;
+}
+
 }  // namespace staygo::flight

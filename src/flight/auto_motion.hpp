@@ -18,6 +18,8 @@
 // m.arrived(); set_destination() again at any time for the next (or an earlier) item.
 #include <Eigen/Core>
 
+#include <optional>
+
 #include "flight/motion.hpp"
 #include "flight/params.hpp"
 #include "flight/scurve.hpp"
@@ -60,6 +62,42 @@ class AutoMotion {
   KinematicState vehicle_;
   Eigen::Vector2d pos_error_m_ = Eigen::Vector2d::Zero();  // target - vehicle, after limiting
   Eigen::Vector2d vel_integrator_mps2_ = Eigen::Vector2d::Zero();
+  double time_s_ = 0.0;
+};
+
+// An AUTO mission's motion item by item, as the vehicle flies it (the emulator's AUTO mode
+// and the AUTO profile's timings are this one class, paper-setup §2):
+//  - an item made current while the vehicle hovers (its last item reached, or a leg still
+//    waiting to start) starts its leg STAYGO_AUTO_START_DELAY after the command, from a fresh
+//    AC_WPNav at the vehicle's position (wp_and_spline_init), so nothing of the last leg's
+//    curve clock carries over (a reused AutoMotion's clock filter starts such a leg ~2.3 s
+//    late); a second command while waiting restarts the delay;
+//  - one made current while the vehicle flies replans at once from the stopping point
+//    (AutoMotion::set_destination): the abort.
+class AutoNavigator {
+ public:
+  AutoNavigator(const FlightParams& params, const Eigen::Vector3d& hover_pos_m);
+
+  void set_current_item(const Eigen::Vector3d& dest_m);
+  void step(double dt_s);
+
+  // The current item's position (also while its leg waits for the start delay).
+  const Eigen::Vector3d& destination_m() const {
+    return pending_dest_m_ ? *pending_dest_m_ : motion_.destination_m();
+  }
+  const KinematicState& vehicle() const { return motion_.vehicle(); }
+  bool leg_pending() const { return pending_dest_m_.has_value(); }
+  // ArduPilot's rule for the current item (never while its leg waits to start).
+  bool reached_destination() const { return !leg_pending() && motion_.reached_destination(); }
+  // paper-setup §2 arrival rule at the current item.
+  bool arrived() const;
+  double time_s() const { return time_s_; }
+
+ private:
+  FlightParams params_;
+  AutoMotion motion_;
+  std::optional<Eigen::Vector3d> pending_dest_m_;
+  double leg_starts_at_s_ = 0.0;
   double time_s_ = 0.0;
 };
 

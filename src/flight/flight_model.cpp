@@ -51,8 +51,10 @@ class KinematicModel final : public FlightModel {
   Profile profile_;
 };
 
-// Flies an AutoMotion until the arrival rule holds (or guard_s passed); returns the time taken.
-double fly_auto_until_arrived(AutoMotion& motion, double guard_s) {
+// Flies an AutoMotion or AutoNavigator until the arrival rule holds (or guard_s passed);
+// returns the time taken.
+template <class Motion>
+double fly_auto_until_arrived(Motion& motion, double guard_s) {
   const double start_s = motion.time_s();
   while (!motion.arrived()) {
     if (motion.time_s() - start_s >= guard_s) return guard_s;
@@ -111,8 +113,12 @@ double land_mode_time_s(const FlightParams& p) {
 }
 
 double auto_leg_time_s(const FlightParams& p, double distance_m) {
-  // The table's AUTO legs start with the mode command: the start delay, then the S-curve.
-  return p.auto_start_delay_s + auto_leg_flight_time_s(p, distance_m);
+  // The table's AUTO legs start with the command: the start delay, then the S-curve.
+  const Vector3d start(0.0, 0.0, p.mission_alt_m);
+  AutoNavigator nav(p, start);
+  nav.set_current_item(start + Vector3d(std::max(distance_m, 0.0), 0.0, 0.0));
+  return fly_auto_until_arrived(nav,
+                                p.auto_start_delay_s + time_guard_s(distance_m, p.wpnav_speed_mps));
 }
 
 double auto_leg_flight_time_s(const FlightParams& p, double distance_m) {
@@ -123,21 +129,28 @@ double auto_leg_flight_time_s(const FlightParams& p, double distance_m) {
 }
 
 double auto_penalty_time_s(const FlightParams& p, double leg_m, double proc_s) {
-  // The return is timed from DO_SET_MISSION_CURRENT; proc_s counts from the vehicle leaving
-  // wp_i (the SITL table shows no start delay in the penalty rows: calibration/README.md).
+  // A mission's abort: the go command (DO_SET_MISSION_CURRENT to wp_{i+1}) at 0, the leg
+  // starting STAYGO_AUTO_START_DELAY later, the return (wp_i made current again) at proc_s;
+  // timed from the return until the arrival rule holds at wp_i. The emulator flies the same
+  // AutoNavigator, so `fly --mode auto` and `simulate --profile auto` agree.
   const double leg_s = auto_leg_time_s(p, leg_m);
   if (proc_s >= leg_s) return leg_s;
   const Vector3d home(0.0, 0.0, p.mission_alt_m);
-  AutoMotion motion(p, home);
-  motion.set_destination(home + Vector3d(std::max(leg_m, 0.0), 0.0, 0.0));
-  const double guard_s = time_guard_s(leg_m, p.wpnav_speed_mps);
-  while (motion.time_s() < proc_s - 0.5 * kLoopDt_s) {
-    if (motion.arrived() || motion.time_s() > guard_s) return leg_s;
-    motion.step(kLoopDt_s);
+  AutoNavigator nav(p, home);
+  nav.set_current_item(home + Vector3d(std::max(leg_m, 0.0), 0.0, 0.0));
+  const double guard_s = p.auto_start_delay_s + time_guard_s(leg_m, p.wpnav_speed_mps);
+  while (nav.time_s() < proc_s - 0.5 * kLoopDt_s) {
+    if (nav.arrived() || nav.time_s() > guard_s) return leg_s;
+    nav.step(kLoopDt_s);
   }
-  if (motion.arrived()) return leg_s;
-  motion.set_destination(home);  // the current item set back to wp_i: replanned from here
-  return fly_auto_until_arrived(motion, guard_s);
+  if (nav.arrived()) return leg_s;
+  nav.set_current_item(home);  // replanned from the stopping point (at once, if it had left)
+  return fly_auto_until_arrived(nav, guard_s);
+}
+
+double auto_penalty_after_leaving_s(const FlightParams& p, double leg_m, double proc_s) {
+  // The SITL table's penalty rows count proc_s from the vehicle starting toward wp_{i+1}.
+  return auto_penalty_time_s(p, leg_m, proc_s + p.auto_start_delay_s);
 }
 
 std::string_view to_string(Profile profile) {

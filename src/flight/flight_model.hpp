@@ -35,10 +35,11 @@ class FlightModel {
   virtual double land_time_s() const = 0;
   // Hover to hover over a straight leg, until the arrival rule holds at the target.
   virtual double leg_time_s(double distance_m) const = 0;
-  // The vehicle leaves wp_i for wp_{i+1} (leg_m away); proc_s later it is told to return.
-  // Time from that moment until the arrival rule holds at wp_i again. If the vehicle has
-  // already arrived at wp_{i+1} by then (proc_s >= leg_time_s(leg_m)) it returns from a hover
-  // there, so the answer is leg_time_s(leg_m).
+  // The vehicle is sent from wp_i to wp_{i+1} (leg_m away); proc_s after that command it is
+  // told to return (proc_s counts from the command, as leg_time_s does: an AUTO leg starts
+  // STAYGO_AUTO_START_DELAY after it). Time from the return command until the arrival rule
+  // holds at wp_i again. If the vehicle has already arrived at wp_{i+1} by then
+  // (proc_s >= leg_time_s(leg_m)) it returns from a hover there: leg_time_s(leg_m).
   virtual double penalty_time_s(double leg_m, double proc_s) const = 0;
 
   // Short human description, e.g. "guided profile, WPNAV_SPEED 4 m/s".

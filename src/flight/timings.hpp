@@ -13,11 +13,17 @@ double guided_penalty_time_s(const FlightParams& p, double leg_m, double proc_s)
 double guided_takeoff_time_s(const FlightParams& p);
 // LAND mode from hover at mission_alt_m until the land detector reports landed.
 double land_mode_time_s(const FlightParams& p);
-// AUTO: AutoMotion (flight/auto_motion.hpp) flown at 400 Hz until the arrival rule holds.
-// A leg as the SITL table times it: STAYGO_AUTO_START_DELAY + auto_leg_flight_time_s.
+// AUTO: AutoNavigator (flight/auto_motion.hpp) flown at 400 Hz until the arrival rule holds.
+// A leg from its command, as the SITL table times it: STAYGO_AUTO_START_DELAY +
+// auto_leg_flight_time_s.
 double auto_leg_time_s(const FlightParams& p, double distance_m);
 // The S-curve leg from a hover alone, without the start delay.
 double auto_leg_flight_time_s(const FlightParams& p, double distance_m);
+// The penalty in a mission (FlightModel::penalty_time_s): the return commanded proc_s after the
+// go command, the vehicle having left STAYGO_AUTO_START_DELAY after that command.
 double auto_penalty_time_s(const FlightParams& p, double leg_m, double proc_s);
+// The penalty as the SITL table times it: the return commanded proc_s after the vehicle
+// started toward wp_{i+1} (= auto_penalty_time_s at proc_s + STAYGO_AUTO_START_DELAY).
+double auto_penalty_after_leaving_s(const FlightParams& p, double leg_m, double proc_s);
 
 }  // namespace staygo::flight

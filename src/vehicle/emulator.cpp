@@ -41,7 +41,7 @@ const flight::KinematicState& Vehicle::state() const {
 
 Eigen::Vector3d Vehicle::destination_enu() const {
   if (!auto_) return motion_.destination_m();
-  return leg_pending_enu_ ? *leg_pending_enu_ : auto_->destination_m();
+  return auto_->destination_m();
 }
 
 Eigen::Vector3d Vehicle::position_ned_m() const {
@@ -123,7 +123,6 @@ MavResult Vehicle::set_mode(uint32_t m, std::vector<Message>& out) {
     // Leaving AUTO: the position controller takes over where the vehicle is.
     motion_ = flight::GuidedMotion(config_.params, auto_->vehicle().pos_m);
     auto_.reset();
-    leg_pending_enu_.reset();
     hold_ends_at_s_.reset();
   }
   mode_ = m;
@@ -184,8 +183,9 @@ MissionCurrent Vehicle::mission_current_message() const {
   return c;
 }
 
-// The current item starts (AUTO): a waypoint from a hover after the start delay, from a moving
-// vehicle at once (AutoMotion replans from the stopping point); LAND / RTL items switch mode.
+// The current item starts (AUTO): flight::AutoNavigator starts a waypoint from a hover after the
+// start delay, from a moving vehicle at once (replanned from the stopping point); LAND / RTL
+// items switch mode.
 void Vehicle::start_item(std::vector<Message>& out) {
   hold_ends_at_s_.reset();
   out.emplace_back(mission_current_message());
@@ -200,13 +200,7 @@ void Vehicle::start_item(std::vector<Message>& out) {
   }
   Eigen::Vector3d dest = item_enu(item);
   if (item.command == cmd::nav_takeoff) dest = auto_->vehicle().pos_m;  // already in the air
-  const bool from_hover = leg_pending_enu_.has_value() || auto_->reached_destination();
-  if (from_hover) {
-    if (!leg_pending_enu_) leg_starts_at_s_ = sim_time_s_ + config_.params.auto_start_delay_s;
-    leg_pending_enu_ = dest;
-  } else {
-    auto_->set_destination(dest);
-  }
+  auto_->set_current_item(dest);
 }
 
 MavResult Vehicle::set_mission_current(uint32_t seq, std::vector<Message>& out) {
@@ -224,16 +218,8 @@ MavResult Vehicle::set_mission_current(uint32_t seq, std::vector<Message>& out) 
 }
 
 void Vehicle::step_auto(std::vector<Message>& out) {
-  if (leg_pending_enu_ && sim_time_s_ >= leg_starts_at_s_) {
-    // A leg from a hover is the model's leg: AC_WPNav initialised at the vehicle's position
-    // (wp_and_spline_init), so nothing of the last leg's curve clock carries over.
-    const Eigen::Vector3d here = auto_->vehicle().pos_m;
-    auto_.emplace(config_.params, here);
-    auto_->set_destination(*leg_pending_enu_);
-    leg_pending_enu_.reset();
-  }
   auto_->step(flight::kLoopDt_s);
-  if (leg_pending_enu_ || mission_done_ || !auto_->reached_destination()) return;
+  if (mission_done_ || !auto_->reached_destination()) return;
   if (!hold_ends_at_s_)
     hold_ends_at_s_ = sim_time_s_ + std::max(0.0f, mission_[current_seq_].param1);
   if (sim_time_s_ + 1e-9 < *hold_ends_at_s_) return;

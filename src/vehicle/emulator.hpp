@@ -32,15 +32,16 @@
 //    mission then stays). MISSION_REQUEST_LIST / MISSION_REQUEST_INT (or the legacy
 //    MISSION_REQUEST) download it as MISSION_ITEM_INT, item 0 being home as on ArduPilot.
 //    MISSION_CLEAR_ALL (refused in AUTO, as ArduPilot does).
-//  - AUTO (mode 3) in the air with a mission: each NAV_WAYPOINT flown by flight::AutoMotion,
+//  - AUTO (mode 3) in the air with a mission: each NAV_WAYPOINT flown by flight::AutoNavigator,
 //    the same code as `--profile auto`'s timings, each leg from a hover starting
-//    STAYGO_AUTO_START_DELAY after the command as the model's legs do; a waypoint is reached by
-//    AutoMotion's (ArduPilot's) rule, then held param1 seconds, then MISSION_ITEM_REACHED and
-//    the next item (ArduCopter sends MISSION_ITEM_REACHED when an item completes, after its
-//    hold). MAV_CMD_DO_SET_MISSION_CURRENT (and MISSION_SET_CURRENT) make an item current at
-//    once, replanned from the stopping point when the vehicle is moving (the abort); MISSION_
-//    CURRENT is sent on every change and at its requested rate. After the last item the
-//    vehicle holds there in AUTO. NAV_LAND / NAV_RETURN_TO_LAUNCH items switch to LAND / RTL.
+//    STAYGO_AUTO_START_DELAY after the command as the model's legs and penalties do; a waypoint is
+//    reached by AutoMotion's (ArduPilot's) rule, then held param1 seconds, then
+//    MISSION_ITEM_REACHED and the next item (ArduCopter sends MISSION_ITEM_REACHED when an item
+//    completes, after its hold). MAV_CMD_DO_SET_MISSION_CURRENT (and MISSION_SET_CURRENT) make an
+//    item current at once, replanned from the stopping point when the vehicle is moving (the
+//    abort); MISSION_ CURRENT is sent on every change and at its requested rate. After the last
+//    item the vehicle holds there in AUTO. NAV_LAND / NAV_RETURN_TO_LAUNCH items switch to LAND /
+//    RTL.
 // Motion is flight::GuidedMotion (AUTO: flight::AutoMotion) stepped at ArduCopter's 400 Hz;
 // time comes from a Clock
 // (core/clock.hpp), so tests run on a ManualClock and `--speedup` scales real time.
@@ -139,10 +140,8 @@ class Vehicle {
   // LAND's vertical (and RTL's final descent): the flight model's LandDescent; the
   // position controller keeps the horizontal position meanwhile.
   std::optional<flight::LandDescent> land_;
-  // AUTO: the mission's motion, and a leg waiting for its start delay.
-  std::optional<flight::AutoMotion> auto_;
-  std::optional<Eigen::Vector3d> leg_pending_enu_;
-  double leg_starts_at_s_ = 0;
+  // AUTO: the mission's motion (the AUTO profile's own code).
+  std::optional<flight::AutoNavigator> auto_;
   std::optional<double> hold_ends_at_s_;  // reached the current waypoint: holding until then
   bool mission_done_ = false;
   std::vector<MissionItemInt> mission_;

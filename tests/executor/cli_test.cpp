@@ -2,6 +2,7 @@
 // the flown timeline equals `staygo simulate`'s for the same plan, policy and trace day, and a
 // learned mission lands in the store; against `staygo vehicle` run as a subprocess (real time
 // over TCP) the same mission flies with the same decisions; bad input exits 2.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -219,29 +220,46 @@ TEST_F(FlyCli, ProcessCommandExitStatusIsTheEvent) {
 
 // fly --mode auto: the plan uploaded and flown in AUTO on the emulator, deciding with the store's
 // learned policy, against simulate --profile auto with the same experience.
-TEST_F(FlyCli, AutoModeWithAStoreMatchesSimulateProfileAuto) {
-  const std::string db = (dir_ / "auto.db").string();
-  auto warm = run("run --policy learned --profile auto --db " + db + " --plan " + plan_ +
-                  " --world " + world_ + " --start 12:30 --traces 2-2 --days 0-3 --csv -");
-  ASSERT_EQ(warm.status, 0);
-  const std::string common =
-      " --plan " + plan_ + " --world " + world_ + " --policy learned --start 12:30 --json";
-  auto sim = run("simulate --profile auto --trace 2 --day 4" + common);
-  ASSERT_EQ(sim.status, 0);
-  auto fly = run("fly --connect emulator --mode auto --db " + db + " --events trace:2:4" + common);
-  ASSERT_EQ(fly.status, 0) << fly.out;
-  const auto a = nlohmann::json::parse(sim.out), b = nlohmann::json::parse(fly.out);
-  ASSERT_EQ(a["decisions"].size(), b["decisions"].size());
-  for (std::size_t i = 0; i < a["decisions"].size(); ++i) {
-    EXPECT_EQ(a["decisions"][i]["decision"], b["decisions"][i]["decision"]);
-    EXPECT_EQ(a["decisions"][i]["event"], b["decisions"][i]["event"]);
+// Issue 15: `fly --mode auto` against the emulator equals `simulate --profile auto` within
+// 0.5 %, for wait, go and learned (a store of the days before), on the paper mission (50 POIs)
+// and two traces and days; the same decisions and events at every POI. The two share the
+// flight model (flight::AutoNavigator) and nothing else: the emulator is flown over MAVLink.
+TEST_F(FlyCli, AutoModeMatchesSimulateProfileAutoForWaitGoAndLearned) {
+  for (const auto& [trace, day] : {std::pair{0, 5}, std::pair{3, 20}}) {
+    const std::string db = (dir_ / fmt::format("auto{}.db", trace)).string();
+    auto warm =
+        run(fmt::format("run --policy learned --profile auto --db {} --traces {}-{} "
+                        "--days 0-{} --csv -",
+                        db, trace, trace, day - 1));
+    ASSERT_EQ(warm.status, 0);
+    for (const std::string policy : {"wait", "go", "learned"}) {
+      const std::string what = fmt::format("{} trace {} day {}", policy, trace, day);
+      auto sim = run(fmt::format("simulate --profile auto --policy {} --trace {} --day {} --json",
+                                 policy, trace, day));
+      ASSERT_EQ(sim.status, 0) << what;
+      const std::string with =
+          policy == "learned" ? "--db " + db : std::string("--policy ") + policy;
+      auto fly =
+          run(fmt::format("fly --connect emulator --mode auto --plan paper {} --events "
+                          "trace:{}:{} --json",
+                          with, trace, day));
+      ASSERT_EQ(fly.status, 0) << what << fly.out;
+      const auto a = nlohmann::json::parse(sim.out), b = nlohmann::json::parse(fly.out);
+      ASSERT_EQ(a["decisions"].size(), 50u) << what;
+      ASSERT_EQ(a["decisions"].size(), b["decisions"].size()) << what;
+      for (std::size_t i = 0; i < a["decisions"].size(); ++i) {
+        EXPECT_EQ(a["decisions"][i]["decision"], b["decisions"][i]["decision"]) << what << i;
+        EXPECT_EQ(a["decisions"][i]["event"], b["decisions"][i]["event"]) << what << i;
+      }
+      const double ta = a["mission_time_s"].get<double>(), tb = b["mission_time_s"].get<double>();
+      EXPECT_NEAR(tb, ta, 0.005 * ta) << what;
+      if (policy == "go") {  // the case the start delay used to break: wrong goes do happen
+        EXPECT_TRUE(std::any_of(a["events"].begin(), a["events"].end(), [](const auto& e) {
+          return e["kind"] == "back";
+        })) << what;
+      }
+    }
   }
-  // 0.5 %, and each return up to STAYGO_AUTO_START_DELAY (0.69 s) shorter (executor README).
-  const auto returns = std::count_if(a["events"].begin(), a["events"].end(),
-                                     [](const auto& e) { return e["kind"] == "back"; });
-  const double ta = a["mission_time_s"].get<double>(), tb = b["mission_time_s"].get<double>();
-  EXPECT_NEAR(tb, ta, 0.005 * ta + 0.69 * static_cast<double>(returns));
-  EXPECT_LE(tb, ta + 0.005 * ta);
 }
 
 TEST_F(FlyCli, AutoModeBadOptionsAreOneLineExitTwo) {

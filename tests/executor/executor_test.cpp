@@ -205,12 +205,11 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 // AUTO (fly --mode auto): the plan uploaded as a mission and flown in AUTO on the emulator,
-// whose legs are flight::AutoMotion, against `simulate --profile auto`. Same events, visits and
-// policy calls; the mission time within 0.1 % without returns. Intervals within 0.1 s but the
-// returns: the
-// emulator's vehicle starts each leg STAYGO_AUTO_START_DELAY after its command, so an abort
-// finds it that much nearer the POI than the model's penalty (timed from a vehicle that left
-// at the command: flight/README.md) assumes: measured below.
+// whose legs are flight::AutoNavigator, against `simulate --profile auto` (the same class times
+// its legs and penalties). Same events, visits and policy calls; every interval within 0.1 s
+// (returns included: the model's penalty counts procT from the go command, as the emulator's
+// vehicle starting its leg STAYGO_AUTO_START_DELAY after that command flies it); the mission
+// time within 0.1 %.
 class AutoExecutorVsSimulator : public ::testing::TestWithParam<Case> {};
 
 TEST_P(AutoExecutorVsSimulator, TimelineVisitsAndPolicyCallsMatch) {
@@ -237,22 +236,10 @@ TEST_P(AutoExecutorVsSimulator, TimelineVisitsAndPolicyCallsMatch) {
     EXPECT_EQ(a.poi, b.poi) << "event " << i;
     const double da = a.clock_s - expected.timeline[i - 1].clock_s;
     const double db = b.clock_s - got.timeline[i - 1].clock_s;
-    // A return: shorter by about the start delay's flight (0.93 s of penalty per second of
-    // flight at cruise, flight/README.md), never longer.
-    const double tolerance =
-        a.kind == sim::EventKind::back ? params.auto_start_delay_s + 0.1 : kIntervalTolerance_s;
-    EXPECT_NEAR(da, db, tolerance)
+    EXPECT_NEAR(da, db, kIntervalTolerance_s)
         << "interval before event " << i << " (" << sim::to_string(a.kind) << " " << a.poi << ")";
   }
-  // 0.5 %, and each return up to the start delay shorter (the small plan's two wrong goes in four
-  // POIs are the worst case: the paper mission's go policy measures -0.80 %, README).
-  const auto returns = std::count_if(expected.timeline.begin(), expected.timeline.end(),
-                                     [](const auto& e) { return e.kind == sim::EventKind::back; });
-  EXPECT_NEAR(got.mission_time_s, expected.mission_time_s,
-              0.005 * expected.mission_time_s + params.auto_start_delay_s * returns);
-  if (returns == 0) {
-    EXPECT_NEAR(got.mission_time_s, expected.mission_time_s, 0.001 * expected.mission_time_s);
-  }
+  EXPECT_NEAR(got.mission_time_s, expected.mission_time_s, 0.001 * expected.mission_time_s);
   EXPECT_FALSE(vehicle.armed());  // landed and disarmed
   EXPECT_EQ(vehicle.vehicle().mission().size(), small_plan().poi_count() + 2);
 }

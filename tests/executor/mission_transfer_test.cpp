@@ -230,9 +230,12 @@ TEST(AutoMission, LegAndAbortOnTheEmulatorAreTheFlightModels) {
   ASSERT_TRUE(back.has_value());
   auto again = wait_arrival(gcs.link, b, options, *back, *back + 60, "B again");
   ASSERT_TRUE(again.has_value()) << again.error().message;
-  // The leg's start delay: the vehicle has flown 6 s − STAYGO_AUTO_START_DELAY when aborted.
+  // The leg's start delay: the vehicle has flown 6 s − STAYGO_AUTO_START_DELAY when aborted,
+  // which the mission's penalty (procT from the go command) counts.
+  EXPECT_NEAR(*again - *back, flight::auto_penalty_time_s(params, 50.0, 6.0), 0.1);
   EXPECT_NEAR(*again - *back,
-              flight::auto_penalty_time_s(params, 50.0, 6.0 - params.auto_start_delay_s), 0.1);
+              flight::auto_penalty_after_leaving_s(params, 50.0, 6.0 - params.auto_start_delay_s),
+              0.1);
   for (const auto seq : gcs.link.take_items_reached()) EXPECT_NE(seq, 1) << "B's hold ended";
 }
 

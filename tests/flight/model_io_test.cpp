@@ -18,6 +18,7 @@
 #include "core/text.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
+#include "flight/timings.hpp"
 #include "flight/vehicle_params.hpp"
 
 using namespace staygo::flight;
@@ -66,8 +67,13 @@ TEST(Calibration, AutoReproducesSitlWithinFivePercent) {
     const auto kind = std::string(staygo::trim(f[0]));
     const double leg_m = *staygo::parse_double(f[1]);
     const double sitl = *staygo::parse_double(f[3]);
-    const double ours = kind == "leg" ? model->leg_time_s(leg_m)
-                                      : model->penalty_time_s(leg_m, *staygo::parse_double(f[2]));
+    // The SITL penalty rows count proc_s from the vehicle starting toward B, the legs from the
+    // AUTO command (config/calibration/README.md): the model's penalty from the go command is
+    // that at proc_s + STAYGO_AUTO_START_DELAY.
+    const double ours = kind == "leg"
+                            ? model->leg_time_s(leg_m)
+                            : model->penalty_time_s(leg_m, *staygo::parse_double(f[2]) +
+                                                               FlightParams{}.auto_start_delay_s);
     EXPECT_NEAR(ours, sitl, 0.05 * sitl) << line;
     // The legs share one fitted constant (STAYGO_AUTO_START_DELAY): hold them to 1 %; the
     // penalties are not fitted at all.
@@ -284,8 +290,13 @@ TEST(TimingsCommand, JsonMatchesLibrary) {
       EXPECT_DOUBLE_EQ(j["leg_s"][fmt::format("{:g}", d)].get<double>(), model->leg_time_s(d));
     }
     for (double p : {2, 4, 6, 8, 10, 12, 14}) {
-      EXPECT_DOUBLE_EQ(j["penalty_s"][fmt::format("{:g}", p)].get<double>(),
+      EXPECT_DOUBLE_EQ(j["mission_penalty_s"][fmt::format("{:g}", p)].get<double>(),
                        model->penalty_time_s(50, p));
+      // penalty_s: procT from the vehicle leaving (the SITL table's rows); the same in GUIDED.
+      const double after_leaving = profile == Profile::auto_mission
+                                       ? auto_penalty_after_leaving_s(FlightParams{}, 50, p)
+                                       : model->penalty_time_s(50, p);
+      EXPECT_DOUBLE_EQ(j["penalty_s"][fmt::format("{:g}", p)].get<double>(), after_leaving);
     }
     EXPECT_EQ(j["params"]["WPNAV_SPEED"].get<double>(), 400.0);
   }

@@ -305,6 +305,53 @@ TEST(AutoMotion, NewItemReplansFromTheStoppingPoint) {
   EXPECT_GT(max_x, x);
 }
 
+// The mission's penalty (procT from the go command) against a second computation: a bare
+// AutoMotion leaving at once, told to return procT - STAYGO_AUTO_START_DELAY later (what the
+// vehicle has flown when the result comes).
+TEST(AutoProfile, MissionPenaltyCountsTheStartDelay) {
+  const FlightParams p;
+  for (double proc : {1.5, 4.0, 8.0, 12.0}) {
+    AutoMotion m(p, {0, 0, 10});
+    m.set_destination({50, 0, 10});
+    while (m.time_s() < proc - p.auto_start_delay_s - 0.5 * kLoopDt_s) m.step(kLoopDt_s);
+    m.set_destination({0, 0, 10});
+    const double start = m.time_s();
+    while (!m.arrived()) m.step(kLoopDt_s);
+    EXPECT_NEAR(auto_penalty_time_s(p, 50, proc), m.time_s() - start, 1.01 * kLoopDt_s) << proc;
+    EXPECT_NEAR(auto_penalty_after_leaving_s(p, 50, proc - p.auto_start_delay_s),
+                m.time_s() - start, 1.01 * kLoopDt_s)
+        << proc;
+  }
+  // A result before the vehicle has left: it is still at wp_i.
+  EXPECT_DOUBLE_EQ(auto_penalty_time_s(p, 50, 0.5 * p.auto_start_delay_s), 0.0);
+}
+
+// After a hold the next leg is the model's leg (a fresh AC_WPNav at the vehicle, the start
+// delay): an AutoMotion reused across the hold would start it ~2.3 s late.
+TEST(AutoProfile, NavigatorLegAfterAHoldIsTheModelsLeg) {
+  const FlightParams p;
+  AutoNavigator nav(p, {0, 0, 10});
+  nav.set_current_item({50, 0, 10});
+  EXPECT_TRUE(nav.leg_pending());
+  EXPECT_FALSE(nav.reached_destination());
+  while (!nav.arrived()) nav.step(kLoopDt_s);
+  EXPECT_NEAR(nav.time_s(), auto_leg_time_s(p, 50), 0.5 * kLoopDt_s);
+  while (!nav.reached_destination()) nav.step(kLoopDt_s);
+  for (int i = 0; i < 4000; ++i) nav.step(kLoopDt_s);  // a 10 s hold
+  const double start = nav.time_s();
+  nav.set_current_item({100, 0, 10});
+  while (!nav.arrived()) nav.step(kLoopDt_s);
+  EXPECT_NEAR(nav.time_s() - start, auto_leg_time_s(p, 50), 1.01 * kLoopDt_s);
+  // A second command while the leg waits restarts the delay.
+  AutoNavigator twice(p, {0, 0, 10});
+  twice.set_current_item({50, 0, 10});
+  for (int i = 0; i < 100; ++i) twice.step(kLoopDt_s);
+  twice.set_current_item({-50, 0, 10});
+  EXPECT_EQ(twice.destination_m().x(), -50.0);
+  while (!twice.arrived()) twice.step(kLoopDt_s);
+  EXPECT_NEAR(twice.time_s(), 100 * kLoopDt_s + auto_leg_time_s(p, 50), 1.01 * kLoopDt_s);
+}
+
 TEST(AutoProfile, LegMonotoneAndPenaltyRules) {
   const FlightParams p;
   double last = -1;
@@ -316,11 +363,14 @@ TEST(AutoProfile, LegMonotoneAndPenaltyRules) {
   // Long legs add distance / WPNAV_SPEED, to the loop step that detects the arrival.
   EXPECT_NEAR(auto_leg_time_s(p, 2000) - auto_leg_time_s(p, 1000), 1000 / p.wpnav_speed_mps,
               kLoopDt_s + 1e-9);
-  EXPECT_NEAR(auto_leg_time_s(p, 50) - auto_leg_flight_time_s(p, 50), p.auto_start_delay_s, 1e-12);
+  EXPECT_NEAR(auto_leg_time_s(p, 50) - auto_leg_flight_time_s(p, 50), p.auto_start_delay_s, 1e-9);
   const double leg = auto_leg_time_s(p, 50);
   EXPECT_DOUBLE_EQ(auto_penalty_time_s(p, 50, leg), leg);
-  double prev = 0;
-  for (double proc = 1; proc < 12; proc += 1) {
+  // procT from the go command: the vehicle leaves STAYGO_AUTO_START_DELAY (0.69 s) after it, and
+  // 1 s after the command it is still within the arrival rule of wp_i (0 s back).
+  EXPECT_DOUBLE_EQ(auto_penalty_time_s(p, 50, 1.0), 0.0);
+  double prev = 0.0;
+  for (double proc = 2; proc < 12; proc += 1) {
     const double t = auto_penalty_time_s(p, 50, proc);
     EXPECT_GT(t, prev) << proc;
     prev = t;
