@@ -88,6 +88,43 @@ void predict_grid(benchmark::State& state, const char* name) {
   for (auto _ : state) benchmark::DoNotOptimize(r->predict(q));
 }
 
+// The learned policy's p̂ table (every POI 1-50 at hours 8 and 9): Regressor::predict_grid, one
+// descent of the tree for the whole grid, against one predict_row per point (/0).
+void predict_table(benchmark::State& state, const char* name) {
+  const TrainingSet t = memory_aggregated(static_cast<int>(state.range(0)));
+  auto r = std::move(*make_regressor(name));
+  (void)r->fit(t.features, t.targets, &t.weights);
+  std::vector<double> pois;
+  for (int poi = 1; poi <= 50; ++poi) pois.push_back(poi);
+  const std::vector<double> hours{8, 9};
+  std::vector<double> table(pois.size() * hours.size());
+  const bool per_point = state.range(1) == 0;
+  for (auto _ : state) {
+    if (per_point) {
+      for (std::size_t i = 0; i < pois.size(); ++i)
+        for (std::size_t j = 0; j < hours.size(); ++j)
+          table[i * hours.size() + j] = r->predict_row(std::array<double, 2>{pois[i], hours[j]});
+    } else {
+      r->predict_grid(pois, hours, table);
+    }
+    benchmark::DoNotOptimize(table.data());
+  }
+}
+BENCHMARK_CAPTURE(predict_table, tree, "tree")->ArgsProduct({{100, 1000}, {0, 1}});
+
+// A learned campaign's memory traffic: 31 missions of 50 visits recorded with H = 12.
+void memory_record(benchmark::State& state) {
+  std::vector<Observation> mission;
+  SplitMix64 rng(kSeed);
+  for (int poi = 1; poi <= 50; ++poi) mission.push_back({poi, 8 + poi / 30, rng.next_unit() < 0.3});
+  for (auto _ : state) {
+    ExperienceMemory m(12);
+    for (int day = 0; day < 31; ++day) m.record_mission(mission);
+    benchmark::DoNotOptimize(m.size());
+  }
+}
+BENCHMARK(memory_record);
+
 // The tree's general path (real-valued targets, so no integer sums): the memory rows with each
 // target replaced by its POI's probability plus a little noise.
 void fit_tree_real_targets(benchmark::State& state) {

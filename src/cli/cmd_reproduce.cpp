@@ -89,11 +89,20 @@ int run_reproduce(const ReproduceOptions& o) {
   request.calibration_file = o.calibration_file;
   ProgressBar bar(!o.quiet && isatty(STDERR_FILENO));
   request.on_progress = [&](const experiments::Progress& p) { bar.update(p); };
+  // Each experiment's figure is drawn as soon as its runs are flown, beside the others.
+  std::optional<experiments::FigureDrawer> drawer;
+  if (!o.no_figures) {
+    drawer.emplace(o.out_dir);
+    request.on_experiment_flown = [&](const experiments::Reproduction& partial, std::size_t e) {
+      drawer->draw(partial, e);
+    };
+  }
   auto result = experiments::reproduce(request);
   bar.finish();
   if (!result) return input_error(result.error().message);
   const auto summary = experiments::summarize(*result);
-  auto written = experiments::write_report(*result, summary, {o.out_dir, !o.no_figures});
+  auto written = experiments::write_report(*result, summary,
+                                           {o.out_dir, !o.no_figures, drawer ? &*drawer : nullptr});
   if (!written) {
     fmt::print(stderr, "staygo: {}\n", written.error().message);
     return 1;

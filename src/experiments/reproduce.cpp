@@ -294,21 +294,48 @@ OracleGroups group_oracles(const std::vector<Run>& runs) {
 // flown by the first task that needs it (SharedOracle).
 class CampaignTasks {
  public:
-  CampaignTasks(std::vector<Run>& runs, int traces, const Worlds& worlds, const Traces& trace_sets,
-                const MissionSetups& setups)
-      : runs_(runs),
+  CampaignTasks(Reproduction& out, int traces, const Worlds& worlds, const Traces& trace_sets,
+                const MissionSetups& setups,
+                std::function<void(const Reproduction&, std::size_t)> on_experiment_flown)
+      : out_(out),
+        runs_(out.runs),
         traces_(static_cast<std::size_t>(traces)),
         worlds_(worlds),
         trace_sets_(trace_sets),
         setups_(setups),
-        total_(runs.size() * traces_),
-        oracle_groups_(group_oracles(runs)),
-        oracle_(oracle_groups_.count * traces_) {}
+        total_(runs_.size() * traces_),
+        oracle_groups_(group_oracles(runs_)),
+        oracle_(oracle_groups_.count * traces_),
+        on_experiment_flown_(std::move(on_experiment_flown)),
+        traces_left_(runs_.size()),
+        runs_left_(out.cells.size()),
+        experiments_of_run_(runs_.size()) {
+    for (auto& left : traces_left_) left = traces_;
+    for (std::size_t e = 0; e < out.cells.size(); ++e) {
+      std::vector<std::size_t> shown;
+      for (const auto& cell : out.cells[e]) shown.push_back(cell.run);
+      std::sort(shown.begin(), shown.end());
+      shown.erase(std::unique(shown.begin(), shown.end()), shown.end());
+      runs_left_[e] = shown.size();
+      for (std::size_t r : shown) experiments_of_run_[r].push_back(e);
+    }
+    order_runs();
+  }
+
+  // The run flown in the position-th place.
+  std::size_t run_in_order(std::size_t position) const { return order_[position]; }
+
+  // Before the workers start: experiments that show no run (nothing to wait for).
+  void report_empty_experiments() {
+    if (!on_experiment_flown_) return;
+    for (std::size_t e = 0; e < runs_left_.size(); ++e)
+      if (runs_left_[e].load() == 0) on_experiment_flown_(out_, e);
+  }
 
   // One worker: flies tasks until none is left.
   void work() {
     for (std::size_t task = next_++; task < total_; task = next_++) {
-      const std::size_t r = task / traces_;
+      const std::size_t r = order_[task / traces_];
       const int k = static_cast<int>(task % traces_);
       Run& run = runs_[r];
       const world::World& w = run.changing_world ? *worlds_.changing : worlds_.stable;
@@ -336,8 +363,61 @@ class CampaignTasks {
       // Each mission and its oracle comparison, as the experiments define them (a shared
       // oracle campaign counts once per run that compares with it).
       missions_ += 2 * static_cast<std::size_t>(w.day_count());
+      finished(r);
       ++done_;
     }
+  }
+
+  // Counts a (run, trace) done; the worker that completes an experiment's last run reports it
+  // (acq_rel: it sees every other worker's writes to those runs).
+  void finished(std::size_t r) {
+    if (!on_experiment_flown_) return;
+    if (traces_left_[r].fetch_sub(1, std::memory_order_acq_rel) != 1) return;
+    for (std::size_t e : experiments_of_run_[r])
+      if (runs_left_[e].fetch_sub(1, std::memory_order_acq_rel) == 1) on_experiment_flown_(out_, e);
+  }
+
+  // The order the runs are flown in (it changes no result, only when each experiment is
+  // complete): experiment by experiment, always the one with the least left to fly next, so
+  // experiments complete one after the other and their figures are drawn while the rest flies
+  // (only the last one's is left at the end). Cost: days flown, a learned policy's mission
+  // counted as kLearnedMissionCost static ones (it fits a model each day).
+  void order_runs() {
+    constexpr double kLearnedMissionCost = 20;
+    std::vector<double> cost(runs_.size());
+    for (std::size_t r = 0; r < runs_.size(); ++r) {
+      const world::World& w = runs_[r].changing_world ? *worlds_.changing : worlds_.stable;
+      cost[r] = static_cast<double>(w.day_count()) *
+                (runs_[r].policy.kind == policies::PolicyKind::learned ? kLearnedMissionCost : 1);
+    }
+    std::vector<bool> placed(runs_.size(), false);
+    std::vector<bool> done(out_.cells.size(), false);
+    auto left_to_fly = [&](std::size_t e) {
+      double left = 0;
+      for (const auto& cell : out_.cells[e])
+        if (!placed[cell.run]) left += cost[cell.run];
+      return left;
+    };
+    for (std::size_t round = 0; round < out_.cells.size(); ++round) {
+      std::size_t next = out_.cells.size();
+      double least = 0;
+      for (std::size_t e = 0; e < out_.cells.size(); ++e) {
+        if (done[e]) continue;
+        const double left = left_to_fly(e);
+        if (next == out_.cells.size() || left < least) {
+          next = e;
+          least = left;
+        }
+      }
+      done[next] = true;
+      for (const auto& cell : out_.cells[next]) {
+        if (placed[cell.run]) continue;
+        placed[cell.run] = true;
+        order_.push_back(cell.run);
+      }
+    }
+    for (std::size_t r = 0; r < runs_.size(); ++r)
+      if (!placed[r]) order_.push_back(r);
   }
 
   std::size_t total() const { return total_; }
@@ -346,6 +426,7 @@ class CampaignTasks {
   const std::optional<Error>& failure() const { return failure_; }
 
  private:
+  Reproduction& out_;
   std::vector<Run>& runs_;
   std::size_t traces_;
   const Worlds& worlds_;
@@ -359,6 +440,11 @@ class CampaignTasks {
   std::atomic<std::size_t> missions_{0};
   std::optional<Error> failure_;
   std::mutex failure_mutex_;
+  std::function<void(const Reproduction&, std::size_t)> on_experiment_flown_;
+  std::vector<std::atomic<std::size_t>> traces_left_;  // per run
+  std::vector<std::atomic<std::size_t>> runs_left_;    // per experiment
+  std::vector<std::vector<std::size_t>> experiments_of_run_;
+  std::vector<std::size_t> order_;  // runs in the order they are flown
 };
 
 // Runs the tasks on request.jobs threads; with on_progress, the calling thread reports the
@@ -377,8 +463,8 @@ void fly_campaigns(const ReproduceRequest& request, const std::vector<std::strin
       const std::size_t now = tasks.done();
       if (now != reported) {
         reported = now;
-        const std::size_t r =
-            std::min(reported, total - 1) / static_cast<std::size_t>(request.traces);
+        const std::size_t r = tasks.run_in_order(std::min(reported, total - 1) /
+                                                 static_cast<std::size_t>(request.traces));
         request.on_progress({run_owner[r], reported, total});
       }
     }
@@ -429,7 +515,8 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   if (auto checked = check_run_policies(out, worlds->stable); !checked) return checked.error();
   const Traces traces = generate_traces(*worlds, request.traces);
 
-  CampaignTasks tasks(out.runs, request.traces, *worlds, traces, *setups);
+  CampaignTasks tasks(out, request.traces, *worlds, traces, *setups, request.on_experiment_flown);
+  tasks.report_empty_experiments();
   fly_campaigns(request, run_owner, tasks);
   if (tasks.failure()) return *tasks.failure();
   out.missions_flown = tasks.missions();

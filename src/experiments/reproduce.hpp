@@ -51,6 +51,8 @@ struct Progress {
   std::size_t total = 0;
 };
 
+struct Reproduction;
+
 struct ReproduceRequest {
   SetupConfig setup;
   std::string plan_override;      // --plan
@@ -62,6 +64,11 @@ struct ReproduceRequest {
   int jobs = 1;
   std::set<std::string> only;                        // experiment ids; empty = all
   std::function<void(const Progress&)> on_progress;  // called from the calling thread
+  // Called once per experiment as soon as every run it shows is flown, from whichever worker
+  // finished the last of them (experiments may finish in any order, and two at once): the
+  // reproduction being built holds those runs complete (runs still flying are only written,
+  // never resized) and is valid during the call only. The figures start from here.
+  std::function<void(const Reproduction& partial, std::size_t experiment)> on_experiment_flown;
 };
 
 struct Reproduction {

@@ -24,6 +24,7 @@
 // stably, so no node sorts again (O(n d) per tree level). Work buffers live in the object, so
 // refitting it allocates nothing once they have grown.
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -478,7 +479,48 @@ class DecisionTree final : public Regressor {
     return node->value;
   }
 
+  // One descent for the whole grid: each node sends the grid's remaining points of its
+  // feature left or right once (float32(x) <= threshold, as do_predict_row), and a leaf fills
+  // the points that reach it.
+  void do_predict_grid(std::span<const double> first, std::span<const double> second,
+                       std::span<double> out) const override {
+    grid_first_.resize(first.size());
+    grid_second_.resize(second.size());
+    std::iota(grid_first_.begin(), grid_first_.end(), std::size_t{0});
+    std::iota(grid_second_.begin(), grid_second_.end(), std::size_t{0});
+    const std::array<std::span<const double>, 2> values{first, second};
+    descend_grid(0, {grid_first_.data(), grid_first_.size()},
+                 {grid_second_.data(), grid_second_.size()}, values, second.size(), out);
+  }
+
  private:
+  void descend_grid(int id, std::span<std::size_t> first, std::span<std::size_t> second,
+                    const std::array<std::span<const double>, 2>& values, std::size_t columns,
+                    std::span<double> out) const {
+    if (first.empty() || second.empty()) return;
+    const Node& node = nodes_[static_cast<std::size_t>(id)];
+    if (node.feature < 0) {
+      for (std::size_t i : first)
+        for (std::size_t j : second) out[i * columns + j] = node.value;
+      return;
+    }
+    std::span<std::size_t> split = node.feature == 0 ? first : second;
+    const auto& v = values[static_cast<std::size_t>(node.feature)];
+    const auto middle = std::partition(split.begin(), split.end(), [&](std::size_t k) {
+      return static_cast<float>(v[k]) <= node.threshold;
+    });
+    const auto left_count = static_cast<std::size_t>(middle - split.begin());
+    const auto left = split.first(left_count);
+    const auto right = split.subspan(left_count);
+    if (node.feature == 0) {
+      descend_grid(node.left, left, second, values, columns, out);
+      descend_grid(node.right, right, second, values, columns, out);
+    } else {
+      descend_grid(node.left, first, left, values, columns, out);
+      descend_grid(node.right, first, right, values, columns, out);
+    }
+  }
+
   // Merges consecutive rows of equal features into one item, then builds with CountSums.
   void fit_counts(int rows, int d, const double* y, const double* w);
 
@@ -491,6 +533,9 @@ class DecisionTree final : public Regressor {
   std::vector<float> merged_x_;
   std::vector<std::int32_t> merged_w_;
   std::vector<std::int32_t> merged_wy_;
+  // The grid's point indexes, permuted by do_predict_grid's descent.
+  mutable std::vector<std::size_t> grid_first_;
+  mutable std::vector<std::size_t> grid_second_;
 };
 
 void DecisionTree::do_fit(const Matrix& features, const Vector& targets, const Vector& weights) {

@@ -52,14 +52,20 @@ const ExperienceMemory::Slot* ExperienceMemory::slot(int poi, int hour) const {
 void ExperienceMemory::push(int poi, int hour, bool event, std::int64_t mission) {
   if (poi < 1 || hour < 0 || hour > 23)
     throw std::logic_error(fmt::format("ExperienceMemory: bad entry poi {} hour {}", poi, hour));
-  Slot& s = *slot(poi, hour, true);
-  s.entries.push_back({next_sequence_++, mission, event});
+  const auto index =
+      static_cast<std::size_t>(poi - 1) * kHoursPerDay + static_cast<std::size_t>(hour);
+  Slot& s = index < slots_.size() ? slots_[index] : *slot(poi, hour, true);
+  s.stored.push_back({next_sequence_++, mission, event});
   s.events += event ? 1 : 0;
   ++size_;
-  if (limit_ && static_cast<int>(s.entries.size()) > *limit_) {
-    s.events -= s.entries.front().event ? 1 : 0;
-    s.entries.erase(s.entries.begin());
+  if (limit_ && s.size() > static_cast<std::size_t>(*limit_)) {
+    s.events -= s.stored[s.first].event ? 1 : 0;
+    ++s.first;
     --size_;
+    if (s.first >= static_cast<std::size_t>(*limit_)) {
+      s.stored.erase(s.stored.begin(), s.stored.begin() + static_cast<std::ptrdiff_t>(s.first));
+      s.first = 0;
+    }
   }
 }
 
@@ -97,10 +103,12 @@ void ExperienceMemory::reset_to_last_mission() {
   if (!last_mission_) return;
   size_ = 0;
   for (Slot& s : slots_) {
-    std::erase_if(s.entries, [&](const Stored& e) { return e.mission != *last_mission_; });
+    s.stored.erase(s.stored.begin(), s.stored.begin() + static_cast<std::ptrdiff_t>(s.first));
+    s.first = 0;
+    std::erase_if(s.stored, [&](const Stored& e) { return e.mission != *last_mission_; });
     s.events = static_cast<int>(
-        std::count_if(s.entries.begin(), s.entries.end(), [](const Stored& e) { return e.event; }));
-    size_ += s.entries.size();
+        std::count_if(s.stored.begin(), s.stored.end(), [](const Stored& e) { return e.event; }));
+    size_ += s.stored.size();
   }
 }
 
@@ -110,7 +118,7 @@ std::vector<Entry> ExperienceMemory::entries() const {
   for (std::size_t index = 0; index < slots_.size(); ++index) {
     const int poi = static_cast<int>(index / kHoursPerDay) + 1;
     const int hour = static_cast<int>(index % kHoursPerDay);
-    for (const Stored& s : slots_[index].entries)
+    for (const Stored& s : slots_[index].live())
       all.push_back({s.sequence, Entry{poi, hour, s.event, s.mission}});
   }
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -137,7 +145,7 @@ void ExperienceMemory::for_each_context_slot(const ContextFilter& filter, Visit 
     const Slot* row = &slots_[static_cast<std::size_t>(poi - 1) * kHoursPerDay];
     for (std::size_t k = 0; k < hour_count; ++k) {
       const Slot& s = row[hours[k]];
-      if (!s.entries.empty()) visit(poi, hours[k], s);
+      if (!s.empty()) visit(poi, hours[k], s);
     }
   }
 }
@@ -145,13 +153,13 @@ void ExperienceMemory::for_each_context_slot(const ContextFilter& filter, Visit 
 TrainingSet ExperienceMemory::training_set(const ContextFilter& filter) const {
   Eigen::Index rows = 0;
   for_each_context_slot(filter, [&](int, int, const Slot& s) {
-    rows += (s.events > 0) + (s.events < static_cast<int>(s.entries.size()));
+    rows += (s.events > 0) + (s.events < static_cast<int>(s.size()));
   });
   TrainingSet t{Matrix(rows, 2), Vector(rows), Vector(rows)};
   Eigen::Index r = 0;
   for_each_context_slot(filter, [&](int poi, int hour, const Slot& s) {
     const int ones = s.events;
-    const int zeros = static_cast<int>(s.entries.size()) - ones;
+    const int zeros = static_cast<int>(s.size()) - ones;
     for (int event = 0; event <= 1; ++event) {
       const int count = event ? ones : zeros;
       if (count == 0) continue;
@@ -168,7 +176,7 @@ TrainingSet ExperienceMemory::training_set(const ContextFilter& filter) const {
 TrainingSet ExperienceMemory::training_rows(const ContextFilter& filter) const {
   std::vector<std::pair<std::int64_t, std::array<int, 3>>> picked;
   for_each_context_slot(filter, [&](int poi, int hour, const Slot& s) {
-    for (const Stored& e : s.entries) picked.push_back({e.sequence, {poi, hour, e.event ? 1 : 0}});
+    for (const Stored& e : s.live()) picked.push_back({e.sequence, {poi, hour, e.event ? 1 : 0}});
   });
   std::sort(picked.begin(), picked.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -80,9 +80,16 @@ class ExperienceMemory {
     std::int64_t mission;
     bool event;
   };
+  // A (poi, hour) key's entries, oldest first: stored[first..] are live. Dropping the oldest
+  // only moves `first`; the dead front is cut off once it is as long as H, so a push costs
+  // O(1) amortised instead of shifting the whole key's entries every mission.
   struct Slot {
-    std::vector<Stored> entries;  // oldest first (H is small: dropping the front is cheap)
+    std::vector<Stored> stored;
+    std::size_t first = 0;
     int events = 0;
+    std::span<const Stored> live() const { return std::span<const Stored>(stored).subspan(first); }
+    std::size_t size() const { return stored.size() - first; }
+    bool empty() const { return stored.size() == first; }
   };
   Slot* slot(int poi, int hour, bool create);
   const Slot* slot(int poi, int hour) const;

@@ -74,6 +74,12 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
 
   SplitMix64 rng(seed);
   pool_.resize(static_cast<std::size_t>(n));
+  // Each training row's summed path length over the trees, in tree order (as score_sample
+  // sums it). A row of a tree's subsample ends in the leaf that holds it when the tree is
+  // grown (the build and score_sample send a row the same way: float(x) <= threshold), so its
+  // path is added there; only rows outside the subsample (n > max_samples) walk the tree.
+  train_depths_.assign(static_cast<std::size_t>(n), 0.0);
+  in_subsample_.resize(static_cast<std::size_t>(n));
   // A tree of psi rows has at most 2 psi - 1 nodes.
   nodes_.reserve(static_cast<std::size_t>(options_.n_estimators) *
                  (2 * static_cast<std::size_t>(psi_) - 1));
@@ -85,7 +91,8 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
       const auto j = static_cast<std::size_t>(k) + draw_index(rng, static_cast<std::size_t>(n - k));
       std::swap(pool_[static_cast<std::size_t>(k)], pool_[j]);
     }
-    roots_.push_back(static_cast<int>(nodes_.size()));
+    const int root = static_cast<int>(nodes_.size());
+    roots_.push_back(root);
     stack_.push_back({0, psi_, 0, -1, false});
     while (!stack_.empty()) {
       const Task task = stack_.back();
@@ -131,16 +138,34 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
       if (node.feature >= 0) {
         stack_.push_back({split_at, task.end, task.depth + 1, id, false});
         stack_.push_back({task.start, split_at, task.depth + 1, id, true});
+      } else {
+        const double path = task.depth + node.path_rest;
+        for (int k = task.start; k < task.end; ++k)
+          train_depths_[static_cast<std::size_t>(pool_[static_cast<std::size_t>(k)])] += path;
+      }
+    }
+    if (psi_ < n) {
+      std::fill(in_subsample_.begin(), in_subsample_.end(), 0);
+      for (int k = 0; k < psi_; ++k)
+        in_subsample_[static_cast<std::size_t>(pool_[static_cast<std::size_t>(k)])] = 1;
+      for (int i = 0; i < n; ++i) {
+        if (in_subsample_[static_cast<std::size_t>(i)]) continue;
+        const Node* node = &nodes_[static_cast<std::size_t>(root)];
+        int depth = 0;
+        while (node->feature >= 0) {
+          const float v = at(i, node->feature);
+          node = &nodes_[static_cast<std::size_t>(v <= node->threshold ? node->left : node->right)];
+          ++depth;
+        }
+        train_depths_[static_cast<std::size_t>(i)] += depth + node->path_rest;
       }
     }
   }
 
   std::vector<double> scores(static_cast<std::size_t>(n));
-  std::vector<double> row(static_cast<std::size_t>(d));
-  for (int i = 0; i < n; ++i) {
-    for (int f = 0; f < d; ++f) row[static_cast<std::size_t>(f)] = samples(i, f);
-    scores[static_cast<std::size_t>(i)] = score_sample(row);
-  }
+  for (int i = 0; i < n; ++i)
+    scores[static_cast<std::size_t>(i)] =
+        score_of_paths(train_depths_[static_cast<std::size_t>(i)]);
   offset_ = percentile_linear(std::move(scores), 100.0 * options_.contamination);
   return Ok{};
 }
@@ -160,8 +185,12 @@ double IsolationForest::score_sample(std::span<const double> x) const {
     }
     depths += depth + node->path_rest;
   }
+  return score_of_paths(depths);
+}
+
+double IsolationForest::score_of_paths(double summed_paths) const {
   const double denominator = static_cast<double>(roots_.size()) * path_psi_;
-  const double ratio = denominator != 0 ? depths / denominator : 1.0;
+  const double ratio = denominator != 0 ? summed_paths / denominator : 1.0;
   return -std::pow(2.0, -ratio);
 }
 

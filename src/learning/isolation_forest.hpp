@@ -54,6 +54,9 @@ class IsolationForest {
     int start, end, depth, parent;
     bool is_left;
   };
+  // sklearn's score from a sample's path lengths summed over the trees.
+  double score_of_paths(double summed_paths) const;
+
   IsolationForestOptions options_;
   std::vector<Node> nodes_;        // every tree's nodes, children as indexes into this vector
   std::vector<int> roots_;         // each tree's root node
@@ -64,6 +67,8 @@ class IsolationForest {
   std::vector<int> pool_;
   std::vector<int> candidates_;
   std::vector<Task> stack_;
+  std::vector<double> train_depths_;  // each training row's path lengths, summed over trees
+  std::vector<char> in_subsample_;
   int psi_ = 0;
   int features_ = 0;
   double offset_ = 0;

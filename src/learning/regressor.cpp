@@ -1,6 +1,7 @@
 #include "learning/regressor.hpp"
 
 #include <fmt/core.h>
+#include <array>
 
 #include <cmath>
 #include <stdexcept>
@@ -56,6 +57,27 @@ double Regressor::predict_row(std::span<const double> x) const {
     throw std::logic_error(
         fmt::format("{}: {} features given, fitted with {}", name(), x.size(), feature_count_));
   return do_predict_row(x);
+}
+
+void Regressor::predict_grid(std::span<const double> first, std::span<const double> second,
+                             std::span<double> out) const {
+  if (!fitted()) throw std::logic_error(fmt::format("{}: predict before fit", name()));
+  if (feature_count_ != 2)
+    throw std::logic_error(
+        fmt::format("{}: a grid of 2 features given, fitted with {}", name(), feature_count_));
+  if (out.size() != first.size() * second.size())
+    throw std::logic_error(fmt::format("{}: grid output of the wrong size", name()));
+  do_predict_grid(first, second, out);
+}
+
+void Regressor::do_predict_grid(std::span<const double> first, std::span<const double> second,
+                                std::span<double> out) const {
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    for (std::size_t j = 0; j < second.size(); ++j) {
+      const std::array<double, 2> x{first[i], second[j]};
+      out[i * second.size() + j] = do_predict_row(x);
+    }
+  }
 }
 
 Vector Regressor::predict(const Matrix& features) const {

@@ -38,11 +38,19 @@ class Regressor {
   // Calling it on an unfitted model is a broken invariant (std::logic_error).
   double predict_row(std::span<const double> x) const;
   Vector predict(const Matrix& features) const;
+  // Predictions on a grid of a two-feature model: out[i * second.size() + j] is
+  // predict_row({first[i], second[j]}), the same number. A tree answers with one descent (each
+  // node splits the grid once) instead of one walk per point.
+  void predict_grid(std::span<const double> first, std::span<const double> second,
+                    std::span<double> out) const;
 
  protected:
   // Called with validated input: n >= 1, every weight > 0.
   virtual void do_fit(const Matrix& features, const Vector& targets, const Vector& weights) = 0;
   virtual double do_predict_row(std::span<const double> x) const = 0;
+  // By default one do_predict_row per point.
+  virtual void do_predict_grid(std::span<const double> first, std::span<const double> second,
+                               std::span<double> out) const;
 
  private:
   int feature_count_ = 0;

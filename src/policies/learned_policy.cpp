@@ -65,11 +65,17 @@ void LearnedPolicy::begin_mission(const MissionContext& context) {
   if (!has_model_) return;
   if (auto fitted = regressor_->fit(data.features, data.targets, &data.weights); !fitted)
     throw std::logic_error("LearnedPolicy: " + fitted.error().message);
+  // The context's p̂ in one grid prediction (one tree descent), then clipped into the table.
+  grid_pois_.resize(static_cast<std::size_t>(poi_count_));
+  for (int poi = 1; poi <= poi_count_; ++poi)
+    grid_pois_[static_cast<std::size_t>(poi - 1)] = static_cast<double>(poi);
+  grid_hours_.assign(hours_.begin(), hours_.end());
+  grid_.resize(grid_pois_.size() * grid_hours_.size());
+  regressor_->predict_grid(grid_pois_, grid_hours_, grid_);
   for (int poi = 1; poi <= poi_count_; ++poi) {
-    for (int hour : hours_) {
-      const std::array<double, 2> x{static_cast<double>(poi), static_cast<double>(hour)};
-      table_[static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hour)] =
-          clip01(regressor_->predict_row(x));
+    for (std::size_t h = 0; h < hours_.size(); ++h) {
+      table_[static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hours_[h])] =
+          clip01(grid_[static_cast<std::size_t>(poi - 1) * hours_.size() + h]);
     }
   }
 }

@@ -72,6 +72,10 @@ class LearnedPolicy final : public Policy {
   int poi_count_ = 0;
   std::vector<int> hours_;
   std::vector<double> table_;  // (poi - 1) * 24 + hour; NaN outside the context
+  // begin_mission's grid prediction: the POIs, the hours and p̂ (poi-major), kept to reuse.
+  std::vector<double> grid_pois_;
+  std::vector<double> grid_hours_;
+  std::vector<double> grid_;
   std::uint64_t stream_ = 0;
   std::vector<learning::Observation> observations_;
 };

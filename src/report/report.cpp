@@ -1,11 +1,15 @@
 #include "report/report.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,15 +44,6 @@ std::optional<std::string> read_file(const fs::path& path) {
   return text.str();
 }
 
-// Single quotes for the shell: nothing inside is special except the quote itself.
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-bool gnuplot_on_path() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
 // Whether gnuplot finished the image: a full disk leaves a truncated file, and gnuplot may still
 // exit 0.
 bool image_complete(const std::string& bytes, const std::string& ext) {
@@ -63,9 +58,6 @@ bool image_complete(const std::string& bytes, const std::string& ext) {
 }  // namespace
 
 namespace {
-
-// gnuplot processes drawing the reproduction's figures, side by side.
-constexpr std::size_t kGnuplotProcesses = 2;
 
 // A gnuplot string literal: single quotes, a quote inside doubled.
 std::string gnuplot_quote(const std::string& s) {
@@ -90,72 +82,134 @@ std::string output_of_figure(const std::string& log, std::size_t* index) {
 
 }  // namespace
 
-// Declared in report.hpp (the benchmark draws its figures through it too). One gnuplot process
-// draws the figures one after the other: starting gnuplot (linking cairo, pango and their
-// fonts) costs more than drawing one of our figures (gnuplot 5.4, perf stat: 137 ms of CPU for
-// one figure's PNG alone, 222 ms for all five PNGs of the reproduction in one process). Each
-// figure's script (already written to dir) runs in a private folder inside dir, so its PNG and
-// SVG never appear under their final names half-written; each image is then checked and
-// written to dir through write_file. The error names the figure and quotes gnuplot.
-Status run_gnuplot_batch(const fs::path& dir, const std::vector<std::string>& names,
-                         std::vector<std::map<std::string, std::string>>* images,
-                         std::vector<std::string>* written) {
-  images->assign(names.size(), {});
-  if (names.empty()) return Ok{};
-  const fs::path staging = dir / fmt::format(".gnuplot-{}-{}", names.front(), ::getpid());
-  std::error_code ec;
-  fs::create_directories(staging, ec);
-  if (ec)
-    return Error{fmt::format("{}: cannot create the folder: {}", staging.string(), ec.message())};
-  struct Cleanup {
-    fs::path path;
-    ~Cleanup() {
-      std::error_code ignored;
-      fs::remove_all(path, ignored);
-    }
-  } cleanup{staging};
-  // The driver: each script in turn from a fresh session. A script names its data file relative
-  // to its own folder: loadpath finds it there. The marker line tells which figure an error
-  // message belongs to.
-  std::string driver;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) {
-      // gnuplot's svg terminal keeps its colour mode from one plot to the next (svg.trm,
-      // SVG_color_mode): a second SVG would open its first group with stroke="black" where a
-      // fresh gnuplot writes "currentColor". The svg test page ends on a linetype, which resets
-      // it, so every SVG has the bytes a gnuplot of its own draws (tested).
-      driver += "reset session\nset terminal svg\nset output '/dev/null'\ntest\nunset output\n";
-      driver += "reset session\n";
-    }
-    driver += fmt::format("set loadpath '..'\nprint \"{}{}\"\nload {}\n", kFigureMarker, i,
-                          gnuplot_quote("../" + names[i] + ".gp"));
+GnuplotSession::GnuplotSession(fs::path dir) : dir_(std::move(dir)) {}
+
+GnuplotSession::~GnuplotSession() {
+  if (input_fd_ >= 0) ::close(input_fd_);
+  if (pid_ > 0) {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
   }
-  if (auto status = write_output_file(staging / "figures.gp", driver); !status) return status;
-  const std::string cmd =
-      fmt::format("cd {} && gnuplot figures.gp >gnuplot.log 2>&1", shell_quote(staging.string()));
-  const int status = std::system(cmd.c_str());
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const auto log = read_file(staging / "gnuplot.log").value_or("");
+  if (!staging_.empty()) {
+    std::error_code ignored;
+    fs::remove_all(staging_, ignored);
+  }
+}
+
+// gnuplot reads its commands from one end of a socket pair: a gnuplot that died makes the
+// write fail with EPIPE (MSG_NOSIGNAL: no SIGPIPE), reported by finish() from its status.
+Status GnuplotSession::add(const std::string& name) {
+  if (failure_) return *failure_;
+  if (pid_ < 0) {
+    staging_ = dir_ / fmt::format(".gnuplot-{}-{}", name, ::getpid());
+    std::error_code ec;
+    fs::create_directories(staging_, ec);
+    if (ec) {
+      failure_ =
+          Error{fmt::format("{}: cannot create the folder: {}", staging_.string(), ec.message())};
+      return *failure_;
+    }
+    int pair[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) {
+      failure_ = Error{fmt::format("figure {}: cannot start gnuplot", name)};
+      return *failure_;
+    }
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addchdir_np(&actions, staging_.c_str());
+    posix_spawn_file_actions_adddup2(&actions, pair[1], STDIN_FILENO);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "gnuplot.log",
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    char program[] = "gnuplot";
+    char* argv[] = {program, nullptr};
+    pid_t pid = 0;
+    const int spawned = ::posix_spawnp(&pid, program, &actions, nullptr, argv, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(pair[1]);
+    if (spawned != 0) {
+      ::close(pair[0]);
+      failure_ = Error{
+          spawned == ENOENT
+              ? fmt::format("figure {}: gnuplot is not on PATH (install gnuplot-nox, or skip the "
+                            "figures and the report)",
+                            name)
+              : fmt::format("figure {}: cannot start gnuplot: {}", name,
+                            std::error_code(spawned, std::generic_category()).message())};
+      return *failure_;
+    }
+    pid_ = pid;
+    input_fd_ = pair[0];
+  }
+  // Each script from a fresh session. A script names its data file relative to its own
+  // folder: loadpath finds it there. The marker line tells which figure an error message
+  // belongs to; gnuplot reading a pipe goes on after an error, so the driver stops it.
+  std::string driver;
+  if (!names_.empty()) {
+    // gnuplot's svg terminal keeps its colour mode from one plot to the next (svg.trm,
+    // SVG_color_mode): a second SVG would open its first group with stroke="black" where a
+    // fresh gnuplot writes "currentColor". The svg test page ends on a linetype, which resets
+    // it, so every SVG has the bytes a gnuplot of its own draws (tested).
+    driver += "reset session\nset terminal svg\nset output '/dev/null'\ntest\nunset output\n";
+    driver += "reset session\n";
+  }
+  driver += fmt::format("set loadpath '..'\nprint \"{}{}\"\nload {}\n", kFigureMarker,
+                        names_.size(), gnuplot_quote("../" + name + ".gp"));
+  driver += "if (GPVAL_ERRNO != 0) exit status 1\n";
+  names_.push_back(name);
+  for (std::size_t sent = 0; sent < driver.size();) {
+    const ssize_t n = ::send(input_fd_, driver.data() + sent, driver.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // gnuplot has stopped: finish() tells why
+    sent += static_cast<std::size_t>(n);
+  }
+  return Ok{};
+}
+
+Status GnuplotSession::finish(std::vector<std::map<std::string, std::string>>* images,
+                              std::vector<std::string>* written) {
+  images->assign(names_.size(), {});
+  if (failure_) return *failure_;
+  if (names_.empty()) return Ok{};
+  ::close(input_fd_);  // end of input: gnuplot exits when it has drawn everything
+  input_fd_ = -1;
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const auto log = read_file(staging_ / "gnuplot.log").value_or("");
     std::size_t failed = 0;
     const std::string output = output_of_figure(log, &failed);
     const std::string first =
         output.substr(0, output.find_first_of('\n', output.find_first_not_of('\n')));
     return Error{fmt::format(
-        "figure {}: gnuplot failed (status {}){}", names[std::min(failed, names.size() - 1)],
+        "figure {}: gnuplot failed (status {}){}", names_[std::min(failed, names_.size() - 1)],
         WIFEXITED(status) ? WEXITSTATUS(status) : status, first.empty() ? "" : ": " + first)};
   }
-  for (std::size_t i = 0; i < names.size(); ++i) {
+  for (std::size_t i = 0; i < names_.size(); ++i) {
     for (const std::string ext : {".png", ".svg"}) {
-      const auto image = read_file(staging / (names[i] + ext));
+      const auto image = read_file(staging_ / (names_[i] + ext));
       if (!image || !image_complete(*image, ext)) {
         return Error{fmt::format("{}: gnuplot could not write it (is the disk full?)",
-                                 (dir / (names[i] + ext)).string())};
+                                 (dir_ / (names_[i] + ext)).string())};
       }
-      if (auto status = write_file(dir / (names[i] + ext), *image, written); !status) return status;
+      if (auto ok = write_file(dir_ / (names_[i] + ext), *image, written); !ok) return ok;
       (*images)[i][ext] = *image;
     }
   }
   return Ok{};
+}
+
+// Declared in report.hpp (the benchmark and sweep draw their figures through it too).
+Status run_gnuplot_batch(const fs::path& dir, const std::vector<std::string>& names,
+                         std::vector<std::map<std::string, std::string>>* images,
+                         std::vector<std::string>* written) {
+  GnuplotSession session(dir);
+  for (const auto& name : names) {
+    if (auto ok = session.add(name); !ok) return ok;
+  }
+  return session.finish(images, written);
 }
 
 Status run_gnuplot(const fs::path& dir, const std::string& name,
@@ -166,60 +220,84 @@ Status run_gnuplot(const fs::path& dir, const std::string& name,
   return Ok{};
 }
 
+namespace {
+fs::path out_path(const std::string& out_dir) {
+  return out_dir.empty() ? fs::path("results") : fs::path(out_dir);
+}
+}  // namespace
+
+FigureDrawer::FigureDrawer(std::string out_dir)
+    : figures_(out_path(out_dir) / "figures"), session_(figures_) {}
+
+bool FigureDrawer::drawn(std::size_t experiment) {
+  std::lock_guard lock(mutex_);
+  return figures_by_experiment_.count(experiment) > 0;
+}
+
+void FigureDrawer::draw(const Reproduction& partial, std::size_t experiment) {
+  // The figure's text is formed outside the lock (it reads only this experiment's runs).
+  const FigureData f = figure_data(partial, experiment);
+  const std::string dat = figure_dat(f);
+  const std::string script = figure_script(f);
+  std::lock_guard lock(mutex_);
+  if (failure_ || figures_by_experiment_.count(experiment)) return;
+  if (figures_by_experiment_.empty()) {
+    std::error_code ec;
+    fs::create_directories(figures_, ec);
+    if (ec) {
+      failure_ =
+          Error{fmt::format("{}: cannot create the folder: {}", figures_.string(), ec.message())};
+      return;
+    }
+  }
+  Figure& figure = figures_by_experiment_[experiment];
+  figure.name = f.name;
+  for (const auto& [ext, text] : {std::pair{".dat", &dat}, std::pair{".gp", &script}}) {
+    if (auto status = write_file(figures_ / (f.name + ext), *text, &figure.sources); !status) {
+      failure_ = status.error();
+      return;
+    }
+  }
+  if (auto status = session_.add(f.name); !status) {
+    failure_ = status.error();
+    return;
+  }
+  order_.push_back(experiment);
+}
+
+Expected<std::map<std::size_t, FigureDrawer::Figure>> FigureDrawer::finish() {
+  std::lock_guard lock(mutex_);
+  if (failure_) return *failure_;
+  std::vector<std::map<std::string, std::string>> images;
+  std::vector<std::string> image_files;
+  if (auto status = session_.finish(&images, &image_files); !status) return status.error();
+  // finish() wrote a PNG and an SVG per figure, in the order gnuplot drew them.
+  for (std::size_t i = 0; i < order_.size(); ++i) {
+    Figure& figure = figures_by_experiment_.at(order_[i]);
+    figure.images = std::move(images[i]);
+    figure.image_files.assign(image_files.begin() + static_cast<std::ptrdiff_t>(2 * i),
+                              image_files.begin() + static_cast<std::ptrdiff_t>(2 * i + 2));
+  }
+  return std::move(figures_by_experiment_);
+}
+
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
                                                 const nlohmann::json& summary,
                                                 const ReportOptions& options) {
-  const fs::path out = options.out_dir.empty() ? fs::path("results") : fs::path(options.out_dir);
+  const fs::path out = out_path(options.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) return Error{fmt::format("{}: cannot create the folder: {}", out.string(), ec.message())};
   std::vector<std::string> written;
 
-  // The figures' gnuplot processes start first and run beside the CSV formatting (both are
-  // pure functions of the reproduction, so the files do not depend on their timing).
-  const fs::path figures = out / "figures";
-  std::vector<FigureData> figure_list;
-  std::vector<std::string> figure_written;
-  // Per gnuplot process (a contiguous share of the figures), filled by its own thread: its
-  // status, each figure's images and the files written.
-  std::vector<Status> batch_status;
-  std::vector<std::vector<std::map<std::string, std::string>>> batch_images;
-  std::vector<std::vector<std::string>> batch_files;
-  std::vector<std::thread> gnuplots;
-  const bool draw = options.figures && gnuplot_on_path();
-  auto join_gnuplots = [&] {
-    for (auto& t : gnuplots) t.join();
-    gnuplots.clear();
-  };
-  if (draw) {
-    fs::create_directories(figures, ec);
-    if (ec)
-      return Error{fmt::format("{}: cannot create the folder: {}", figures.string(), ec.message())};
-    for (std::size_t e = 0; e < reproduction.experiments.size(); ++e) {
-      figure_list.push_back(figure_data(reproduction, e));
-      const auto& f = figure_list.back();
-      for (const auto& [ext, text] :
-           {std::pair{".dat", figure_dat(f)}, std::pair{".gp", figure_script(f)}}) {
-        if (auto status = write_file(figures / (f.name + ext), text, &figure_written); !status) {
-          return status.error();
-        }
-      }
-    }
-    // Two processes: each gnuplot start costs about as much as drawing two figures, so two
-    // halves use both cores for little more CPU than one process would.
-    const std::size_t batches = std::min<std::size_t>(kGnuplotProcesses, figure_list.size());
-    batch_status.assign(batches, Ok{});
-    batch_images.resize(batches);
-    batch_files.resize(batches);
-    for (std::size_t b = 0; b < batches; ++b) {
-      std::vector<std::string> names;
-      for (std::size_t i = b * figure_list.size() / batches;
-           i < (b + 1) * figure_list.size() / batches; ++i)
-        names.push_back(figure_list[i].name);
-      gnuplots.emplace_back([&, b, names = std::move(names)] {
-        batch_status[b] = run_gnuplot_batch(figures, names, &batch_images[b], &batch_files[b]);
-      });
-    }
+  // The figures not drawn yet go to gnuplot first; it draws beside the CSV formatting (both
+  // are pure functions of the reproduction, so the files do not depend on their timing).
+  std::optional<FigureDrawer> own_drawer;
+  FigureDrawer* drawer = options.drawer;
+  if (options.figures) {
+    if (drawer == nullptr) drawer = &own_drawer.emplace(options.out_dir);
+    for (std::size_t e = 0; e < reproduction.experiments.size(); ++e)
+      if (!drawer->drawn(e)) drawer->draw(reproduction, e);
   }
 
   // The CSVs, formatted in parallel (each experiment's text in its own slot).
@@ -240,33 +318,21 @@ Expected<std::vector<std::string>> write_report(const Reproduction& reproduction
   }
   for (std::size_t e = 0; e < reproduction.experiments.size(); ++e) {
     auto status = write_file(out / (reproduction.experiments[e].id + ".csv"), csv[e], &written);
-    if (!status) {
-      join_gnuplots();
-      return status.error();
-    }
+    if (!status) return status.error();
   }
-  if (auto status = write_file(out / "summary.json", summary.dump(2) + "\n", &written); !status) {
-    join_gnuplots();
+  if (auto status = write_file(out / "summary.json", summary.dump(2) + "\n", &written); !status)
     return status.error();
-  }
   if (!options.figures) return written;
-  if (!draw) {
-    return Error{fmt::format(
-        "figure {}: gnuplot is not on PATH (install gnuplot-nox, or skip the figures and the "
-        "report)",
-        reproduction.experiments.empty() ? std::string("?") : figure_data(reproduction, 0).name)};
-  }
-  join_gnuplots();
-  written.insert(written.end(), figure_written.begin(), figure_written.end());
+  auto figures = drawer->finish();
+  if (!figures) return figures.error();
+  // Listed as before: every figure's data and script, then every image, in experiment order.
   std::map<std::string, std::string> png_base64;
-  for (std::size_t b = 0; b < batch_status.size(); ++b) {
-    if (!batch_status[b]) return batch_status[b].error();
-    written.insert(written.end(), batch_files[b].begin(), batch_files[b].end());
+  for (const auto& [e, figure] : *figures)
+    written.insert(written.end(), figure.sources.begin(), figure.sources.end());
+  for (const auto& [e, figure] : *figures) {
+    written.insert(written.end(), figure.image_files.begin(), figure.image_files.end());
+    png_base64[figure.name] = base64(figure.images.at(".png"));
   }
-  std::size_t drawn = 0;
-  for (const auto& batch : batch_images)
-    for (const auto& images : batch)
-      png_base64[figure_list[drawn++].name] = base64(images.at(".png"));
   const std::string out_dir = options.out_dir.empty() ? "results" : options.out_dir;
   if (auto status = write_file(out / "report.md",
                                report_markdown(reproduction, summary, out_dir, true), &written);

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,9 +15,15 @@
 
 namespace staygo::experiments {
 
+class FigureDrawer;
+
 struct ReportOptions {
   std::string out_dir = "results";
   bool figures = true;  // off: CSV and JSON only (no gnuplot needed)
+  // Figures already started while the reproduction ran (FigureDrawer::draw from
+  // ReproduceRequest::on_experiment_flown); write_report draws the rest and collects them all.
+  // The drawer must have been made for the same out_dir.
+  FigureDrawer* drawer = nullptr;
 };
 
 // Writes `text` to `path` and appends the path to `*written`; a failed open or write is an
@@ -41,6 +49,60 @@ Status run_gnuplot(const std::filesystem::path& dir, const std::string& name,
 Status run_gnuplot_batch(const std::filesystem::path& dir, const std::vector<std::string>& names,
                          std::vector<std::map<std::string, std::string>>* images,
                          std::vector<std::string>* written);
+
+// One gnuplot process fed one figure after the other through its standard input, so it draws
+// while the caller goes on working (starting gnuplot costs about as much as drawing one of our
+// figures, so one process serves them all). Each figure's script (already written to dir) runs
+// from a fresh session in a private folder inside dir, so its PNG and SVG never appear under
+// their final names half-written; finish() checks each image and writes it to dir.
+class GnuplotSession {
+ public:
+  explicit GnuplotSession(std::filesystem::path dir);
+  ~GnuplotSession();  // stops gnuplot (if finish() was not called) and removes the folder
+  GnuplotSession(const GnuplotSession&) = delete;
+  GnuplotSession& operator=(const GnuplotSession&) = delete;
+  // Queues DIR/NAME.gp; gnuplot starts with the first figure.
+  Status add(const std::string& name);
+  // Waits for gnuplot; (*images)[i] for the i-th figure added. An error names the figure and
+  // quotes gnuplot's first line, or names the image it could not write.
+  Status finish(std::vector<std::map<std::string, std::string>>* images,
+                std::vector<std::string>* written);
+
+ private:
+  std::filesystem::path dir_;
+  std::filesystem::path staging_;
+  std::vector<std::string> names_;
+  int input_fd_ = -1;  // gnuplot's standard input
+  int pid_ = -1;
+  std::optional<Error> failure_;
+};
+
+// Draws a reproduction's figures while it is still being simulated: draw() writes experiment
+// e's figure data and script under OUT/figures and hands it to one gnuplot (a GnuplotSession).
+// Safe to call from any thread, once per experiment, in any order.
+class FigureDrawer {
+ public:
+  explicit FigureDrawer(std::string out_dir);
+  // `partial` must hold every run experiment e shows (the others may still be flying).
+  void draw(const Reproduction& partial, std::size_t experiment);
+  bool drawn(std::size_t experiment);
+  // Waits for gnuplot: each figure's name, its files (.dat, .gp; then .png, .svg) and images.
+  struct Figure {
+    std::string name;
+    std::vector<std::string> sources;
+    std::map<std::string, std::string> images;
+    std::vector<std::string> image_files;
+  };
+  Expected<std::map<std::size_t, Figure>> finish();
+
+ private:
+  std::mutex mutex_;
+  std::filesystem::path figures_;
+  GnuplotSession session_;
+  std::vector<std::size_t> order_;  // experiments in the order gnuplot was given them
+  std::map<std::size_t, Figure> figures_by_experiment_;
+  std::optional<Error> failure_;
+};
 
 // Files written, in order, for the caller to list.
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,

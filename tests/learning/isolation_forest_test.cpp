@@ -64,6 +64,23 @@ TEST(IsolationForest, ScoresInRangeAndObviousOutlier) {
   EXPECT_LE(below, 1);
 }
 
+// fit() sums each training row's path lengths while growing the trees (and walks only the rows
+// outside a tree's subsample): its offset must be the percentile of the scores score_samples
+// computes by walking every tree, exactly; both for psi = n and for a subsample (psi < n).
+TEST(IsolationForest, OffsetIsThePercentileOfTheWalkedTrainingScores) {
+  std::vector<double> data;
+  for (int i = 0; i < 40; ++i) data.push_back(100 + (i * 37 % 23) + 0.25 * (i % 5));
+  data.push_back(400);
+  for (int max_samples : {256, 16}) {
+    IsolationForest f({100, max_samples, 0.01});
+    ASSERT_TRUE(f.fit(column(data), 99));
+    EXPECT_EQ(f.subsample_size(), std::min<int>(max_samples, static_cast<int>(data.size())));
+    const Vector walked = f.score_samples(column(data));
+    const std::vector<double> scores(walked.data(), walked.data() + walked.size());
+    EXPECT_EQ(f.offset(), percentile_linear(scores, 1.0)) << max_samples;
+  }
+}
+
 TEST(IsolationForest, DeterministicBySeed) {
   const std::vector<double> data{1, 5, 2, 8, 3, 9, 4, 4, 7, 6};
   IsolationForest a, b, c;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <optional>
 #include <sstream>
 
 #include "learning/experience_csv.hpp"
@@ -96,6 +98,48 @@ TEST(ExperienceMemory, ResetKeepsOnlyTheLastMission) {
   EXPECT_EQ(m.training_set({IntRange{1, 3}, {8, 9}}).targets.sum(), 0);
   // The next mission continues the numbering.
   EXPECT_EQ(m.record_mission(std::vector<Observation>{{1, 8, true}}), 2);
+}
+
+// The memory against a plain model (each key's entries in a vector, the oldest erased beyond
+// H), over many missions with resets in between: the same entries and the same training rows.
+TEST(ExperienceMemory, MatchesAPlainModelOverManyMissionsAndResets) {
+  for (std::optional<int> h :
+       {std::optional<int>(1), std::optional<int>(3), std::optional<int>()}) {
+    ExperienceMemory m(h);
+    std::vector<Entry> model;  // oldest first
+    std::uint64_t state = 12345;
+    auto next = [&] {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return state >> 33;
+    };
+    for (std::int64_t mission = 0; mission < 60; ++mission) {
+      std::vector<Observation> obs;
+      for (int k = 0; k < 6; ++k)
+        obs.push_back(
+            {1 + static_cast<int>(next() % 4), 8 + static_cast<int>(next() % 2), next() % 3 == 0});
+      EXPECT_EQ(m.record_mission(obs), mission);
+      for (const auto& o : obs) {
+        model.push_back({o.poi, o.hour, o.event, mission});
+        if (h) {
+          int same = 0;
+          for (const auto& e : model) same += e.poi == o.poi && e.hour == o.hour;
+          if (same > *h) {
+            model.erase(std::find_if(model.begin(), model.end(), [&](const Entry& e) {
+              return e.poi == o.poi && e.hour == o.hour;
+            }));
+          }
+        }
+      }
+      if (next() % 7 == 0) {
+        m.reset_to_last_mission();
+        std::erase_if(model, [&](const Entry& e) { return e.mission != mission; });
+      }
+      ASSERT_EQ(m.entries(), model) << "mission " << mission;
+      ASSERT_EQ(m.size(), model.size());
+      const auto rows = m.training_set({IntRange{1, 4}, {8, 9}});
+      EXPECT_EQ(rows.entries(), static_cast<double>(model.size()));
+    }
+  }
 }
 
 TEST(ExperienceMemory, LoadAppliesHAndChecksEntries) {

@@ -211,5 +211,37 @@ RC_GTEST_PROP(Aggregation, HoldsForRandomCampaigns, ()) {
   check_aggregation(seed, h, missions);
 }
 
+// predict_grid (the tree's one descent, the others' default loop) gives at every grid point the
+// number predict_row gives there, on random memory-shaped data, with grid values inside and
+// outside the training range, unsorted and repeated.
+TEST(Regressor, GridPredictionEqualsPointPredictions) {
+  for (const char* name : {"tree", "linear", "bayes"}) {
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      SplitMix64 rng(seed);
+      const int n = 20 + static_cast<int>(seed) * 15;
+      Matrix x(n, 2);
+      Vector y(n);
+      for (int i = 0; i < n; ++i) {
+        x(i, 0) = 1 + static_cast<double>(rng.next() % 30);
+        x(i, 1) = 6 + static_cast<double>(rng.next() % 4);
+        y[i] = rng.next_unit() < (x(i, 0) > 15 ? 0.7 : 0.2) ? 1.0 : 0.0;
+      }
+      auto r = make(name);
+      ASSERT_TRUE(r->fit(x, y));
+      const std::vector<double> first{30, 1, 2.5, 17, 16, 16, 0, 40, 15.5, 9};
+      const std::vector<double> second{9, 6, 7.5, 5, 12, 8};
+      std::vector<double> grid(first.size() * second.size(), -1);
+      r->predict_grid(first, second, grid);
+      for (std::size_t i = 0; i < first.size(); ++i)
+        for (std::size_t j = 0; j < second.size(); ++j)
+          EXPECT_EQ(grid[i * second.size() + j], at(*r, first[i], second[j]))
+              << name << " seed " << seed << " at " << first[i] << "," << second[j];
+    }
+  }
+  auto tree = make("tree");
+  std::vector<double> none;
+  EXPECT_THROW(tree->predict_grid(none, none, none), std::logic_error);  // before fit
+}
+
 }  // namespace
 }  // namespace staygo::learning
