@@ -83,7 +83,8 @@ Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
 }
 
 Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bool with_scenario,
-                                const mission::Plan* given_plan) {
+                                const mission::Plan* given_plan,
+                                const flight::FlightParams* params) {
   ResolvedSetup setup;
   if (given_plan) {
     setup.plan = *given_plan;
@@ -92,7 +93,10 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bo
     if (!plan) return plan.error();
     setup.plan = std::move(*plan);
   }
-  auto model = load_flight_model(options.params_file, options.config);
+  auto model = params && options.config.calibration_file.empty()
+                   ? Expected<std::unique_ptr<flight::FlightModel>>(
+                         flight::make_kinematic_model(*params, options.config.profile))
+                   : load_flight_model(options.params_file, options.config);
   if (!model) return model.error();
   setup.flight = std::move(*model);
   const mission::TaskTimes& tasks = options.config.tasks;
