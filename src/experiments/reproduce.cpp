@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -295,9 +296,105 @@ OracleGroups group_oracles(const std::vector<Run>& runs) {
   return groups;
 }
 
-// Every (run, trace) is a task; each writes only its own slot, so the result does not
-// depend on the number of threads or their timing. The oracle campaign a task needs is
-// flown by the first task that needs it (SharedOracle).
+// How many first days the stable and changing worlds share: the same p everywhere and the same
+// events in every trace (0 without a changing world).
+int shared_world_days(const Worlds& worlds, const Traces& traces) {
+  if (!worlds.changing) return 0;
+  const world::World& a = worlds.stable;
+  const world::World& b = *worlds.changing;
+  if (a.poi_count() != b.poi_count()) return 0;
+  const int days = std::min(a.day_count(), b.day_count());
+  for (int day = 0; day < days; ++day) {
+    for (int poi = 1; poi <= a.poi_count(); ++poi) {
+      for (int hour = 0; hour < 24; ++hour) {
+        if (a.p(day, poi, hour) != b.p(day, poi, hour)) return day;
+        for (std::size_t k = 0; k < traces.stable.size(); ++k)
+          if (traces.stable[k].event(day, poi, hour) != traces.changing[k].event(day, poi, hour))
+            return day;
+      }
+    }
+  }
+  return days;
+}
+
+// Learned runs that fly the same first days are flown once: a run forks from its parent's state
+// at its fork day (LearnedPolicy::fork, which refuses anything inexact) and copies the parent's
+// rows before it. Two learned runs of one scenario and procT with the same settings but memory H
+// and reset method share their first days
+//  - in the same world, up to the smaller H of the two that differ (until then no key holds
+//    more than H entries and no detector has checked a day);
+//  - across the stable and changing worlds, while the worlds and traces agree (the changing world
+//    is the stable one until its change day), given the same settings.
+// Each run's parent is the more general run (stable world first, then larger H, then fewer resets)
+// sharing the most days with it; that order keeps the forks a forest.
+struct Forks {
+  std::vector<std::optional<std::size_t>> parent;  // per run
+  std::vector<int> day;                            // per run: its first own day
+  std::vector<std::vector<std::size_t>> children;  // per run, by fork day
+};
+
+Forks plan_forks(const std::vector<Run>& runs, const Worlds& worlds, int world_days) {
+  const std::size_t n = runs.size();
+  Forks forks{std::vector<std::optional<std::size_t>>(n), std::vector<int>(n, 0),
+              std::vector<std::vector<std::size_t>>(n)};
+  static constexpr int kAll = std::numeric_limits<int>::max();
+  auto days_of = [&](const Run& r) {
+    return r.changing_world ? worlds.changing->day_count() : worlds.stable.day_count();
+  };
+  // Larger is more general.
+  auto rank = [](const Run& r) {
+    const auto& l = r.policy.learned;
+    return std::make_tuple(!r.changing_world, l.memory.value_or(kAll), -static_cast<int>(l.reset));
+  };
+  auto shared_days = [&](const Run& a, const Run& b) {
+    if (a.scenario != b.scenario || a.proc_s != b.proc_s) return 0;
+    policies::LearnerSettings la = a.policy.learned, lb = b.policy.learned;
+    const bool same_learning = la == lb;
+    la.memory = lb.memory;
+    la.reset = lb.reset;
+    if (!(la == lb)) return 0;
+    int shared = std::min(days_of(a), days_of(b));
+    if (a.changing_world != b.changing_world) {
+      if (!same_learning) return 0;
+      shared = std::min(shared, world_days);
+    }
+    if (!same_learning) {
+      shared = std::min(shared, a.policy.learned.memory.value_or(kAll));
+      shared = std::min(shared, b.policy.learned.memory.value_or(kAll));
+    }
+    return shared;
+  };
+  for (std::size_t b = 0; b < n; ++b) {
+    if (runs[b].policy.kind != policies::PolicyKind::learned) continue;
+    int best = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+      if (a == b || runs[a].policy.kind != policies::PolicyKind::learned) continue;
+      if (!(rank(runs[b]) < rank(runs[a]) || (rank(runs[b]) == rank(runs[a]) && a < b))) continue;
+      const int shared = shared_days(runs[a], runs[b]);
+      // Ties go to the most general parent, so siblings fork from one root.
+      if (shared > best || (shared == best && shared > 0 && forks.parent[b] &&
+                            rank(runs[*forks.parent[b]]) < rank(runs[a]))) {
+        best = shared;
+        forks.parent[b] = a;
+      }
+    }
+    if (best > 0) {
+      forks.day[b] = best;
+      forks.children[*forks.parent[b]].push_back(b);
+    } else {
+      forks.parent[b].reset();
+    }
+  }
+  for (auto& c : forks.children)
+    std::stable_sort(c.begin(), c.end(),
+                     [&](std::size_t x, std::size_t y) { return forks.day[x] < forks.day[y]; });
+  return forks;
+}
+
+// Every (family, trace) is a task, a family being a run that forks from no other and the runs
+// that fork from it (plan_forks); each writes only its own runs' slots of that trace, so the
+// result does not depend on the number of threads or their timing. The oracle campaign a run
+// needs is flown by the first task that needs it (SharedOracle).
 class CampaignTasks {
  public:
   CampaignTasks(Reproduction& out, int traces, const Worlds& worlds, const Traces& trace_sets,
@@ -312,6 +409,7 @@ class CampaignTasks {
         total_(runs_.size() * traces_),
         oracle_groups_(group_oracles(runs_)),
         oracle_(oracle_groups_.count * traces_),
+        forks_(plan_forks(runs_, worlds, shared_world_days(worlds, trace_sets))),
         on_experiment_flown_(std::move(on_experiment_flown)),
         traces_left_(runs_.size()),
         runs_left_(out.cells.size()),
@@ -326,6 +424,12 @@ class CampaignTasks {
       for (std::size_t r : shown) experiments_of_run_[r].push_back(e);
     }
     order_runs();
+    // Families in the order of their first run.
+    for (std::size_t r : order_) {
+      std::size_t root = r;
+      while (forks_.parent[root]) root = *forks_.parent[root];
+      if (std::find(roots_.begin(), roots_.end(), root) == roots_.end()) roots_.push_back(root);
+    }
   }
 
   // The run flown in the position-th place.
@@ -340,40 +444,108 @@ class CampaignTasks {
 
   // One worker: flies tasks until none is left.
   void work() {
-    for (std::size_t task = next_++; task < total_; task = next_++) {
-      const std::size_t r = order_[task / traces_];
-      const int k = static_cast<int>(task % traces_);
-      Run& run = runs_[r];
-      const world::World& w = run.changing_world ? *worlds_.changing : worlds_.stable;
+    const std::size_t tasks = roots_.size() * traces_;
+    for (std::size_t task = next_++; task < tasks; task = next_++)
+      fly_family(roots_[task / traces_], static_cast<int>(task % traces_));
+  }
+
+ private:
+  struct Flying {
+    std::size_t run;
+    std::unique_ptr<policies::Policy> policy;
+    int from_day;  // the days before it are the parent's rows
+  };
+
+  void fail(const Error& error) {
+    std::lock_guard lock(failure_mutex_);
+    if (!failure_) failure_ = error;
+  }
+
+  // Flies a family's runs on trace k, each from its fork day on.
+  void fly_family(std::size_t root, int k) {
+    std::vector<Flying> flying;
+    auto made = make_run_policy(runs_[root].policy, world_of(root));
+    if (made) {
+      flying.push_back({root, std::move(*made), 0});
+    } else {
+      fail(made.error());  // checked before the workers started; kept as a value all the same
+      count_done(root);    // the progress loop counts every task
+    }
+    while (!flying.empty()) {
+      Flying node = std::move(flying.back());
+      flying.pop_back();
+      Run& run = runs_[node.run];
+      const world::World& w = world_of(node.run);
       const world::Trace& trace = run.changing_world
                                       ? trace_sets_.changing[static_cast<std::size_t>(k)]
                                       : trace_sets_.stable[static_cast<std::size_t>(k)];
-      auto policy = make_run_policy(run.policy, w);
-      if (!policy) {
-        // Checked before the workers started; kept as a value all the same.
-        std::lock_guard lock(failure_mutex_);
-        if (!failure_) failure_ = policy.error();
-        ++done_;  // the progress loop counts every task
-        continue;
-      }
       sim::CampaignRequest campaign;
       campaign.start_clock_s = run.start_clock_s;
       campaign.trace_index = k;
       campaign.last_day = w.day_count() - 1;
       const sim::MissionSetup& setup = *setups_.by_proc.at(run.proc_s);
       const auto oracle_times =
-          oracle_.times(oracle_groups_.of_run[r] * traces_ + static_cast<std::size_t>(k), setup, w,
-                        trace, campaign);
-      run.by_trace[static_cast<std::size_t>(k)] =
-          sim::run_campaign(setup, trace, **policy, campaign, oracle_times);
+          oracle_.times(oracle_groups_.of_run[node.run] * traces_ + static_cast<std::size_t>(k),
+                        setup, w, trace, campaign);
+      auto& rows = run.by_trace[static_cast<std::size_t>(k)];
+      // Days from..last_day flown onto rows.
+      auto fly = [&](int from, int last_day) {
+        if (last_day < from) return;
+        sim::CampaignRequest part = campaign;
+        part.first_day = from;
+        part.last_day = last_day;
+        const auto flown =
+            sim::run_campaign(setup, trace, *node.policy, part,
+                              std::span<const double>(oracle_times)
+                                  .subspan(static_cast<std::size_t>(from),
+                                           static_cast<std::size_t>(last_day - from + 1)));
+        rows.insert(rows.end(), flown.begin(), flown.end());
+      };
+      int day = node.from_day;
+      for (std::size_t child : forks_.children[node.run]) {
+        const int fork_day = forks_.day[child];
+        fly(day, fork_day - 1);
+        day = std::max(day, fork_day);
+        auto forked = fork(*node.policy, runs_[child].policy);
+        if (!forked) {
+          fail(forked.error().prefixed(fmt::format("policy {}", runs_[child].policy.label)));
+          count_done(child);
+          continue;
+        }
+        auto& child_rows = runs_[child].by_trace[static_cast<std::size_t>(k)];
+        child_rows.assign(rows.begin(), rows.begin() + fork_day);
+        flying.push_back({child, std::move(*forked), fork_day});
+      }
+      fly(day, campaign.last_day);
       // Each mission and its oracle comparison, as the experiments define them (a shared
-      // oracle campaign counts once per run that compares with it).
+      // oracle campaign or first days shared with another run count once per run).
       missions_ += 2 * static_cast<std::size_t>(w.day_count());
-      finished(r);
+      finished(node.run);
       ++done_;
     }
   }
 
+  // A learned policy's fork for another run's settings (plan_forks forks learned runs only).
+  static Expected<std::unique_ptr<policies::Policy>> fork(const policies::Policy& policy,
+                                                          const PolicySpec& child) {
+    const auto* learned = dynamic_cast<const policies::LearnedPolicy*>(&policy);
+    if (learned == nullptr) return Error{"fork: not a learned policy"};
+    auto forked = learned->fork(child.learned);
+    if (!forked) return forked.error();
+    return std::unique_ptr<policies::Policy>(std::move(*forked));
+  }
+
+  // A run that will not be flown, and every run that forks from it, count as done.
+  void count_done(std::size_t r) {
+    for (std::size_t child : forks_.children[r]) count_done(child);
+    ++done_;
+  }
+
+  const world::World& world_of(std::size_t r) const {
+    return runs_[r].changing_world ? *worlds_.changing : worlds_.stable;
+  }
+
+ public:
   // Counts a (run, trace) done; the worker that completes an experiment's last run reports it
   // (acq_rel: it sees every other worker's writes to those runs).
   void finished(std::size_t r) {
@@ -441,6 +613,8 @@ class CampaignTasks {
   std::size_t total_;
   OracleGroups oracle_groups_;
   sim::SharedOracle oracle_;  // [group * traces + trace]
+  Forks forks_;
+  std::vector<std::size_t> roots_;  // the families' first runs, in the order they are flown
   std::atomic<std::size_t> next_{0};
   std::atomic<std::size_t> done_{0};
   std::atomic<std::size_t> missions_{0};

@@ -49,7 +49,22 @@ bool AnomalyDetector::observe(double daily_penalty_s, std::uint64_t seed) {
   }
   if (anomaly) window_.clear();
   window_.push_back(daily_penalty_s);
+  ++observed_days_;
   return anomaly;
+}
+
+Status AnomalyDetector::change_method(ResetMethod method, std::optional<int> history_days) {
+  if (history_days && *history_days < 1) return Error{"detector: H < 1"};
+  if (method == method_ && history_days == history_days_) return Ok{};
+  if (window_.size() != observed_days_) return Error{"the detector has already reset the memory"};
+  if (method != ResetMethod::none && history_days &&
+      observed_days_ > static_cast<std::size_t>(*history_days))
+    return Error{fmt::format("{} with H = {} would have checked {} days already", to_string(method),
+                             *history_days,
+                             observed_days_ - static_cast<std::size_t>(*history_days))};
+  method_ = method;
+  history_days_ = history_days;
+  return Ok{};
 }
 
 }  // namespace staygo::learning

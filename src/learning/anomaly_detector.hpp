@@ -31,13 +31,19 @@ class AnomalyDetector {
   bool observe(double daily_penalty_s, std::uint64_t seed);
   // The current window, oldest first (for storing the detector's state).
   std::span<const double> window() const { return window_; }
+  // Makes this the detector it would be had it been created with (method, history_days) and
+  // observed the same days: refused, unchanged, unless that is certain (this one never fired,
+  // and the other would not have checked a day yet: it holds at most H days). For runs that
+  // share their first days (reproduce flies them once).
+  Status change_method(ResetMethod method, std::optional<int> history_days);
 
  private:
   ResetMethod method_;
   std::optional<int> history_days_;
   std::vector<double> window_;
-  IsolationForest forest_;  // refitted each reset2 check; kept to reuse its buffers
-  Matrix last_;             // the window's last H days, the forest's samples
+  std::size_t observed_days_ = 0;  // the window never restarted iff it holds them all
+  IsolationForest forest_;         // refitted each reset2 check; kept to reuse its buffers
+  Matrix last_;                    // the window's last H days, the forest's samples
 };
 
 }  // namespace staygo::learning

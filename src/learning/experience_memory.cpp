@@ -62,6 +62,7 @@ void ExperienceMemory::push(int poi, int hour, bool event, std::int64_t mission)
     s.events -= s.stored[s.first].event ? 1 : 0;
     ++s.first;
     --size_;
+    limit_dropped_ = true;
     if (s.first >= static_cast<std::size_t>(*limit_)) {
       s.stored.erase(s.stored.begin(), s.stored.begin() + static_cast<std::ptrdiff_t>(s.first));
       s.first = 0;
@@ -81,6 +82,22 @@ void ExperienceMemory::clear() {
   size_ = 0;
   next_sequence_ = 0;
   last_mission_.reset();
+  limit_dropped_ = false;
+}
+
+Status ExperienceMemory::change_limit(std::optional<int> per_key_limit) {
+  if (per_key_limit && *per_key_limit < 1)
+    return Error{fmt::format("memory limit {} < 1", *per_key_limit)};
+  if (per_key_limit == limit_) return Ok{};
+  if (limit_dropped_)
+    return Error{"the memory's limit has dropped entries another limit might keep"};
+  if (per_key_limit) {
+    for (const Slot& s : slots_)
+      if (s.size() > static_cast<std::size_t>(*per_key_limit))
+        return Error{fmt::format("a key holds {} entries, more than {}", s.size(), *per_key_limit)};
+  }
+  limit_ = per_key_limit;
+  return Ok{};
 }
 
 Status ExperienceMemory::load(std::span<const Entry> entries) {

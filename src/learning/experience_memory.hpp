@@ -61,6 +61,11 @@ class ExperienceMemory {
   void clear();
   // Keeps only the entries of the last recorded mission (the anomaly reset).
   void reset_to_last_mission();
+  // Makes this the memory it would be had it been created with per_key_limit and been given
+  // the same missions: refused, unchanged, unless the content stays the same (the limit so far
+  // dropped nothing, and no key holds more entries than the new limit). For runs that share
+  // their first days (reproduce flies them once).
+  Status change_limit(std::optional<int> per_key_limit);
 
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
@@ -98,7 +103,8 @@ class ExperienceMemory {
   void for_each_context_slot(const ContextFilter& filter, Visit visit) const;
 
   std::optional<int> limit_;
-  std::vector<Slot> slots_;  // index (poi - 1) * 24 + hour
+  bool limit_dropped_ = false;  // the limit has dropped an entry since the last clear
+  std::vector<Slot> slots_;     // index (poi - 1) * 24 + hour
   std::size_t size_ = 0;
   std::int64_t next_sequence_ = 0;
   std::optional<std::int64_t> last_mission_;

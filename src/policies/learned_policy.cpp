@@ -42,6 +42,25 @@ std::string LearnedPolicy::name() const {
                      learning::to_string(config_.reset));
 }
 
+Expected<std::unique_ptr<LearnedPolicy>> LearnedPolicy::fork(
+    const LearnerSettings& settings) const {
+  LearnerSettings same_but_memory = settings;
+  same_but_memory.memory = config_.memory;
+  same_but_memory.reset = config_.reset;
+  if (!(same_but_memory == config_))
+    return Error{"fork: only the memory H and the reset method may differ"};
+  auto made = make(settings);
+  if (!made) return made.error();
+  LearnedPolicy& child = **made;
+  child.memory_ = memory_;
+  child.detector_ = detector_;
+  if (auto ok = child.memory_.change_limit(settings.memory); !ok)
+    return ok.error().prefixed("fork");
+  if (auto ok = child.detector_.change_method(settings.reset, settings.memory); !ok)
+    return ok.error().prefixed("fork");
+  return made;
+}
+
 std::uint64_t LearnedPolicy::detector_seed(std::uint64_t seed, std::uint64_t stream, int day) {
   SplitMix64 a(seed ^ 0x1F0BE57ULL);
   SplitMix64 b(a.next() ^ stream);

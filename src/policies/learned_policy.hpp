@@ -58,6 +58,11 @@ class LearnedPolicy final : public Policy {
   double estimate(int poi, int hour) const;
   const std::vector<int>& context_hours() const { return hours_; }
   std::span<const double> detector_window() const { return detector_.window(); }
+  // A policy of `settings` that goes on from this one's state between two missions, exactly as
+  // if it had flown the same missions itself (reproduce flies runs that share their first days
+  // once): settings may differ in memory H and reset method only, and the memory and detector
+  // must be what those settings would have made of the same days (refused otherwise).
+  Expected<std::unique_ptr<LearnedPolicy>> fork(const LearnerSettings& settings) const;
   // The Isolation Forest seed of a day's check.
   static std::uint64_t detector_seed(std::uint64_t seed, std::uint64_t stream, int day);
 

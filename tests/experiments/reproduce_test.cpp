@@ -94,6 +94,47 @@ TEST(Reproduce, RunsEqualAnIndependentCampaign) {
   }
 }
 
+// Learned runs that share their first days with another are forked from it (E1's memories from
+// H = inf, E2's from E1's until the change day): every learned run, every row, equals its
+// campaign flown alone from day 0.
+TEST(Reproduce, EveryLearnedRunEqualsItsCampaignFlownAlone) {
+  auto r = reproduce(small_request(2));
+  ASSERT_TRUE(r);
+  auto model = make_flight_model(paper_setup());
+  const auto stable = *world::builtin_world("stable");
+  const auto changing = *world::builtin_world("changing");
+  const int k = 1;
+  const auto stable_trace = world::generate_trace(stable, k);
+  const auto changing_trace = world::generate_trace(changing, k);
+  int compared = 0;
+  for (const auto& run : r->runs) {
+    if (run.policy.kind != policies::PolicyKind::learned) continue;
+    auto tasks = paper_setup().tasks;
+    tasks.proc_s = run.proc_s;
+    const sim::MissionSetup setup(mission::paper_plan(), **model, tasks);
+    const auto& world = run.changing_world ? changing : stable;
+    auto policy = std::move(*policies::LearnedPolicy::make(run.policy.learned));
+    sim::CampaignRequest request;
+    request.start_clock_s = run.start_clock_s;
+    request.trace_index = k;
+    request.last_day = world.day_count() - 1;
+    const auto rows = sim::run_campaign(
+        setup, world, run.changing_world ? changing_trace : stable_trace, *policy, request);
+    const auto& flown = run.by_trace[k];
+    ASSERT_EQ(rows.size(), flown.size()) << run.policy.label;
+    for (std::size_t d = 0; d < rows.size(); ++d) {
+      std::string a, b;
+      sim::append_csv_fields(a, rows[d]);
+      sim::append_csv_fields(b, flown[d]);
+      EXPECT_EQ(a, b) << run.policy.label << " " << run.scenario << " procT " << run.proc_s
+                      << (run.changing_world ? " changing" : " stable") << " day " << d;
+    }
+    ++compared;
+  }
+  // E1 7 + E2 7 + E3 2 + E5 5 more procT, per scenario.
+  EXPECT_EQ(compared, 3 * (7 + 7 + 2 + 5));
+}
+
 // E4's adaptive line is the adaptive policy with its declared defaults, flown directly.
 TEST(Reproduce, TheAdaptiveRunOfE4EqualsAnIndependentCampaign) {
   auto r = reproduce(small_request(1));

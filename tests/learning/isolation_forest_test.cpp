@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
 
@@ -117,6 +119,30 @@ TEST(Reset1, HandComputedWindow) {
   EXPECT_FALSE(d.observe(90, 0));  // window [51] < H: no check
   EXPECT_FALSE(d.observe(5, 0));   // [51, 90] < H
   EXPECT_TRUE(d.observe(91, 0));   // window [51, 90, 5]: 91 > 90
+}
+
+// A detector switched to another method or H behaves as one created so, or the switch is refused.
+TEST(Detectors, ChangeMethodEqualsADetectorCreatedSoOrRefuses) {
+  const std::vector<double> days{10, 20, 5, 20, 21, 3, 40};
+  AnomalyDetector none(ResetMethod::none, std::nullopt);
+  for (std::size_t k = 0; k < 2; ++k) none.observe(days[k], 0);
+  // 2 days seen: a reset1 detector with H = 2 has not checked one yet.
+  ASSERT_TRUE(none.change_method(ResetMethod::reset1, 2));
+  AnomalyDetector direct(ResetMethod::reset1, 2);
+  for (std::size_t k = 0; k < 2; ++k) direct.observe(days[k], 0);
+  for (std::size_t k = 2; k < days.size(); ++k)
+    EXPECT_EQ(none.observe(days[k], 0), direct.observe(days[k], 0)) << "day " << k;
+  EXPECT_TRUE(std::equal(none.window().begin(), none.window().end(), direct.window().begin(),
+                         direct.window().end()));
+  // It fired on day 4 (21 > 20): nothing else can be made of it now.
+  EXPECT_FALSE(none.change_method(ResetMethod::none, 2));
+  // Three days seen: H = 2 would have checked the third.
+  AnomalyDetector three(ResetMethod::none, std::nullopt);
+  for (int k = 0; k < 3; ++k) three.observe(1, 0);
+  EXPECT_FALSE(three.change_method(ResetMethod::reset2, 2));
+  EXPECT_EQ(three.method(), ResetMethod::none);  // refused: unchanged
+  EXPECT_TRUE(three.change_method(ResetMethod::reset2, 3));
+  EXPECT_EQ(three.method(), ResetMethod::reset2);
 }
 
 TEST(Reset1, FiresAgainstTheFirstHDaysOnly) {

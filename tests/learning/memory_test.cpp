@@ -142,6 +142,34 @@ TEST(ExperienceMemory, MatchesAPlainModelOverManyMissionsAndResets) {
   }
 }
 
+// A memory given another limit is the memory created with it and fed the same missions, or the
+// change is refused and nothing changes.
+TEST(ExperienceMemory, ChangeLimitEqualsAMemoryCreatedSoOrRefuses) {
+  const std::vector<std::vector<Observation>> missions{
+      {{1, 8, true}, {2, 8, false}}, {{1, 8, false}, {2, 9, true}}, {{1, 8, true}, {2, 8, true}}};
+  ExperienceMemory unlimited(std::nullopt);
+  for (std::size_t m = 0; m < 2; ++m) unlimited.record_mission(missions[m]);
+  // Two missions: no key holds more than 2.
+  EXPECT_FALSE(unlimited.change_limit(0));
+  ASSERT_TRUE(unlimited.change_limit(2));
+  ExperienceMemory direct(2);
+  for (std::size_t m = 0; m < 2; ++m) direct.record_mission(missions[m]);
+  unlimited.record_mission(missions[2]);
+  direct.record_mission(missions[2]);
+  EXPECT_EQ(unlimited.entries(), direct.entries());
+  EXPECT_EQ(unlimited.size(), 5u);  // (1, 8) dropped its oldest
+  // H = 2 has dropped an entry that H = 3 would keep.
+  EXPECT_FALSE(unlimited.change_limit(3));
+  EXPECT_EQ(unlimited.per_key_limit(), 2);
+  // (1, 8) holds 3 entries: H = 2 is refused, H = 3 taken.
+  ExperienceMemory three(std::nullopt);
+  for (const auto& m : missions) three.record_mission(m);
+  EXPECT_FALSE(three.change_limit(2));
+  EXPECT_EQ(three.size(), 6u);
+  EXPECT_TRUE(three.change_limit(3));
+  EXPECT_EQ(three.per_key_limit(), 3);
+}
+
 TEST(ExperienceMemory, LoadAppliesHAndChecksEntries) {
   ExperienceMemory m(1);
   const std::vector<Entry> stored{{1, 8, true, 0}, {1, 8, false, 1}, {2, 8, true, 1}};

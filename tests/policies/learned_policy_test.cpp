@@ -130,6 +130,47 @@ TEST(LearnedPolicy, Reset1DropsAllButTheLastMission) {
   EXPECT_EQ(policy.detector_window()[0], 31);
 }
 
+// A fork goes on exactly as a policy created with its settings and flown from the start.
+TEST(LearnedPolicy, AForkFliesAsAPolicyFlownFromTheStart) {
+  const auto plan = plan_with(3);
+  const std::vector<std::vector<bool>> events{{true, false, true},  {true, true, false},
+                                              {false, false, true}, {true, false, false},
+                                              {false, true, true},  {true, true, true}};
+  const std::vector<double> penalties{30, 10, 30, 31, 5, 60};
+  auto general = learned({.memory = std::nullopt, .reset = ResetMethod::none});
+  for (int day = 0; day < 2; ++day)
+    fly(*general, plan, day, events[static_cast<std::size_t>(day)],
+        penalties[static_cast<std::size_t>(day)]);
+  const LearnerSettings settings{.memory = 2, .reset = ResetMethod::reset1};
+  auto forked = general->fork(settings);
+  ASSERT_TRUE(forked) << forked.error().message;
+  auto direct = learned(settings);
+  for (int day = 0; day < 2; ++day)
+    fly(*direct, plan, day, events[static_cast<std::size_t>(day)],
+        penalties[static_cast<std::size_t>(day)]);
+  int resets = 0;
+  for (int day = 2; day < 6; ++day) {
+    const Day a = fly(**forked, plan, day, events[static_cast<std::size_t>(day)],
+                      penalties[static_cast<std::size_t>(day)]);
+    const Day b = fly(*direct, plan, day, events[static_cast<std::size_t>(day)],
+                      penalties[static_cast<std::size_t>(day)]);
+    EXPECT_EQ(a.decisions, b.decisions) << "day " << day;
+    EXPECT_EQ(a.report.memory_reset, b.report.memory_reset) << "day " << day;
+    resets += a.report.memory_reset ? 1 : 0;
+  }
+  EXPECT_GE(resets, 1);  // the fork's reset1 detector did fire (31 > max(30, 10))
+  EXPECT_EQ((**forked).memory().entries(), direct->memory().entries());
+  // Two more days flown by the general policy: H = 2 would have checked (and dropped) by now.
+  for (int day = 2; day < 4; ++day)
+    fly(*general, plan, day, events[static_cast<std::size_t>(day)],
+        penalties[static_cast<std::size_t>(day)]);
+  EXPECT_FALSE(general->fork(settings));
+  // Other settings than H and reset cannot be forked.
+  EXPECT_FALSE(general->fork({.regressor = learning::RegressorKind::linear}));
+  // The same settings always can.
+  EXPECT_TRUE(general->fork(general->config()));
+}
+
 TEST(LearnedPolicy, DecideDoesNotAllocate) {
   const auto plan = plan_with(50);
   auto owned = learned();
