@@ -23,7 +23,8 @@ struct CalibrateOptions {
   std::string connect;
   std::string out = "-";
   std::string legs = "25,50,100";
-  std::string procs = "2,4,6,8,10,12,14";
+  std::string procs;  // default by mode: kGuidedProcs / kAutoProcs
+  std::string mode = "guided";
   std::string params_file;
   std::string params_from = "check";
   int sysid = 255;
@@ -47,11 +48,21 @@ Expected<std::vector<double>> parse_list(const std::string& text, const std::str
   return out;
 }
 
+// The SITL tables' procT: every 2 s in GUIDED, 4 / 8 / 12 s in AUTO (config/calibration).
+constexpr const char* kGuidedProcs = "2,4,6,8,10,12,14";
+constexpr const char* kAutoProcs = "4,8,12";
+
 int run_calibrate(const CalibrateOptions& o) {
   executor::CalibrationPlan plan;
+  auto mode = executor::parse_flight_mode(o.mode);
+  if (!mode) return input_error(mode.error().message);
+  plan.mode = *mode;
+  const bool auto_mode = *mode == executor::FlightMode::auto_mission;
   auto legs = parse_list(o.legs, "--legs");
   if (!legs) return input_error(legs.error().message);
-  auto procs = parse_list(o.procs, "--proc-times");
+  auto procs =
+      parse_list(o.procs.empty() ? std::string(auto_mode ? kAutoProcs : kGuidedProcs) : o.procs,
+                 "--proc-times");
   if (!procs) return input_error(procs.error().message);
   plan.legs_m = *legs;
   plan.procs_s = *procs;
@@ -84,8 +95,8 @@ int run_calibrate(const CalibrateOptions& o) {
   // The vehicle's own parameters, read and checked as `fly` does: the table is measured at
   // them (the log names them), and a --params that disagrees is refused before takeoff.
   executor::VehicleFlightParams read;
-  if (int rc = read_vehicle_flight_params(vehicle, flight::Profile::guided, *file, o.params_from,
-                                          log, read))
+  const auto profile = auto_mode ? flight::Profile::auto_mission : flight::Profile::guided;
+  if (int rc = read_vehicle_flight_params(vehicle, profile, *file, o.params_from, log, read))
     return rc;
   auto options = executor::ExecutorOptions::from(params);
   options.telemetry_hz = o.telemetry_hz;
@@ -109,7 +120,13 @@ const Registration registration{
       app.add_option("--legs", o->legs, "Leg lengths to time, m (comma-separated)")
           ->capture_default_str();
       app.add_option("--proc-times", o->procs,
-                     "procT values for the penalty on a 50 m leg, s (comma-separated)")
+                     "procT values for the penalty on a 50 m leg, s (comma-separated; default "
+                     "2,4,...,14 in GUIDED, 4,8,12 in AUTO)");
+      app.add_option("--mode", o->mode,
+                     "guided: GUIDED position targets; auto: the legs and aborts flown as an "
+                     "uploaded AUTO mission (mode AUTO, aborts by DO_SET_MISSION_CURRENT), "
+                     "procT counted from the AUTO command as in a mission, at the vehicle's "
+                     "WPNAV_SPEED (src/executor/README.md)")
           ->capture_default_str();
       app.add_option("--params", o->params_file,
                      "ArduPilot parameter file: mission altitude and arrival rule (STAYGO_*); "

@@ -9,6 +9,18 @@
 //  - penalty procT: head for a point penalty_leg_m north; procT after that command, command
 //    the return; time from the return command until the arrival rule holds at the start;
 //  - land: LAND from hover at the altitude until the vehicle reports it is on the ground.
+// In AUTO (plan.mode, `calibrate --mode auto`; config/calibration/README.md, "AUTO missions"):
+// one mission uploaded on the ground before arming (item 0 home, 1 the start A above the
+// takeoff point, then a point B leg_m north per leg and one penalty_leg_m north, every
+// waypoint held auto_hold_s so the vehicle never continues on its own), takeoff in GUIDED, then
+//  - leg L: hovering in GUIDED, B made current, mode AUTO; from the AUTO command until the
+//    arrival rule holds at B; back the same way to A (GUIDED, A current, AUTO): the mean;
+//  - penalty procT: hovering at A in GUIDED, the penalty's B made current, mode AUTO; procT
+//    after the AUTO command, MAV_CMD_DO_SET_MISSION_CURRENT to A; from that command until the
+//    arrival rule holds at A. procT counts from the command, as a mission's does (the result
+//    comes procT after the go command) and as FlightModel::penalty_time_s reads a table: the
+//    rows equal `timings --profile auto`'s mission_penalty_s; the SITL table's rows count it
+//    from the vehicle's departure, STAYGO_AUTO_START_DELAY later (its penalty_s).
 #include <iosfwd>
 #include <optional>
 #include <vector>
@@ -29,6 +41,7 @@ struct CalibrationPlan {
   std::vector<double> legs_m{25, 50, 100};
   std::vector<double> procs_s{2, 4, 6, 8, 10, 12, 14};
   double penalty_leg_m = 50;
+  FlightMode mode = FlightMode::guided;
   double timeout_s = 300;  // vehicle seconds for any one manoeuvre
 };
 

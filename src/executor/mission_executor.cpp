@@ -63,6 +63,18 @@ std::vector<ml::MissionItemInt> mission_items(const mission::Plan& plan, const G
   return items;
 }
 
+Expected<GlobalSample> wait_global_position(VehicleLink& link) {
+  const double until = link.local_now_s() + 10.0;
+  while (!link.last_global()) {
+    if (link.local_now_s() > until)
+      return Error{
+          "no GLOBAL_POSITION_INT from the vehicle: an AUTO mission needs its "
+          "position on the Earth"};
+    if (auto s = link.pump(20); !s) return s.error();
+  }
+  return *link.last_global();
+}
+
 Expected<mission::Plan> plan_from_mission(const std::vector<ml::MissionItemInt>& items) {
   if (items.size() < 2)
     return Error{ErrorCode::invalid_input, "the vehicle holds no mission (no item after home)"};
@@ -428,15 +440,9 @@ double LinkedVehicle::take_off(double command_clock_s) {
   if (auto_mode()) {
     // The mission goes up on the ground, before arming: a refused upload flies nothing.
     upload = [this](const TakeoffTimes&) -> Status {
-      const double until = link_.local_now_s() + 10.0;
-      while (!link_.last_global()) {
-        if (link_.local_now_s() > until)
-          return Error{
-              "no GLOBAL_POSITION_INT from the vehicle: an AUTO mission needs its "
-              "position on the Earth"};
-        if (auto s = link_.pump(20); !s) return s;
-      }
-      const auto items = mission_items(setup_.plan(), *link_.last_global(), options_);
+      auto ground = wait_global_position(link_);
+      if (!ground) return ground.error();
+      const auto items = mission_items(setup_.plan(), *ground, options_);
       log_(
           fmt::format("uploading the AUTO mission: {} items (home, {} POIs held {:g} s each, "
                       "home)",

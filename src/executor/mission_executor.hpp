@@ -128,6 +128,9 @@ Expected<TakeoffTimes> prepare_and_take_off(
 std::vector<mavlink::MissionItemInt> mission_items(const mission::Plan& plan,
                                                    const GlobalSample& ground,
                                                    const ExecutorOptions& options);
+// The vehicle's GLOBAL_POSITION_INT (pumping the link up to 10 s for the first one): where an
+// AUTO mission's items are placed.
+Expected<GlobalSample> wait_global_position(VehicleLink& link);
 // A vehicle's mission read back as a plan (staygo fly --mode auto without --plan): every
 // NAV_WAYPOINT after item 0 is a POI, except a last one within 1 m of home (the return home);
 // x east, y north in metres from item 0 (home). Other items are refused, naming them.

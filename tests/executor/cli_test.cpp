@@ -378,6 +378,39 @@ TEST_F(FlyCli, CalibrateAgainstTheEmulatorGivesBackTheModel) {
   EXPECT_EQ(kinds, (std::vector<std::string>{"takeoff", "leg", "leg", "penalty", "land"}));
 }
 
+// calibrate --mode auto against the built-in emulator (which flies flight::AutoNavigator): the
+// AUTO table of the SITL README's rows (legs 25/50/100 m, penalties procT 4/8/12 s) equals
+// `timings --profile auto` (legs leg_s, penalties mission_penalty_s: procT from the AUTO
+// command) to 0.05 s, measured over MAVLink (mission upload, mode AUTO, DO_SET_MISSION_CURRENT).
+TEST_F(FlyCli, CalibrateAutoAgainstTheEmulatorGivesBackTimingsProfileAuto) {
+  auto cal = run("calibrate --connect emulator --mode auto --out - 2>/dev/null");
+  ASSERT_EQ(cal.status, 0) << cal.out;
+  auto timings = run("timings --profile auto --json");
+  ASSERT_EQ(timings.status, 0);
+  const auto model = nlohmann::json::parse(timings.out);
+  std::istringstream rows(cal.out);
+  std::string line;
+  std::getline(rows, line);
+  EXPECT_EQ(line, "kind,leg_m,proc_s,time_s");
+  std::vector<std::string> kinds;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 4u) << line;
+    const double time_s = std::stod(f[3]);
+    if (f[0] == "leg") {
+      EXPECT_NEAR(time_s, model["leg_s"][f[1]].get<double>(), 0.05) << line;
+    } else if (f[0] == "penalty") {
+      EXPECT_NEAR(time_s, model["mission_penalty_s"][f[2]].get<double>(), 0.05) << line;
+    }
+    kinds.push_back(f[0] == "leg" || f[0] == "penalty" ? f[0] + f[1] + "/" + f[2] : f[0]);
+  }
+  EXPECT_EQ(kinds,
+            (std::vector<std::string>{"takeoff", "leg25/", "leg50/", "leg100/", "penalty50/4",
+                                      "penalty50/8", "penalty50/12", "land"}));
+}
+
 // ---- the vehicle's own parameters (issue 15.4) ----
 
 std::string read_text(const fs::path& path) {
