@@ -498,7 +498,7 @@ class CampaignTasks {
             sim::run_campaign(setup, trace, *node.policy, part,
                               std::span<const double>(oracle_times)
                                   .subspan(static_cast<std::size_t>(from),
-                                           static_cast<std::size_t>(last_day - from + 1)));
+                                           static_cast<std::size_t>(last_day - from) + 1));
         rows.insert(rows.end(), flown.begin(), flown.end());
       };
       int day = node.from_day;

@@ -226,7 +226,7 @@ fs::path out_path(const std::string& out_dir) {
 }
 }  // namespace
 
-FigureDrawer::FigureDrawer(std::string out_dir)
+FigureDrawer::FigureDrawer(const std::string& out_dir)
     : figures_(out_path(out_dir) / "figures"), session_(figures_) {}
 
 bool FigureDrawer::drawn(std::size_t experiment) {

@@ -82,7 +82,7 @@ class GnuplotSession {
 // Safe to call from any thread, once per experiment, in any order.
 class FigureDrawer {
  public:
-  explicit FigureDrawer(std::string out_dir);
+  explicit FigureDrawer(const std::string& out_dir);
   // `partial` must hold every run experiment e shows (the others may still be flying).
   void draw(const Reproduction& partial, std::size_t experiment);
   bool drawn(std::size_t experiment);
