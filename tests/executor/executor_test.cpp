@@ -228,7 +228,6 @@ TEST_P(AutoExecutorVsSimulator, TimelineVisitsAndPolicyCallsMatch) {
   const auto& got = *flown.result;
   EXPECT_EQ(sim_policy.calls, policy.calls);
   ASSERT_EQ(expected.timeline.size(), got.timeline.size());
-  const flight::FlightParams params;
   for (std::size_t i = 1; i < expected.timeline.size(); ++i) {
     const auto& a = expected.timeline[i];
     const auto& b = got.timeline[i];
