@@ -348,6 +348,26 @@ TEST_F(FlyCli, OutputsThatCannotBeWrittenFailNamingTheFile) {
   EXPECT_NE(stderr_text().find("/dev/full"), std::string::npos) << stderr_text();
 }
 
+// calibrate's CSV: the header checked, then each row split into kind, leg_m, proc_s, time_s
+// (with the row's text for messages).
+std::vector<std::pair<std::vector<std::string>, std::string>> calibration_rows(
+    const std::string& csv) {
+  std::vector<std::pair<std::vector<std::string>, std::string>> out;
+  std::istringstream rows(csv);
+  std::string line;
+  std::getline(rows, line);
+  EXPECT_EQ(line, "kind,leg_m,proc_s,time_s");
+  while (std::getline(rows, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    EXPECT_EQ(f.size(), 4u) << line;
+    if (f.size() != 4) f.resize(4, "0");
+    out.emplace_back(std::move(f), line);
+  }
+  return out;
+}
+
 // calibrate against the built-in emulator: the table gives back the flight model's GUIDED
 // times (the emulator flies that model), within 2 %.
 TEST_F(FlyCli, CalibrateAgainstTheEmulatorGivesBackTheModel) {
@@ -356,16 +376,8 @@ TEST_F(FlyCli, CalibrateAgainstTheEmulatorGivesBackTheModel) {
   auto timings = run("timings --json");
   ASSERT_EQ(timings.status, 0);
   const auto model = nlohmann::json::parse(timings.out);
-  std::istringstream rows(cal.out);
-  std::string line;
-  std::getline(rows, line);
-  EXPECT_EQ(line, "kind,leg_m,proc_s,time_s");
   std::vector<std::string> kinds;
-  while (std::getline(rows, line)) {
-    std::vector<std::string> f;
-    std::stringstream fields(line);
-    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 4u) << line;
+  for (const auto& [f, line] : calibration_rows(cal.out)) {
     const double time_s = std::stod(f[3]);
     double expected = 0;
     if (f[0] == "takeoff") expected = model["takeoff_s"].get<double>();
@@ -388,16 +400,8 @@ TEST_F(FlyCli, CalibrateAutoAgainstTheEmulatorGivesBackTimingsProfileAuto) {
   auto timings = run("timings --profile auto --json");
   ASSERT_EQ(timings.status, 0);
   const auto model = nlohmann::json::parse(timings.out);
-  std::istringstream rows(cal.out);
-  std::string line;
-  std::getline(rows, line);
-  EXPECT_EQ(line, "kind,leg_m,proc_s,time_s");
   std::vector<std::string> kinds;
-  while (std::getline(rows, line)) {
-    std::vector<std::string> f;
-    std::stringstream fields(line);
-    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 4u) << line;
+  for (const auto& [f, line] : calibration_rows(cal.out)) {
     const double time_s = std::stod(f[3]);
     if (f[0] == "leg") {
       EXPECT_NEAR(time_s, model["leg_s"][f[1]].get<double>(), 0.05) << line;
