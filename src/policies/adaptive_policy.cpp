@@ -113,14 +113,27 @@ std::array<double, 2> AdaptivePolicy::predictions(int poi, int hour) const {
   return {high * mu_high_ + (1 - high) * mu_low_, (1 - high) * mu_high_ + high * mu_low_};
 }
 
+AdaptivePolicy::ChangeState AdaptivePolicy::first_change_prior() const {
+  // The mission hazard is learned: the mean of its Beta posterior, from the smoothed global
+  // changes at the first POI of every past mission (src/policies/README.md, model item 5).
+  const double global =
+      (config_.change_prior_count * config_.change_hazard_mission + change_starts_) /
+      (config_.change_prior_count + change_missions_);
+  const double local = config_.local_change_hazard * (1 - global);
+  return {1 - global - local, local, global};
+}
+
+AdaptivePolicy::ChangeState AdaptivePolicy::predict_change(const ChangeState& filtered) const {
+  const double local =
+      config_.local_change_persistence * filtered[1] + config_.local_change_hazard * filtered[0];
+  const double global =
+      config_.change_persistence * filtered[2] + config_.change_hazard_visit * filtered[0];
+  return {1 - local - global, local, global};
+}
+
 double AdaptivePolicy::change_prior() const {
-  // The mission hazard is learned: the mean of its Beta posterior, from the smoothed changes at
-  // the first POI of every past mission (src/policies/README.md, model item 5).
-  if (observed_ == 0)
-    return (config_.change_prior_count * config_.change_hazard_mission + change_starts_) /
-           (config_.change_prior_count + change_missions_);
-  return config_.change_persistence * change_filtered_ +
-         config_.change_hazard_visit * (1 - change_filtered_);
+  const ChangeState next = observed_ == 0 ? first_change_prior() : predict_change(change_filtered_);
+  return next[1] + next[2];
 }
 
 double AdaptivePolicy::change_probability() const { return change_prior(); }
@@ -146,8 +159,8 @@ void AdaptivePolicy::begin_mission(const MissionContext& context) {
     forward_.assign(cells, 0.5);
     backward_.assign(cells, 0.5);
     today_.assign(static_cast<std::size_t>(n), VisitOutcome{});
-    change_predicted_.assign(static_cast<std::size_t>(n), 0);
-    change_after_.assign(static_cast<std::size_t>(n), 0);
+    change_after_.assign(static_cast<std::size_t>(n), ChangeState{});
+    change_likelihood_.assign(static_cast<std::size_t>(n), {});
     smoothed_.assign(static_cast<std::size_t>(n), 0);
     high_events_ = high_visits_ = low_events_ = low_visits_ = 0;
     change_starts_ = change_missions_ = 0;
@@ -156,7 +169,7 @@ void AdaptivePolicy::begin_mission(const MissionContext& context) {
   }
   begun_ = true;
   pooled_.fill(false);
-  change_filtered_ = 0;
+  change_filtered_ = {1, 0, 0};
   observed_ = 0;
   declared_ = false;
   today_forward_ = 0.5;
@@ -171,17 +184,20 @@ Decision AdaptivePolicy::decide(const VisitContext& visit) {
 
 void AdaptivePolicy::observe(const VisitOutcome& visit) {
   if (!begun_ || observed_ >= poi_count_) return;
-  const double prior = change_prior();
+  const ChangeState prior =
+      observed_ == 0 ? first_change_prior() : predict_change(change_filtered_);
   const auto p = predictions(visit.poi, visit.hour);
   const double same = visit.event ? p[0] : 1 - p[0];
   const double swapped = visit.event ? p[1] : 1 - p[1];
-  const double changed = prior * swapped;
-  const double posterior = changed / (changed + (1 - prior) * same);
+  ChangeState after{prior[0] * same, prior[1] * swapped, prior[2] * swapped};
+  const double total = after[0] + after[1] + after[2];
+  for (double& a : after) a /= total;
+  const double posterior = after[1] + after[2];
   const auto k = static_cast<std::size_t>(observed_);
   today_[k] = visit;
-  change_predicted_[k] = prior;
-  change_after_[k] = posterior;
-  change_filtered_ = posterior;
+  change_after_[k] = after;
+  change_likelihood_[k] = {same, swapped};
+  change_filtered_ = after;
   ++observed_;
   // Today's result joins the class chain's forward message for the POIs ahead at this hour.
   if (in_plan(visit.poi, visit.hour)) {
@@ -211,23 +227,31 @@ MissionReport AdaptivePolicy::end_mission(const MissionOutcome& /*outcome*/) {
   const auto visited = static_cast<std::size_t>(observed_);
   if (visited > 0) {
     // Smoothed P(changed at visit k | all of today's results): the backward pass of the change
-    // chain, whose transition is P(changed at k+1 | changed at k) = alpha, | unchanged = q.
+    // chain (states unchanged, local, global; transitions as predict_change).
     const double alpha = config_.change_persistence;
     const double q = config_.change_hazard_visit;
-    smoothed_[visited - 1] = change_after_[visited - 1];
-    for (std::size_t k = visited - 1; k-- > 0;) {
-      const double f = change_after_[k];
-      const double next_pred = change_predicted_[k + 1];
-      const double next = smoothed_[k + 1];
-      const double ratio_changed = next / next_pred;
-      const double ratio_same = (1 - next) / (1 - next_pred);
-      const double from_changed = f * (alpha * ratio_changed + (1 - alpha) * ratio_same);
-      const double from_same = (1 - f) * (q * ratio_changed + (1 - q) * ratio_same);
-      smoothed_[k] = from_changed / (from_changed + from_same);
+    const double alpha_local = config_.local_change_persistence;
+    const double q_local = config_.local_change_hazard;
+    ChangeState backward{1, 1, 1};  // P(results after k | state at k), normalised
+    double global_start = 0;
+    for (std::size_t k = visited; k-- > 0;) {
+      const ChangeState& f = change_after_[k];
+      const double n = f[0] * backward[0], l = f[1] * backward[1], g = f[2] * backward[2];
+      smoothed_[k] = (l + g) / (n + l + g);
+      if (k == 0) global_start = g / (n + l + g);
+      const auto& like = change_likelihood_[k];
+      const double next_same = like[0] * backward[0];
+      const double next_local = like[1] * backward[1];
+      const double next_global = like[1] * backward[2];
+      const ChangeState to{(1 - q - q_local) * next_same + q_local * next_local + q * next_global,
+                           (1 - alpha_local) * next_same + alpha_local * next_local,
+                           (1 - alpha) * next_same + alpha * next_global};
+      const double norm = to[0] + to[1] + to[2];
+      backward = {to[0] / norm, to[1] / norm, to[2] / norm};
     }
     for (std::size_t k = 0; k < visited; ++k)
       if (smoothed_[k] >= config_.declare_threshold) declared_ = true;
-    change_starts_ += smoothed_[0];
+    change_starts_ += global_start;
     change_missions_ += 1;
   }
   // The levels learn from today's results, each weighed by its cell's posterior class (online
@@ -274,7 +298,7 @@ MissionReport AdaptivePolicy::end_mission(const MissionOutcome& /*outcome*/) {
   ++mission_;
   set_levels();
   observed_ = 0;
-  change_filtered_ = 0;
+  change_filtered_ = {1, 0, 0};
   return MissionReport{declared_};
 }
 

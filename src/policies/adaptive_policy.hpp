@@ -12,8 +12,8 @@
 //    same hour (a two-state hidden Markov chain over POIs, exact forward-backward), and during a
 //    mission today's results join that chain's forward message for the POIs ahead;
 //  - during a mission a second hidden chain over the visits says whether the world has changed
-//    (a change swaps the cell's class); it is filtered after every result (observe) and moves p̂
-//    of the POIs ahead within the same mission;
+//    (a change swaps the cell's class): not, locally (a few POIs in a row) or globally; it is
+//    filtered after every result (observe) and moves p̂ of the POIs ahead within the same mission;
 //  - decisions minimise the posterior expected cost: go iff go_pays(E[p | everything known]);
 //  - after the mission the change chain is smoothed; every visited POI's cells are swapped with
 //    their smoothed change probability; a smoothed probability above a threshold declares a
@@ -42,6 +42,10 @@ struct AdaptiveConfig {
   double change_hazard_visit = 0.0005;
   // Probability that the POI after a changed one has changed too.
   double change_persistence = 0.98;
+  // A local change (a few POIs in a row, as a column of `moving`): the probability that one
+  // starts at a POI, and that the POI after a locally changed one has changed too.
+  double local_change_hazard = 0.001;
+  double local_change_persistence = 0.7;
   // A mission declares a change when the smoothed P(changed) reaches this at some POI.
   double declare_threshold = 0.99;
   // λ: the levels' evidence weighs λ^k after k more missions.
@@ -123,13 +127,17 @@ class AdaptivePolicy final : public Policy {
   double today_forward_ = 0.5;
   int today_poi_ = -1;
   int today_hour_ = -1;
-  // The change chain of this mission.
-  double change_filtered_ = 0;  // P(changed at the last observed POI | results so far)
+  // The change chain of this mission: P(unchanged, local change, global change) at a visit.
+  using ChangeState = std::array<double, 3>;
+  ChangeState predict_change(const ChangeState& filtered) const;
+  ChangeState first_change_prior() const;
+  ChangeState change_filtered_{};  // at the last observed POI, given the results so far
   int observed_ = 0;
   std::vector<VisitOutcome> today_;
-  std::vector<double> change_predicted_;  // per visit, before its result
-  std::vector<double> change_after_;      // per visit, after its result
-  std::vector<double> smoothed_;          // scratch of end_mission
+  std::vector<ChangeState> change_after_;  // per visit, after its result
+  // Per visit, the result's likelihood if the cell is as the history says and if it swapped.
+  std::vector<std::array<double, 2>> change_likelihood_;
+  std::vector<double> smoothed_;  // scratch of end_mission: P(changed at visit k | today)
   bool declared_ = false;
   // The mission hazard's evidence: changes at a mission's first POI (smoothed) and missions.
   double change_starts_ = 0;

@@ -141,6 +141,19 @@ const st::Schema<AdaptiveConfig>& adaptive_settings() {
                                  "Adaptive: probability that the POI after a changed one changed "
                                  "too"),
                      &AdaptiveConfig::change_persistence),
+          // 0 allowed: no local changes (the model of the stores before schema version 7).
+          st::number(st::Info{.name = "local_change_hazard",
+                              .option = "--local-change-hazard",
+                              .description = "Adaptive: prior probability that a local change "
+                                             "(a few POIs in a row) starts at a POI",
+                              .min = 0,
+                              .max = 1,
+                              .max_open = true},
+                     &AdaptiveConfig::local_change_hazard),
+          st::number(probability("local_change_persistence", "--local-change-persistence",
+                                 "Adaptive: probability that the POI after a locally changed one "
+                                 "changed too"),
+                     &AdaptiveConfig::local_change_persistence),
           st::number(probability("declare_threshold", "--declare-threshold",
                                  "Adaptive: smoothed P(changed) at which a mission declares a "
                                  "change"),

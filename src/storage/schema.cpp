@@ -136,6 +136,12 @@ void migrate_to_v6(SQLite::Database& db, const Settings* created) {
   add_adaptive_columns(db, 6, created);
 }
 
+// The adaptive policy's local changes: local_change_hazard (0 for an older store, whose change
+// chain knew only global changes) and local_change_persistence.
+void migrate_to_v7(SQLite::Database& db, const Settings* created) {
+  add_adaptive_columns(db, 7, created);
+}
+
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (target < 1 || target > kSchemaVersion)
     throw std::logic_error(fmt::format("no schema version {}", target));
@@ -161,6 +167,7 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (version < 4 && target >= 4) migrate_to_v4(db);
   if (version < 5 && target >= 5) migrate_to_v5(db, created ? &settings : nullptr);
   if (version < 6 && target >= 6) migrate_to_v6(db, created ? &settings : nullptr);
+  if (version < 7 && target >= 7) migrate_to_v7(db, created ? &settings : nullptr);
   transaction.commit();
 }
 

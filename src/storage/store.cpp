@@ -50,6 +50,7 @@ bool is_adaptive_setting(const std::string& name) {
 int column_since(const std::string& name) {
   if (name == "policy") return 3;
   if (name == "change_prior_count") return 6;
+  if (name == "local_change_hazard" || name == "local_change_persistence") return 7;
   return is_adaptive_setting(name) ? 5 : 1;
 }
 
@@ -59,6 +60,7 @@ const policies::AdaptiveConfig& adaptive_as_flown_before() {
     c.cell_switch = 0.01;
     c.change_hazard_mission = 0.002;
     c.change_prior_count = 1e15;
+    c.local_change_hazard = 0;  // no local changes before schema version 7
     return c;
   }();
   return flown;

@@ -38,8 +38,8 @@ namespace staygo::storage {
 struct Settings : policies::LearnerSettings {
   // learned | adaptive: the policies that learn from a store (schema version 3 on).
   policies::PolicyKind policy = policies::PolicyKind::learned;
-  // The adaptive policy's settings (schema version 5 on, change_prior_count 6 on; a setting an
-  // older store has no column for: adaptive_as_flown_before()).
+  // The adaptive policy's settings (schema version 5 on, change_prior_count 6 on, the local
+  // changes' two 7 on; a setting an older store has no column for: adaptive_as_flown_before()).
   policies::AdaptiveConfig adaptive;
 
   bool operator==(const Settings&) const = default;
@@ -49,11 +49,12 @@ const settings::Schema<Settings>& store_settings();
 // Whether a store setting is one of the adaptive policy's (a column since schema version 5).
 bool is_adaptive_setting(const std::string& name);
 // The schema version whose settings table first has the column of a setting (1 for the
-// learner's, 3 for policy, 5 or 6 for the adaptive policy's).
+// learner's, 3 for policy, 5, 6 or 7 for the adaptive policy's).
 int column_since(const std::string& name);
 // The adaptive settings an older store was flown with where it has no column for them: the
 // defaults of the builds before schema version 6 (cell_switch 0.01, change_hazard_mission
-// 0.002) and change_prior_count 1e15, i.e. a hazard that is never learnt, as those builds did.
+// 0.002), change_prior_count 1e15, i.e. a hazard that is never learnt, and
+// local_change_hazard 0 (only global changes), as those builds did.
 const policies::AdaptiveConfig& adaptive_as_flown_before();
 // "tree, H = 12, reset1, opT = 1800 s", or "adaptive" with the settings that differ from the
 // declared defaults ("adaptive (cell_switch 0.05)").
@@ -79,8 +80,9 @@ struct MissionRecord {
 // settings.policy: learned for every older store), 4 (adds a checksum to every mission and
 // to the settings; storage/rows.hpp), 5 (adds the adaptive policy's settings: for every older
 // store the values it flew the adaptive policy with, adaptive_as_flown_before()) and 6 (adds
-// change_prior_count: 1e15 for every older store, whose hazard was never learnt).
-inline constexpr int kSchemaVersion = 6;
+// change_prior_count: 1e15 for every older store, whose hazard was never learnt) and 7 (adds
+// local_change_hazard, 0 for every older store, and local_change_persistence).
+inline constexpr int kSchemaVersion = 7;
 
 enum class OpenMode {
   create_if_missing,  // read-write: creates a new store, migrates an older one

@@ -230,7 +230,7 @@ TEST_F(CliTest, AdaptiveOptionsReachThePolicyAndTheStore) {
   const auto other = staygo(dir, campaign + " --cell-switch 0.2 --change-hazard-visit 0.02");
   ASSERT_EQ(other.status, 0) << other.err;
   EXPECT_NE(defaults.out, other.out) << "the options did not reach the policy";
-  const auto again = staygo(dir, campaign + " --cell-switch 0.01");  // the default, given
+  const auto again = staygo(dir, campaign + " --cell-switch 0.015");  // the default, given
   EXPECT_EQ(again.out, defaults.out);
 
   const std::vector<std::string> commands{

@@ -50,6 +50,7 @@ AdaptiveConfig pinned_config() {
   c.cell_switch = 0;
   c.change_hazard_mission = 1e-13;
   c.change_hazard_visit = 1e-13;
+  c.local_change_hazard = 0;
   c.neighbour_switch = 0.2;
   c.level_prior_count = 1e13;
   return c;
@@ -160,9 +161,10 @@ TEST(AdaptivePolicy, AMissionThatContradictsItChangesTheDecisionsAheadAndDeclare
   EXPECT_FALSE(agreeing_report.memory_reset);
   // The first POI is decided before any result; a few results later the decisions flip, for
   // the rest of the low half and for the whole high half ahead. (POI 25, next to the boundary,
-  // has an ambiguous history on this trace: P(high) = 0.60, so either decision is near Bayes.)
+  // has an ambiguous history on this trace: P(high) = 0.73, so either decision is near Bayes.)
   EXPECT_EQ(changed[0], Decision::go);
-  EXPECT_NEAR(policy.high_class_probability(25, 8), 0.5, 0.15);
+  EXPECT_GT(policy.high_class_probability(25, 8), 0.2);
+  EXPECT_LT(policy.high_class_probability(25, 8), 0.8);
   for (int poi = 10; poi <= 24; ++poi)
     EXPECT_EQ(changed[static_cast<std::size_t>(poi - 1)], Decision::wait) << "poi " << poi;
   for (int poi = 26; poi <= 50; ++poi)
@@ -202,10 +204,13 @@ TEST(AdaptivePolicy, LearnsTheMissionHazardFromTheChangesItSees) {
   prior_only.begin_mission({&plan, quiet, 0, kStart, 10});
   const double a = learning.change_prior_count;
   const double h0 = learning.change_hazard_mission;
+  // P(changed at the first POI) = g + q (1 - g): the global hazard g and a local change's q.
+  const double q = learning.local_change_hazard;
+  const auto with_local = [q](double global) { return global + q * (1 - global); };
   // Nothing changed: the hazard has fallen below its prior mean, to a h0 / (a + 15) and a hair.
-  EXPECT_NEAR(policy.change_probability(), a * h0 / (a + quiet), 1e-3);
-  EXPECT_LT(policy.change_probability(), h0);
-  EXPECT_NEAR(prior_only.change_probability(), h0, 1e-12);
+  EXPECT_NEAR(policy.change_probability(), with_local(a * h0 / (a + quiet)), 1e-3);
+  EXPECT_LT(policy.change_probability(), with_local(h0));
+  EXPECT_NEAR(prior_only.change_probability(), with_local(h0), 1e-12);
   // Every mission from here on swaps the world (every result says so, from the first POI).
   std::vector<bool> swapped;
   for (int poi = 1; poi <= 50; ++poi) swapped.push_back(poi <= 25);
@@ -221,11 +226,69 @@ TEST(AdaptivePolicy, LearnsTheMissionHazardFromTheChangesItSees) {
   }
   policy.begin_mission({&plan, quiet + flips, 0, kStart, 10});
   prior_only.begin_mission({&plan, quiet + flips, 0, kStart, 10});
-  // Each flip's first POI is a change with smoothed probability ~1.
-  EXPECT_NEAR(policy.change_probability(), (a * h0 + flips) / (a + quiet + flips), 0.01);
-  EXPECT_NEAR(prior_only.change_probability(), h0, 1e-12);
+  // Each flip's first POI is a (global) change with smoothed probability ~1.
+  EXPECT_NEAR(policy.change_probability(), with_local((a * h0 + flips) / (a + quiet + flips)),
+              0.01);
+  EXPECT_NEAR(prior_only.change_probability(), with_local(h0), 1e-12);
   // On the last flip the learning policy stopped going in the (now high) low half sooner.
   EXPECT_LT(first_swapped_decision(learnt_last), first_swapped_decision(prior_last));
+}
+
+// A run of POIs that changed (a column of `moving`) is a local change: the change chain's local
+// state explains it, acts on it while it lasts and re-learns those POIs, without taking the
+// world for changed. The global-only chain (local_change_hazard 0, the model of the stores
+// before schema version 7) is the second method the test compares with.
+TEST(AdaptivePolicy, ARunOfChangedPoisIsALocalChange) {
+  const auto plan = line_plan(50);
+  AdaptiveConfig global_only;
+  global_only.local_change_hazard = 0;
+  AdaptivePolicy local_policy;
+  AdaptivePolicy global_policy(global_only);
+  SplitMix64 rng(11);
+  for (int day = 0; day < 15; ++day) {
+    const auto events = draw_day(rng, false);
+    fly(local_policy, plan, day, events);
+    fly(global_policy, plan, day, events);
+  }
+  // Day 15: POIs 10-14 of the low half have turned high (an event at each); every other result
+  // is as the history says (no event in the low half, events at 3 of 5 high POIs).
+  std::vector<bool> events(50, false);
+  for (int poi = 10; poi <= 14; ++poi) events[static_cast<std::size_t>(poi - 1)] = true;
+  for (int poi = 26; poi <= 50; ++poi) events[static_cast<std::size_t>(poi - 1)] = poi % 5 < 3;
+  MissionReport local_report;
+  MissionReport global_report;
+  const auto local_decisions = fly(local_policy, plan, 15, events, &local_report);
+  const auto global_decisions = fly(global_policy, plan, 15, events, &global_report);
+  // In the mission: both wait once the run of events says so; the local change ends with the
+  // run, so the policy goes again at POI 17, where the global chain, which expects a change to
+  // last (persistence 0.98), still waits.
+  for (int poi = 1; poi <= 13; ++poi)
+    EXPECT_EQ(local_decisions[static_cast<std::size_t>(poi - 1)], Decision::go) << "poi " << poi;
+  EXPECT_EQ(local_decisions[13], Decision::wait);
+  EXPECT_EQ(local_decisions[16], Decision::go);
+  EXPECT_EQ(global_decisions[16], Decision::wait);
+  for (int poi = 18; poi <= 25; ++poi)
+    EXPECT_EQ(local_decisions[static_cast<std::size_t>(poi - 1)], Decision::go) << "poi " << poi;
+  // Neither declares a change of the world.
+  EXPECT_FALSE(local_report.memory_reset);
+  EXPECT_FALSE(global_report.memory_reset);
+  // After it, POIs 10-14 are high for the local model; the global chain, which could explain the
+  // run only as a change of the whole world that ended at once (probability 1 - 0.98), half
+  // believes it. The POIs around the run, and the high half, keep their class in both.
+  local_policy.begin_mission({&plan, 16, 0, kStart, 10});
+  global_policy.begin_mission({&plan, 16, 0, kStart, 10});
+  for (int poi = 10; poi <= 14; ++poi) {
+    EXPECT_GT(local_policy.high_class_probability(poi, 8), 0.9) << "poi " << poi;
+    EXPECT_LT(global_policy.high_class_probability(poi, 8), 0.8) << "poi " << poi;
+  }
+  for (int poi = 1; poi <= 50; ++poi) {
+    if (poi >= 9 && poi <= 15) continue;  // the run and the POI on each side of it
+    const double p = local_policy.high_class_probability(poi, 8);
+    if (poi <= 25)
+      EXPECT_LT(p, 0.15) << "poi " << poi;
+    else
+      EXPECT_GT(p, 0.95) << "poi " << poi;
+  }
 }
 
 TEST(AdaptivePolicy, DecideAndObserveDoNotAllocate) {

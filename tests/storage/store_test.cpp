@@ -287,6 +287,7 @@ TEST(Store, MigratesAVersion4AdaptiveStoreToTheSettingsItWasFlownWith) {
   flown.cell_switch = 0.01;
   flown.change_hazard_mission = 0.002;
   flown.change_prior_count = 1e15;
+  flown.local_change_hazard = 0;
   ASSERT_EQ(adaptive_as_flown_before(), flown);
   OpenOptions read_only;
   read_only.mode = OpenMode::read_only;
@@ -308,7 +309,8 @@ TEST(Store, MigratesAVersion4AdaptiveStoreToTheSettingsItWasFlownWith) {
   EXPECT_EQ(store->settings(), settings);
   EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
   EXPECT_EQ(describe(store->settings()),
-            "adaptive (cell_switch 0.01, change_hazard_mission 0.002, change_prior_count 1e+15)");
+            "adaptive (cell_switch 0.01, change_hazard_mission 0.002, local_change_hazard 0, "
+            "change_prior_count 1e+15)");
 }
 
 // A version-5 store keeps the adaptive settings it recorded and gains change_prior_count 1e15
@@ -340,7 +342,7 @@ TEST(Store, MigratesAVersion5AdaptiveStoreKeepingItsSettings) {
   }
   auto store = Store::open(path);
   ASSERT_TRUE(store) << store.error().message;
-  EXPECT_EQ(store->schema_version(), 6);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
   EXPECT_EQ(store->settings().adaptive.cell_switch, 0.05);
   EXPECT_EQ(store->settings().adaptive.change_hazard_visit, 0.003);
@@ -352,6 +354,53 @@ TEST(Store, MigratesAVersion5AdaptiveStoreKeepingItsSettings) {
     raw.exec("UPDATE settings SET change_prior_count = 30");
   }
   // The checksum covers the new column: an edit behind the store's back is a problem.
+  OpenOptions check;
+  check.mode = OpenMode::read_only;
+  auto edited = Store::open(path, check);
+  ASSERT_TRUE(edited) << edited.error().message;
+  EXPECT_FALSE(edited->problems().empty());
+}
+
+// A version-6 store keeps its settings and gains the local changes' columns: hazard 0 (its
+// change chain knew only global changes, so its decisions stay as they were) and the declared
+// persistence; the settings checksum covers both.
+TEST(Store, MigratesAVersion6AdaptiveStoreWithoutLocalChanges) {
+  TempDir dir;
+  const auto path = dir.file("v6.db");
+  Settings settings;
+  settings.policy = policies::PolicyKind::adaptive;
+  settings.adaptive.change_prior_count = 7;
+  {
+    SQLite::Database db(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    schema::migrate(db, 6, settings);
+    ASSERT_EQ(schema::user_version(db), 6);
+    ASSERT_FALSE(db.execAndGet("SELECT count(*) FROM pragma_table_info('settings') WHERE "
+                               "name = 'local_change_hazard'")
+                     .getInt());
+  }
+  OpenOptions read_only;
+  read_only.mode = OpenMode::read_only;
+  {
+    auto old = Store::open(path, read_only);
+    ASSERT_TRUE(old) << old.error().message;
+    EXPECT_EQ(old->schema_version(), 6);
+    EXPECT_TRUE(old->problems().empty()) << old->problem_summary();
+    EXPECT_EQ(old->settings().adaptive.local_change_hazard, 0);
+    EXPECT_EQ(old->settings().adaptive.change_prior_count, 7);
+  }
+  auto store = Store::open(path);
+  ASSERT_TRUE(store) << store.error().message;
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
+  EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
+  EXPECT_EQ(store->settings().adaptive.change_prior_count, 7);
+  EXPECT_EQ(store->settings().adaptive.local_change_hazard, 0);
+  EXPECT_EQ(store->settings().adaptive.local_change_persistence,
+            policies::AdaptiveConfig{}.local_change_persistence);
+  store = Error{"closed"};
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("UPDATE settings SET local_change_hazard = 0.001");
+  }
   OpenOptions check;
   check.mode = OpenMode::read_only;
   auto edited = Store::open(path, check);
