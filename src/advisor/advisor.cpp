@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -342,6 +343,42 @@ Expected<MissionSummary> Advisor::end_mission(double end_clock_s) {
 }
 
 void Advisor::abandon_mission() { impl_->open = false; }
+
+Expected<AbandonedSummary> Advisor::abandon_mission(const Error& why, double end_clock_s) {
+  auto& s = *impl_;
+  if (!s.open) return Error{"no mission begun: call begin_mission() first"};
+  s.open = false;
+  AbandonedMission record;
+  record.plan_name = s.plan.name;
+  record.fingerprint = s.plan_fingerprint;
+  record.day = s.context.day;
+  record.stream = s.context.stream;
+  record.start_clock_s = s.context.start_clock_s;
+  const double last_s = s.visits.empty() ? s.context.start_clock_s : s.visits.back().clock_s;
+  record.end_clock_s = std::isfinite(end_clock_s) ? std::max(end_clock_s, last_s) : last_s;
+  record.poi_count = static_cast<std::int64_t>(s.plan.poi_count());
+  record.code = why.code;
+  // One line: a message that carries a line break (a process's output) keeps its words.
+  record.reason = why.message;
+  for (char& c : record.reason)
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+  record.visits = s.visits;
+  auto id = s.store.insert_abandoned(record);
+  // Not learned from: back to the policy of the complete missions (the adaptive policy
+  // observed these results in flight).
+  auto restored = s.replay();
+  if (!id) {
+    if (!restored)
+      return Error{id.error().code, id.error().message + "; then " + restored.error().message};
+    return id.error();
+  }
+  if (!restored) return restored.error();
+  return AbandonedSummary{*id, record.day, record.visits.size(), record.code};
+}
+
+Expected<std::vector<AbandonedMission>> Advisor::abandoned_missions() const {
+  return impl_->store.abandoned_missions();
+}
 
 Expected<MissionSummary> Advisor::record_log(const sim::MissionLog& log, const mission::Plan& plan,
                                              const std::string& source) {

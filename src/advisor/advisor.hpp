@@ -75,6 +75,13 @@ struct MissionSummary {
   bool reset = false;  // the detector fired: the memory now holds this mission only
 };
 
+struct AbandonedSummary {
+  std::int64_t id = 0;  // in the store's abandoned missions
+  int day = 0;
+  std::size_t visits = 0;  // the results it had when it ended
+  ErrorCode code = ErrorCode::internal;
+};
+
 class Advisor {
  public:
   // Opens (or creates) the store and replays its missions. Errors name the file.
@@ -108,7 +115,17 @@ class Advisor {
   // Every POI must have been recorded. On failure the store and the memory are unchanged and
   // the mission stays open (record_visit / end_mission may be retried, or abandon_mission()).
   Expected<MissionSummary> end_mission(double end_clock_s);
+  // Closes the open mission recording nothing (advise's look-ahead, a mission never flown).
   void abandon_mission();
+  // Closes the open mission as abandoned (fly ended it without completing it: `why` is the
+  // executor's error, its code and one-line message): recorded in the store with its start, the
+  // clock it ended at (`end_clock_s`, at least the last recorded visit's), and the results
+  // recorded so far, in one transaction. It is not learned from: the policy is rebuilt from the
+  // stored complete missions, so the next mission is decided exactly as if this one had never
+  // begun (the adaptive policy has already seen its results in flight). A failed write is the
+  // error; the mission is closed either way.
+  Expected<AbandonedSummary> abandon_mission(const Error& why, double end_clock_s);
+  Expected<std::vector<AbandonedMission>> abandoned_missions() const;
 
   // A whole mission log (staygo record): checked against the plan and the store, then closed
   // as end_mission does. `source` names the log in errors.

@@ -302,7 +302,9 @@ const Registration registration{
           ->capture_default_str();
       app.add_option("--db", o->db,
                      "Experience store (SQLite): the learned policy's memory; the flown mission "
-                     "is recorded in it");
+                     "is recorded in it (one that does not complete as an abandoned mission, "
+                     "with its error code and reason, listed by 'staygo history' and never "
+                     "learned from)");
       app.add_option("--process", o->process,
                      "Processing per POI: shell command (env STAYGO_POI, STAYGO_HOUR, "
                      "STAYGO_CLOCK); exit 0 = no event, 1 = event, other = failure");

@@ -4,6 +4,7 @@
 // with a code a caller can branch on without reading the text (as MAVSDK's `enum class
 // Result`). Broken invariants are not errors: they stop the program (assert or
 // std::logic_error).
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -24,7 +25,7 @@ enum class ErrorCode {
   link_lost,        // the link closed or went silent during a mission
   vehicle_refused,  // the autopilot refused a command or mode, or disarmed in flight
   pilot_override,   // someone else (the pilot, another GCS) switched the vehicle's mode
-  internal,         // a failure that is a bug in staygo
+  internal,         // a failure that is a bug in staygo (keep it the last: error_code_named)
 };
 
 constexpr std::string_view to_string(ErrorCode code) {
@@ -55,6 +56,13 @@ constexpr std::string_view to_string(ErrorCode code) {
       return "internal";
   }
   return "unknown";
+}
+
+// The code named `text` (to_string's words), as a store reads a recorded code back.
+constexpr std::optional<ErrorCode> error_code_named(std::string_view text) {
+  for (int c = 0; c <= static_cast<int>(ErrorCode::internal); ++c)
+    if (to_string(static_cast<ErrorCode>(c)) == text) return static_cast<ErrorCode>(c);
+  return std::nullopt;
 }
 
 struct Error {

@@ -306,6 +306,8 @@ class LinkedVehicle {
         start_clock_s_(start_clock_s) {}
 
   bool ok() const { return status_.has_value(); }
+  // The mission clock now (the start clock before the takeoff command was accepted).
+  double clock_now() const { return took_off_ ? clock_of(link_.now_s()) : start_clock_s_; }
   const Status& status() const { return status_; }
   bool airborne() const { return airborne_; }
 
@@ -354,6 +356,7 @@ class LinkedVehicle {
   double start_clock_s_;
   Status status_ = Ok{};
   bool airborne_ = false;
+  bool took_off_ = false;
   double v0_ = 0;  // vehicle time of the takeoff command
   Eigen::Vector3d ground_ = Eigen::Vector3d::Zero();
   Leg leg_;
@@ -459,6 +462,7 @@ double LinkedVehicle::take_off(double command_clock_s) {
     return command_clock_s;
   }
   airborne_ = true;
+  took_off_ = true;
   v0_ = takeoff->command_s;
   ground_ = takeoff->ground_ned_m;
   return clock_of(takeoff->at_altitude_s);
@@ -573,6 +577,7 @@ MissionExecutor::MissionExecutor(VehicleLink& link, const sim::MissionSetup& set
 
 Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Processing& processing,
                                                   const FlightRequest& request) {
+  stopped_clock_s_ = request.start_clock_s;
   if (auto valid = validate(options_); !valid) return valid.error();
   const sim::MissionRequest mission{request.start_clock_s, request.day, request.stream, true};
   policy.begin_mission(sim::mission_context(setup_, mission));
@@ -582,6 +587,7 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
   sim::MissionFlow<LinkedVehicle&> flow(setup_, vehicle, mission, result);
   const auto observe = [&](const policies::VisitOutcome& visit) { policy.observe(visit); };
   while (!flow.done()) flow.apply(policy.decide(flow.visit()), observe);
+  stopped_clock_s_ = vehicle.clock_now();
   if (const Status& s = vehicle.status(); !s) {
     processing.cancel();
     if (s.error().code == ErrorCode::pilot_override) {

@@ -22,7 +22,9 @@
 //
 // Failures (link lost, a command refused twice, a phase timing out, the vehicle leaving
 // GUIDED or disarming in flight, processing failing) abort: in the air BRAKE, then RTL; on
-// the ground armed: disarm. fly() then returns the error; the caller stores nothing.
+// the ground armed: disarm. A mode set by someone else (pilot_override) is respected: no BRAKE,
+// no RTL. fly() then returns the error; fly_and_record (recorded_flight.hpp) records the mission
+// as abandoned.
 #include <functional>
 #include <optional>
 #include <string>
@@ -101,12 +103,17 @@ class MissionExecutor {
   // called, not end_mission.
   Expected<sim::MissionResult> fly(policies::Policy& policy, Processing& processing,
                                    const FlightRequest& request);
+  // The mission clock when the last fly() returned: the start clock plus the vehicle time since
+  // the accepted NAV_TAKEOFF (the start clock if the takeoff did not complete). The moment an
+  // abandoned mission ended.
+  double stopped_clock_s() const { return stopped_clock_s_; }
 
  private:
   VehicleLink& link_;
   const sim::MissionSetup& setup_;
   ExecutorOptions options_;
   Logger log_;
+  double stopped_clock_s_ = 0;
 };
 
 // Shared by the executor and calibration: GUIDED, telemetry rates, arm, takeoff.

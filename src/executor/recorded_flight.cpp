@@ -23,10 +23,26 @@ void AdvisorPolicy::observe(const policies::VisitOutcome& visit) {
 
 namespace {
 
+// The mission ends without being stored whole: with an advisor it is recorded as an abandoned
+// mission (its code, reason and results so far; not learned from), and the line says so.
 Expected<RecordedFlight> failed(storage::Advisor* advisor, const Logger& log, const Error& error,
-                                const std::string& line) {
-  if (advisor) advisor->abandon_mission();
-  log(line);
+                                const std::string& what, double stopped_clock_s) {
+  const std::string prefix = what.empty() ? std::string() : what + ": ";
+  if (!advisor) {
+    log(prefix + "nothing was recorded");
+    return error;
+  }
+  auto abandoned = advisor->abandon_mission(error, stopped_clock_s);
+  if (!abandoned) {
+    log(fmt::format("{}store {}: {}; nothing was recorded", prefix, advisor->path(),
+                    abandoned.error().message));
+    return error;
+  }
+  log(
+      fmt::format("{}{}: recorded in the store {} as abandoned mission {} (day {}, {} of its "
+                  "results; not learned from)",
+                  prefix, to_string(error.code), advisor->path(), abandoned->id, abandoned->day,
+                  abandoned->visits));
   return error;
 }
 
@@ -42,7 +58,7 @@ Expected<RecordedFlight> fly_and_record(MissionExecutor& executor, Processing& p
   policies::Policy& policy = advisor_policy ? *advisor_policy : *decider.own;
 
   auto flown = executor.fly(policy, processing, request);
-  if (!flown) return failed(decider.advisor, log, flown.error(), "nothing was recorded");
+  if (!flown) return failed(decider.advisor, log, flown.error(), "", executor.stopped_clock_s());
   RecordedFlight out{std::move(*flown), std::nullopt};
   if (!decider.advisor) {
     decider.own->end_mission({request.day, out.result.start_clock_s, out.result.mission_time_s,
@@ -51,15 +67,16 @@ Expected<RecordedFlight> fly_and_record(MissionExecutor& executor, Processing& p
   }
   if (!advisor_policy->status()) {
     const Error& e = advisor_policy->status().error();
-    return failed(decider.advisor, log, e,
-                  fmt::format("advisor: {}; nothing was recorded", e.message));
+    return failed(decider.advisor, log, e, fmt::format("advisor: {}", e.message),
+                  out.result.end_clock_s);
   }
   // Every visit was recorded in flight (AdvisorPolicy::observe).
   auto summary = decider.advisor->end_mission(out.result.end_clock_s);
   if (!summary)
     return failed(decider.advisor, log, summary.error(),
-                  fmt::format("store {}: {}; nothing was recorded", decider.advisor->path(),
-                              summary.error().message));
+                  fmt::format("store {}: {}; not recorded as a mission", decider.advisor->path(),
+                              summary.error().message),
+                  out.result.end_clock_s);
   log(fmt::format("recorded mission {} (day {}) in {}{}", summary->id, summary->day,
                   decider.advisor->path(),
                   summary->reset ? "; anomaly: the memory was reset to this mission" : ""));

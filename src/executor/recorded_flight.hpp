@@ -2,7 +2,9 @@
 // One mission flown and recorded (`staygo fly`): the policy is the store's advisor or a policy
 // of its own. With the advisor every result is recorded as it arrives (so the adaptive policy
 // learns in flight, as in the simulator) and the mission is closed in one store transaction
-// after landing; after any failure (the flight, the advisor, the store) nothing is recorded.
+// after landing; after any failure (the flight, the advisor, the store) the mission is recorded
+// as an abandoned mission instead (storage::AbandonedMission: the error's code and message, the
+// results so far), which the policy never learns from.
 #include <optional>
 
 #include "advisor/advisor.hpp"
@@ -43,8 +45,10 @@ struct Decider {
   policies::Policy* own = nullptr;
 };
 
-// Flies the mission and records it. Failures are logged (a line ending "nothing was
-// recorded"), the advisor's mission abandoned, and returned.
+// Flies the mission and records it. On a failure the advisor's mission is recorded as
+// abandoned and one line says so ("pilot_override: recorded in the store F as abandoned mission
+// N ..."; "... nothing was recorded" when that write failed or there is no store); the
+// failure is returned.
 Expected<RecordedFlight> fly_and_record(MissionExecutor& executor, Processing& processing,
                                         const FlightRequest& request, const Decider& decider,
                                         const Logger& log);

@@ -70,6 +70,62 @@ std::pair<Settings, std::vector<std::string>> settings_of(const SettingsRow& row
   return out;
 }
 
+namespace {
+
+VisitRow visit_row(SQLite::Statement& v) {
+  VisitRow visit;
+  visit.poi = v.getColumn(1).getInt64();
+  visit.clock_s = v.getColumn(2).getDouble();
+  visit.hour = v.getColumn(3).getInt64();
+  visit.decision = v.getColumn(4).getString();
+  visit.event = v.getColumn(5).getInt64();
+  visit.gain_s = v.getColumn(6).getDouble();
+  visit.penalty_s = v.getColumn(7).getDouble();
+  return visit;
+}
+
+void read_abandoned(SQLite::Database& db, StoredRows& out) {
+  SQLite::Statement m(db,
+                      "SELECT id, plan_name, fingerprint, day, stream, start_clock_s, end_clock_s, "
+                      "poi_count, visit_count, code, reason, recorded_at, checksum FROM "
+                      "abandoned_missions ORDER BY id");
+  std::map<std::int64_t, std::size_t> index;
+  while (m.executeStep()) {
+    AbandonedRow r;
+    r.id = m.getColumn(0).getInt64();
+    r.plan_name = m.getColumn(1).getString();
+    r.fingerprint = m.getColumn(2).getString();
+    r.day = m.getColumn(3).getInt64();
+    r.stream = m.getColumn(4).getInt64();
+    r.start_clock_s = m.getColumn(5).getDouble();
+    r.end_clock_s = m.getColumn(6).getDouble();
+    r.poi_count = m.getColumn(7).getInt64();
+    r.visit_count = m.getColumn(8).getInt64();
+    r.code = m.getColumn(9).getString();
+    r.reason = m.getColumn(10).getString();
+    r.recorded_at = m.getColumn(11).getString();
+    if (!m.getColumn(12).isNull()) r.checksum = m.getColumn(12).getInt64();
+    index[r.id] = out.abandoned.size();
+    out.abandoned.push_back(std::move(r));
+  }
+  SQLite::Statement v(db,
+                      "SELECT abandoned_id, poi, clock_s, hour, decision, event, gain_s, penalty_s "
+                      "FROM abandoned_visits ORDER BY abandoned_id, poi");
+  while (v.executeStep()) {
+    const auto id = v.getColumn(0).getInt64();
+    const auto at = index.find(id);
+    if (at == index.end()) {
+      auto& orphans = out.abandoned_orphans;
+      if (orphans.empty() || orphans.back().first != id) orphans.emplace_back(id, 0);
+      ++orphans.back().second;
+      continue;
+    }
+    out.abandoned[at->second].visits.push_back(visit_row(v));
+  }
+}
+
+}  // namespace
+
 StoredRows read_rows(SQLite::Database& db, int version) {
   StoredRows out;
   // One read transaction, so a concurrent writer cannot slip a mission in between the two
@@ -116,19 +172,34 @@ StoredRows read_rows(SQLite::Database& db, int version) {
       ++out.orphans.back().second;
       continue;
     }
-    VisitRow visit;
-    visit.poi = v.getColumn(1).getInt64();
-    visit.clock_s = v.getColumn(2).getDouble();
-    visit.hour = v.getColumn(3).getInt64();
-    visit.decision = v.getColumn(4).getString();
-    visit.event = v.getColumn(5).getInt64();
-    visit.gain_s = v.getColumn(6).getDouble();
-    visit.penalty_s = v.getColumn(7).getDouble();
-    out.missions[at->second].visits.push_back(std::move(visit));
+    out.missions[at->second].visits.push_back(visit_row(v));
   }
+  if (version >= 7) read_abandoned(db, out);
   if (snapshot) snapshot->commit();
   return out;
 }
+
+namespace {
+
+VisitRow visit_row_of(const policies::VisitOutcome& v) {
+  return {
+      v.poi,           v.clock_s, v.hour,     v.decision == policies::Decision::go ? "go" : "wait",
+      v.event ? 1 : 0, v.gain_s,  v.penalty_s};
+}
+
+policies::VisitOutcome visit_of(const VisitRow& v) {
+  policies::VisitOutcome visit;
+  visit.poi = static_cast<int>(v.poi);
+  visit.clock_s = v.clock_s;
+  visit.hour = static_cast<int>(v.hour);
+  visit.decision = v.decision == "go" ? policies::Decision::go : policies::Decision::wait;
+  visit.event = v.event != 0;
+  visit.gain_s = v.gain_s;
+  visit.penalty_s = v.penalty_s;
+  return visit;
+}
+
+}  // namespace
 
 MissionRow row_of(const MissionRecord& m, std::int64_t id, const std::string& recorded_at) {
   MissionRow r;
@@ -143,12 +214,43 @@ MissionRow row_of(const MissionRecord& m, std::int64_t id, const std::string& re
   r.recorded_at = recorded_at;
   r.visit_count = static_cast<std::int64_t>(m.visits.size());
   r.stream = static_cast<std::int64_t>(m.stream);
-  for (const auto& v : m.visits) {
-    r.visits.push_back({v.poi, v.clock_s, v.hour,
-                        v.decision == policies::Decision::go ? "go" : "wait", v.event ? 1 : 0,
-                        v.gain_s, v.penalty_s});
-  }
+  for (const auto& v : m.visits) r.visits.push_back(visit_row_of(v));
   return r;
+}
+
+AbandonedRow row_of(const AbandonedMission& m, std::int64_t id, const std::string& recorded_at) {
+  AbandonedRow r;
+  r.id = id;
+  r.plan_name = m.plan_name;
+  r.fingerprint = m.fingerprint;
+  r.day = m.day;
+  r.stream = static_cast<std::int64_t>(m.stream);
+  r.start_clock_s = m.start_clock_s;
+  r.end_clock_s = m.end_clock_s;
+  r.poi_count = m.poi_count;
+  r.visit_count = static_cast<std::int64_t>(m.visits.size());
+  r.code = std::string(to_string(m.code));
+  r.reason = m.reason;
+  r.recorded_at = recorded_at;
+  for (const auto& v : m.visits) r.visits.push_back(visit_row_of(v));
+  return r;
+}
+
+AbandonedMission record_of(const AbandonedRow& r) {
+  AbandonedMission m;
+  m.id = r.id;
+  m.plan_name = r.plan_name;
+  m.fingerprint = r.fingerprint;
+  m.day = static_cast<int>(r.day);
+  m.stream = static_cast<std::uint64_t>(r.stream);
+  m.start_clock_s = r.start_clock_s;
+  m.end_clock_s = r.end_clock_s;
+  m.poi_count = r.poi_count;
+  m.code = error_code_named(r.code).value_or(ErrorCode::internal);
+  m.reason = r.reason;
+  m.recorded_at = r.recorded_at;
+  for (const auto& v : r.visits) m.visits.push_back(visit_of(v));
+  return m;
 }
 
 MissionRecord record_of(const MissionRow& r) {
@@ -163,17 +265,7 @@ MissionRecord record_of(const MissionRow& r) {
   m.daily_penalty_s = r.daily_penalty_s;
   m.reset = r.reset != 0;
   m.recorded_at = r.recorded_at;
-  for (const auto& v : r.visits) {
-    policies::VisitOutcome visit;
-    visit.poi = static_cast<int>(v.poi);
-    visit.clock_s = v.clock_s;
-    visit.hour = static_cast<int>(v.hour);
-    visit.decision = v.decision == "go" ? policies::Decision::go : policies::Decision::wait;
-    visit.event = v.event != 0;
-    visit.gain_s = v.gain_s;
-    visit.penalty_s = v.penalty_s;
-    m.visits.push_back(visit);
-  }
+  for (const auto& v : r.visits) m.visits.push_back(visit_of(v));
   return m;
 }
 
@@ -182,6 +274,12 @@ namespace {
 std::uint32_t crc32_of(const std::string& text) {
   return static_cast<std::uint32_t>(
       ::crc32(0L, reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
+}
+
+void append_visits(fmt::memory_buffer& text, const std::vector<VisitRow>& visits) {
+  for (const auto& v : visits)
+    fmt::format_to(std::back_inserter(text), "{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1e", v.poi,
+                   v.clock_s, v.hour, v.decision, v.event, v.gain_s, v.penalty_s);
 }
 
 }  // namespace
@@ -194,9 +292,19 @@ std::uint32_t checksum(const MissionRow& r) {
                  "mission\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1e",
                  r.id, r.plan_name, r.fingerprint, r.day, r.start_clock_s, r.end_clock_s,
                  r.daily_penalty_s, r.reset, r.recorded_at, r.visit_count, r.stream);
-  for (const auto& v : r.visits)
-    fmt::format_to(std::back_inserter(text), "{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1e", v.poi,
-                   v.clock_s, v.hour, v.decision, v.event, v.gain_s, v.penalty_s);
+  append_visits(text, r.visits);
+  return crc32_of(fmt::to_string(text));
+}
+
+// The same canonical text, behind its own tag, so an abandoned row never checks as a mission's.
+std::uint32_t checksum(const AbandonedRow& r) {
+  fmt::memory_buffer text;
+  fmt::format_to(
+      std::back_inserter(text),
+      "abandoned\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1e", r.id,
+      r.plan_name, r.fingerprint, r.day, r.stream, r.start_clock_s, r.end_clock_s, r.poi_count,
+      r.visit_count, r.code, r.reason, r.recorded_at);
+  append_visits(text, r.visits);
   return crc32_of(fmt::to_string(text));
 }
 

@@ -23,6 +23,7 @@ class Database;
 namespace staygo::storage {
 struct Settings;
 struct MissionRecord;
+struct AbandonedMission;
 }  // namespace staygo::storage
 
 namespace staygo::storage::rows {
@@ -53,10 +54,30 @@ struct MissionRow {
   std::vector<VisitRow> visits;          // ordered by POI
 };
 
+// An abandoned mission as stored (schema version 7).
+struct AbandonedRow {
+  std::int64_t id = 0;
+  std::string plan_name;
+  std::string fingerprint;
+  std::int64_t day = 0;
+  std::int64_t stream = 0;
+  double start_clock_s = 0;
+  double end_clock_s = 0;
+  std::int64_t poi_count = 0;
+  std::int64_t visit_count = 0;
+  std::string code;  // ErrorCode's name
+  std::string reason;
+  std::string recorded_at;
+  std::optional<std::int64_t> checksum;
+  std::vector<VisitRow> visits;  // ordered by POI
+};
+
 struct StoredRows {
   std::vector<MissionRow> missions;  // ordered by id
   // Visits whose mission row does not exist (mission id -> count).
   std::vector<std::pair<std::int64_t, std::int64_t>> orphans;
+  std::vector<AbandonedRow> abandoned;  // ordered by id; empty before schema version 7
+  std::vector<std::pair<std::int64_t, std::int64_t>> abandoned_orphans;
 };
 
 // The settings row (id = 1) as stored: every declared setting (store_settings()) under its
@@ -74,7 +95,8 @@ SettingsRow row_of(const Settings& settings);
 // default).
 std::pair<Settings, std::vector<std::string>> settings_of(const SettingsRow& row);
 
-// Reads every mission and visit of a store of schema `version` (1..4) as stored. Throws
+// Reads every mission and visit (and, from version 7, every abandoned mission and its visits)
+// of a store of schema `version` (1..7) as stored. Throws
 // SQLite::Exception.
 StoredRows read_rows(SQLite::Database& db, int version);
 
@@ -83,7 +105,14 @@ MissionRow row_of(const MissionRecord& mission, std::int64_t id, const std::stri
 // The mission as the advisor reads it.
 MissionRecord record_of(const MissionRow& row);
 
+// The abandoned mission as the store writes it, and as the store's API reads it (a code that is
+// not an ErrorCode's name reads as internal; the checks on open report it).
+AbandonedRow row_of(const AbandonedMission& mission, std::int64_t id,
+                    const std::string& recorded_at);
+AbandonedMission record_of(const AbandonedRow& row);
+
 std::uint32_t checksum(const MissionRow& mission);
+std::uint32_t checksum(const AbandonedRow& mission);
 std::uint32_t checksum(const SettingsRow& settings);
 
 }  // namespace staygo::storage::rows

@@ -136,6 +136,41 @@ void migrate_to_v6(SQLite::Database& db, const Settings* created) {
   add_adaptive_columns(db, 6, created);
 }
 
+// The missions `fly` ended without completing, apart from the missions the policy replays (so
+// no query of the experience can take one in by mistake), with the visits known when each
+// ended and a checksum each (rows.hpp). An older store has none: nothing to vouch for.
+void migrate_to_v7(SQLite::Database& db) {
+  db.exec(R"sql(
+    CREATE TABLE abandoned_missions (
+      id            INTEGER PRIMARY KEY,
+      plan_name     TEXT NOT NULL,
+      fingerprint   TEXT NOT NULL,
+      day           INTEGER NOT NULL,
+      stream        INTEGER NOT NULL,
+      start_clock_s REAL NOT NULL,
+      end_clock_s   REAL NOT NULL,   -- when it ended
+      poi_count     INTEGER NOT NULL, -- the plan's POIs
+      visit_count   INTEGER NOT NULL, -- the visits known when it ended (0..poi_count)
+      code          TEXT NOT NULL,    -- the ErrorCode: pilot_override, link_lost, ...
+      reason        TEXT NOT NULL,    -- the one-line message
+      recorded_at   TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+      checksum      INTEGER
+    );
+    CREATE TABLE abandoned_visits (
+      abandoned_id INTEGER NOT NULL REFERENCES abandoned_missions(id) ON DELETE CASCADE,
+      poi        INTEGER NOT NULL CHECK (poi >= 1),
+      clock_s    REAL NOT NULL,
+      hour       INTEGER NOT NULL CHECK (hour BETWEEN 0 AND 23),
+      decision   TEXT NOT NULL CHECK (decision IN ('wait', 'go')),
+      event      INTEGER NOT NULL CHECK (event IN (0, 1)),
+      gain_s     REAL NOT NULL,
+      penalty_s  REAL NOT NULL,
+      PRIMARY KEY (abandoned_id, poi)
+    ) WITHOUT ROWID;
+  )sql");
+  db.exec("PRAGMA user_version = 7");
+}
+
 void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (target < 1 || target > kSchemaVersion)
     throw std::logic_error(fmt::format("no schema version {}", target));
@@ -161,6 +196,7 @@ void migrate(SQLite::Database& db, int target, const Settings& settings) {
   if (version < 4 && target >= 4) migrate_to_v4(db);
   if (version < 5 && target >= 5) migrate_to_v5(db, created ? &settings : nullptr);
   if (version < 6 && target >= 6) migrate_to_v6(db, created ? &settings : nullptr);
+  if (version < 7 && target >= 7) migrate_to_v7(db);
   transaction.commit();
 }
 

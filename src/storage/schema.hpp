@@ -41,5 +41,6 @@ void migrate_to_v4(SQLite::Database& db);
 // nullptr (an older store: the values it was flown with, store.hpp adaptive_as_flown_before()).
 void migrate_to_v5(SQLite::Database& db, const Settings* created);
 void migrate_to_v6(SQLite::Database& db, const Settings* created);
+void migrate_to_v7(SQLite::Database& db);
 
 }  // namespace staygo::storage::schema

@@ -171,17 +171,18 @@ std::string mission_where(std::int64_t id, std::int64_t day, double start_clock_
   return fmt::format("mission {} (day {} starting {})", id, day, format_clock(start_clock_s, 0));
 }
 
-// The checks of one mission's values that need no store (shared by check_new_mission and the
-// checks on open, so a mission the store would refuse is a problem when found stored).
-std::optional<std::string> values_problem(const MissionRecord& m) {
-  if (m.visits.empty()) return "it has no visits";
-  if (m.fingerprint.empty()) return "it names no plan fingerprint";
-  if (!std::isfinite(m.start_clock_s) || !std::isfinite(m.end_clock_s) ||
-      !std::isfinite(m.daily_penalty_s))
-    return "a time is not a number";
-  double clock_s = m.start_clock_s;
-  for (std::size_t i = 0; i < m.visits.size(); ++i) {
-    const auto& v = m.visits[i];
+std::string abandoned_where(std::int64_t id, std::int64_t day, double start_clock_s) {
+  return "abandoned " + mission_where(id, day, start_clock_s);
+}
+
+// The visits of a mission, complete or abandoned: POIs 1..k in order, clock times from the start
+// never going backwards, each hour the hour of its clock, the end after the last visit.
+std::optional<std::string> visits_problem(double start_clock_s, double end_clock_s,
+                                          const std::vector<policies::VisitOutcome>& visits) {
+  if (!std::isfinite(start_clock_s) || !std::isfinite(end_clock_s)) return "a time is not a number";
+  double clock_s = start_clock_s;
+  for (std::size_t i = 0; i < visits.size(); ++i) {
+    const auto& v = visits[i];
     if (v.poi != static_cast<int>(i) + 1)
       return fmt::format("visit {} is at POI {}, expected POI {}", i + 1, v.poi, i + 1);
     if (!std::isfinite(v.clock_s) || v.clock_s < clock_s)
@@ -194,10 +195,68 @@ std::optional<std::string> values_problem(const MissionRecord& m) {
       return fmt::format("POI {}: gain and penalty must be times >= 0", v.poi);
     clock_s = v.clock_s;
   }
-  if (m.end_clock_s < clock_s)
-    return fmt::format("end clock {} is before the last visit ({})", format_clock(m.end_clock_s),
+  if (end_clock_s < clock_s)
+    return fmt::format("end clock {} is before the last visit ({})", format_clock(end_clock_s),
                        format_clock(clock_s));
   return std::nullopt;
+}
+
+// The checks of one mission's values that need no store (shared by check_new_mission and the
+// checks on open, so a mission the store would refuse is a problem when found stored).
+std::optional<std::string> values_problem(const MissionRecord& m) {
+  if (m.visits.empty()) return "it has no visits";
+  if (m.fingerprint.empty()) return "it names no plan fingerprint";
+  if (!std::isfinite(m.daily_penalty_s)) return "a time is not a number";
+  return visits_problem(m.start_clock_s, m.end_clock_s, m.visits);
+}
+
+// The same for an abandoned mission, which may hold any number of its plan's visits (none: it
+// ended before the first POI), and says why in one line.
+std::optional<std::string> abandoned_problem(const AbandonedMission& m) {
+  if (m.fingerprint.empty()) return "it names no plan fingerprint";
+  if (m.poi_count < 1) return fmt::format("its plan has {} POIs", m.poi_count);
+  if (static_cast<std::int64_t>(m.visits.size()) > m.poi_count)
+    return fmt::format("it has {} visits but its plan has {} POIs", m.visits.size(), m.poi_count);
+  if (m.reason.empty()) return "it gives no reason";
+  if (std::any_of(m.reason.begin(), m.reason.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20; }))
+    return "its reason is not one line of text";
+  return visits_problem(m.start_clock_s, m.end_clock_s, m.visits);
+}
+
+// What is wrong with an abandoned mission as stored: its visits against its counts, the raw
+// values, the values as read, its code, its checksum.
+std::vector<std::string> abandoned_row_problems(const rows::AbandonedRow& a) {
+  std::vector<std::string> found;
+  const auto n = static_cast<std::int64_t>(a.visits.size());
+  if (n != a.visit_count) found.push_back(fmt::format("has {} of its {} visits", n, a.visit_count));
+  bool shape_ok = found.empty();
+  for (std::size_t i = 0; i < a.visits.size() && shape_ok; ++i)
+    if (a.visits[i].poi != static_cast<std::int64_t>(i) + 1) {
+      found.push_back(
+          fmt::format("visit {} is at POI {}, expected POI {}", i + 1, a.visits[i].poi, i + 1));
+      shape_ok = false;
+    }
+  std::optional<std::string> bad_value;
+  for (const auto& v : a.visits) {
+    if (bad_value) break;
+    if (v.decision != "wait" && v.decision != "go")
+      bad_value = fmt::format("POI {}: decision '{}' is not wait or go", v.poi, v.decision);
+    else if (v.event != 0 && v.event != 1)
+      bad_value = fmt::format("POI {}: event = {} is not 0 or 1", v.poi, v.event);
+    else if (v.hour < 0 || v.hour > 23)
+      bad_value = fmt::format("POI {}: hour {} is not 0..23", v.poi, v.hour);
+  }
+  if (!bad_value && shape_ok) bad_value = abandoned_problem(rows::record_of(a));
+  if (bad_value) found.push_back(*bad_value);
+  if (!error_code_named(a.code))
+    found.push_back(fmt::format("its code '{}' is not an error code", a.code));
+  if (!a.checksum)
+    found.push_back("has no checksum");
+  else if (*a.checksum < 0 || *a.checksum > 0xFFFFFFFFLL ||
+           static_cast<std::uint32_t>(*a.checksum) != rows::checksum(a))
+    found.push_back("its row or visits do not match its checksum (changed outside staygo)");
+  return found;
 }
 
 // The value most rows have (the first one seen on a tie).
@@ -316,10 +375,11 @@ std::string Store::problem_summary() const {
 Expected<std::vector<Problem>> Store::audit() const {
   try {
     std::vector<Problem> out;
-    for (const auto& what : settings_problems_) out.push_back({std::nullopt, "settings", what});
+    for (const auto& what : settings_problems_)
+      out.push_back({std::nullopt, false, "settings", what});
     if (version_ >= 4 && (!settings_checksum_ || *settings_checksum_ != settings_row_checksum_))
-      out.push_back(
-          {std::nullopt, "settings", "they do not match their checksum (changed outside staygo)"});
+      out.push_back({std::nullopt, false, "settings",
+                     "they do not match their checksum (changed outside staygo)"});
     const auto stored = rows::read_rows(*db_, version_);
     // The store's plan: the fingerprint and POI count most missions have.
     const auto plan_fp = most_common<std::string>(
@@ -376,12 +436,19 @@ Expected<std::vector<Problem>> Store::audit() const {
           found.push_back("its row or visits do not match its checksum (changed outside staygo)");
       }
       const std::string where = mission_where(m.id, m.day, m.start_clock_s);
-      for (auto& what : found) out.push_back({m.id, where, std::move(what)});
+      for (auto& what : found) out.push_back({m.id, false, where, std::move(what)});
       if (found.empty()) previous = &m;
     }
     for (const auto& [id, count] : stored.orphans)
-      out.push_back({id, fmt::format("mission {}", id),
+      out.push_back({id, false, fmt::format("mission {}", id),
                      fmt::format("{} visits of a mission that does not exist", count)});
+    for (const auto& a : stored.abandoned) {
+      for (auto& what : abandoned_row_problems(a))
+        out.push_back({a.id, true, abandoned_where(a.id, a.day, a.start_clock_s), std::move(what)});
+    }
+    for (const auto& [id, count] : stored.abandoned_orphans)
+      out.push_back({id, true, fmt::format("abandoned mission {}", id),
+                     fmt::format("{} visits of an abandoned mission that does not exist", count)});
     return out;
   } catch (const std::exception& e) {
     return failure(e, "checking the missions");
@@ -407,24 +474,38 @@ Expected<RepairReport> Store::repair(const std::string& path, int busy_timeout_m
       for (const auto& p : *problems)
         if (!p.mission)
           return Error{fmt::format("{}: cannot repair: {}; nothing changed", path, p.message())};
-      std::vector<std::pair<std::int64_t, std::string>> bad;  // mission, what was wrong
+      struct Bad {
+        std::int64_t id;
+        bool abandoned;
+        std::string what;
+      };
+      std::vector<Bad> bad;  // the mission (or abandoned mission) and what was wrong
       for (const auto& p : *problems) {
-        if (!bad.empty() && bad.back().first == *p.mission) {
-          bad.back().second += "; " + p.what;
+        if (!bad.empty() && bad.back().id == *p.mission && bad.back().abandoned == p.abandoned) {
+          bad.back().what += "; " + p.what;
         } else {
-          bad.emplace_back(*p.mission, p.where + ": " + p.what);
+          bad.push_back({*p.mission, p.abandoned, p.where + ": " + p.what});
         }
       }
       SQLite::Statement visits(db, "DELETE FROM visits WHERE mission_id = ?");
       SQLite::Statement mission(db, "DELETE FROM missions WHERE id = ?");
-      for (const auto& [id, what] : bad) {
-        visits.bind(1, id);
-        visits.exec();
-        visits.reset();
-        mission.bind(1, id);
-        mission.exec();
-        mission.reset();
-        report.dropped.push_back("dropped " + what);
+      std::optional<SQLite::Statement> abandoned_visits;
+      std::optional<SQLite::Statement> abandoned;
+      if (store->version_ >= 7) {
+        abandoned_visits.emplace(db, "DELETE FROM abandoned_visits WHERE abandoned_id = ?");
+        abandoned.emplace(db, "DELETE FROM abandoned_missions WHERE id = ?");
+      }
+      for (const auto& b : bad) {
+        if (b.abandoned && !abandoned) throw std::logic_error("an abandoned mission before v7");
+        SQLite::Statement& v = b.abandoned ? *abandoned_visits : visits;
+        SQLite::Statement& m = b.abandoned ? *abandoned : mission;
+        v.bind(1, b.id);
+        v.exec();
+        v.reset();
+        m.bind(1, b.id);
+        m.exec();
+        m.reset();
+        report.dropped.push_back("dropped " + b.what);
       }
     }
     report.missions_left = db.execAndGet("SELECT count(*) FROM missions").getInt64();
@@ -562,6 +643,94 @@ Expected<std::int64_t> Store::insert_mission(const MissionRecord& m) {
     return id;
   } catch (const std::exception& e) {
     return failure(e, "recording the mission");
+  }
+}
+
+Expected<std::vector<AbandonedMission>> Store::abandoned_missions() const {
+  try {
+    std::vector<AbandonedMission> result;
+    for (const auto& row : rows::read_rows(*db_, version_).abandoned)
+      result.push_back(rows::record_of(row));
+    return result;
+  } catch (const std::exception& e) {
+    return failure(e, "reading the abandoned missions");
+  }
+}
+
+// Inside the writing transaction of insert_abandoned.
+Status Store::check_abandoned_locked(const AbandonedMission& m) const {
+  const auto bad = [&](const std::string& what) {
+    return Error{fmt::format("{}: abandoned mission of day {} starting {}: {}; nothing recorded",
+                             path_, m.day, format_clock(m.start_clock_s, 0), what)};
+  };
+  if (read_only_) return bad("the store was opened read-only");
+  if (version_ < 7)
+    return bad(fmt::format("schema version {} keeps no abandoned missions", version_));
+  if (auto problem = abandoned_problem(m)) return bad(*problem);
+  SQLite::Statement first(*db_,
+                          "SELECT fingerprint, plan_name, visit_count FROM missions ORDER BY id "
+                          "LIMIT 1");
+  if (first.executeStep()) {
+    if (first.getColumn(0).getString() != m.fingerprint)
+      return bad(
+          fmt::format("it was flown on plan '{}' (fingerprint {}) but the store holds plan '{}' "
+                      "(fingerprint {})",
+                      m.plan_name, m.fingerprint, first.getColumn(1).getString(),
+                      first.getColumn(0).getString()));
+    if (first.getColumn(2).getInt64() != m.poi_count)
+      return bad(fmt::format("its plan has {} POIs but the store's has {}", m.poi_count,
+                             first.getColumn(2).getInt64()));
+  }
+  return Ok{};
+}
+
+Expected<std::int64_t> Store::insert_abandoned(const AbandonedMission& m) {
+  try {
+    SQLite::Transaction transaction(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+    if (auto ok = check_abandoned_locked(m); !ok) return ok.error();
+    SQLite::Statement insert(*db_,
+                             "INSERT INTO abandoned_missions (plan_name, fingerprint, day, stream, "
+                             "start_clock_s, end_clock_s, poi_count, visit_count, code, reason) "
+                             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    insert.bind(1, m.plan_name);
+    insert.bind(2, m.fingerprint);
+    insert.bind(3, m.day);
+    insert.bind(4, static_cast<std::int64_t>(m.stream));
+    insert.bind(5, m.start_clock_s);
+    insert.bind(6, m.end_clock_s);
+    insert.bind(7, m.poi_count);
+    insert.bind(8, static_cast<std::int64_t>(m.visits.size()));
+    insert.bind(9, std::string(to_string(m.code)));
+    insert.bind(10, m.reason);
+    insert.exec();
+    const auto id = db_->getLastInsertRowid();
+    SQLite::Statement visit(*db_,
+                            "INSERT INTO abandoned_visits (abandoned_id, poi, clock_s, hour, "
+                            "decision, event, gain_s, penalty_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const auto& v : m.visits) {
+      visit.bind(1, id);
+      visit.bind(2, v.poi);
+      visit.bind(3, v.clock_s);
+      visit.bind(4, v.hour);
+      visit.bind(5, v.decision == policies::Decision::go ? "go" : "wait");
+      visit.bind(6, v.event ? 1 : 0);
+      visit.bind(7, v.gain_s);
+      visit.bind(8, v.penalty_s);
+      visit.exec();
+      visit.reset();
+    }
+    SQLite::Statement recorded(*db_, "SELECT recorded_at FROM abandoned_missions WHERE id = ?");
+    recorded.bind(1, id);
+    if (!recorded.executeStep()) throw std::logic_error("the mission just inserted is missing");
+    SQLite::Statement sum(*db_, "UPDATE abandoned_missions SET checksum = ? WHERE id = ?");
+    sum.bind(1, static_cast<std::int64_t>(
+                    rows::checksum(rows::row_of(m, id, recorded.getColumn(0).getString()))));
+    sum.bind(2, id);
+    sum.exec();
+    transaction.commit();
+    return id;
+  } catch (const std::exception& e) {
+    return failure(e, "recording the abandoned mission");
   }
 }
 

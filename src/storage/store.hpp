@@ -73,14 +73,37 @@ struct MissionRecord {
   std::vector<policies::VisitOutcome> visits;  // POIs 1..n in visiting order
 };
 
+// A mission `fly` ended without completing it (schema version 7): the pilot took over
+// (pilot_override), or it was aborted (link lost, a disarm in flight, a refused command, a phase
+// timing out, processing failing), or it flew but could not be stored whole. Kept so an operator
+// sees it (`staygo history`); never replayed into the policy: the learned policy learns from
+// complete missions (paper-setup §5), and a partial one would weigh the per-hour memory toward
+// the POIs flown first (README, "Abandoned missions").
+struct AbandonedMission {
+  std::int64_t id = 0;  // assigned by the store (its own numbering, apart from the missions')
+  std::string plan_name;
+  std::string fingerprint;
+  int day = 0;               // the campaign day it was flown as (the next mission may fly it again)
+  std::uint64_t stream = 0;  // the campaign's random stream
+  double start_clock_s = 0;
+  double end_clock_s = 0;      // when it ended (mission clock)
+  std::int64_t poi_count = 0;  // the plan's POIs; visits holds the first visits.size() of them
+  ErrorCode code = ErrorCode::internal;  // why, as the executor returned it (pilot_override, ...)
+  std::string reason;                    // the one-line message
+  std::string recorded_at;               // UTC, ISO 8601, assigned by the store
+  std::vector<policies::VisitOutcome> visits;  // the results known when it ended, POIs 1..k
+};
+
 // Schema versions this build knows: 1 (missions, visits, settings), 2 (adds
 // missions.visit_count, so a half-written mission is detectable, missions.stream, and a unique
 // index on (fingerprint, day, start_clock_s), so a mission cannot be stored twice), 3 (adds
 // settings.policy: learned for every older store), 4 (adds a checksum to every mission and
 // to the settings; storage/rows.hpp), 5 (adds the adaptive policy's settings: for every older
 // store the values it flew the adaptive policy with, adaptive_as_flown_before()) and 6 (adds
-// change_prior_count: 1e15 for every older store, whose hazard was never learnt).
-inline constexpr int kSchemaVersion = 6;
+// change_prior_count: 1e15 for every older store, whose hazard was never learnt) and 7 (adds
+// the abandoned missions, AbandonedMission, with their visits and checksums; empty for an
+// older store).
+inline constexpr int kSchemaVersion = 7;
 
 enum class OpenMode {
   create_if_missing,  // read-write: creates a new store, migrates an older one
@@ -107,8 +130,10 @@ struct Problem {
   // The mission at fault (dropping it repairs the store); nullopt for the settings, which no
   // repair can fix.
   std::optional<std::int64_t> mission;
-  std::string where;  // "mission 4 (day 3 starting 08:00:00)", "settings"
-  std::string what;   // "has 25 of its 50 visits"
+  bool abandoned = false;  // `mission` is an abandoned mission's id (AbandonedMission::id)
+  std::string
+      where;  // "mission 4 (day 3 starting 08:00:00)", "abandoned mission 2 (...)", "settings"
+  std::string what;  // "has 25 of its 50 visits"
   std::string message() const { return where + ": " + what; }
 };
 
@@ -142,6 +167,13 @@ class Store {
   // check_new_mission, then the mission and its visits in one transaction. Returns its id.
   Expected<std::int64_t> insert_mission(const MissionRecord& mission);
 
+  // The abandoned missions with their visits, oldest first (none before schema version 7).
+  Expected<std::vector<AbandonedMission>> abandoned_missions() const;
+  // Refuses what would not mean anything: visits not POIs 1..k of the plan's poi_count, clock
+  // times going backwards or past the end, a reason that is empty or not one line, a plan other
+  // than the store's. Then the mission and its visits in one transaction. Returns its id.
+  Expected<std::int64_t> insert_abandoned(const AbandonedMission& mission);
+
   // The problems of meaning found when the store was opened (empty: the store is sound). A
   // store with problems opens read-only only; a read-write open is refused.
   const std::vector<Problem>& problems() const { return problems_; }
@@ -165,6 +197,7 @@ class Store {
                                        bool refuse_problems);
   Expected<std::vector<Problem>> audit() const;
   Status check_locked(const MissionRecord& mission) const;
+  Status check_abandoned_locked(const AbandonedMission& mission) const;
   Error failure(const std::exception& e, const std::string& doing) const;
 
   std::string path_;

@@ -18,6 +18,7 @@
 #include "mission/plan.hpp"
 #include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
+#include "policies/static_policies.hpp"
 #include "sim/campaign.hpp"
 #include "sim/mission_setup.hpp"
 #include "sim/simulator.hpp"
@@ -298,6 +299,160 @@ TEST(AdvisorAdaptive, AStoreFliesAndReplaysWithItsOwnAdaptiveSettings) {
   for (const auto& e : estimates->estimates)
     EXPECT_EQ(e.p, reference.estimate(e.poi, e.hour)) << "poi " << e.poi << " hour " << e.hour;
 }
+
+// An abandoned mission (fly ended it: the pilot took over, the link was lost, ...) is kept and
+// listed, and never learned from: a store that saw one decides the next missions exactly as a
+// store that never did, for the learned and the adaptive policy, in the same advisor and after
+// a reopening. (The adaptive policy learns from results in flight, so the advisor that saw the
+// partial mission must forget it: checked by its decisions moving mid-mission.)
+class AdvisorAbandoned : public ::testing::TestWithParam<policies::PolicyKind> {};
+
+TEST_P(AdvisorAbandoned, IsListedAndNeverLearnedFrom) {
+  TempDir dir;
+  PaperSetup paper;
+  auto world = world::builtin_world("changing");
+  ASSERT_TRUE(world) << world.error().message;
+  const auto trace = world::generate_trace(*world, 7);
+  OpenOptions options;
+  options.settings_for_new.policy = GetParam();
+  const std::string saw = dir.file("saw.db");
+  const std::string never = dir.file("never.db");
+  const std::string saw_closed = dir.file("saw-closed.db");  // for the reopening
+  const std::string never_closed = dir.file("never-closed.db");
+  const int warm_days = 8;
+  for (const auto& path : {saw, never, saw_closed, never_closed}) {
+    auto advisor = Advisor::open(path, options);
+    ASSERT_TRUE(advisor) << advisor.error().message;
+    sim::run_campaign(paper.setup, *world, trace, advisor->policy(),
+                      sim::CampaignRequest{8 * 3600.0, 7, warm_days - 1, 0});
+    ASSERT_TRUE(advisor->policy_status()) << advisor->policy_status().error().message;
+  }
+  auto a = Advisor::open(saw);
+  auto b = Advisor::open(never);
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->mission_count(), warm_days);
+
+  // Day 8 as flown (a scripted policy's visits; the events are the trace's).
+  const double start_s = 8 * 3600.0 + 40;
+  sim::MissionResult flown;
+  policies::ScriptedPolicy script({policies::Decision::go, policies::Decision::wait});
+  sim::fly_mission(paper.setup, script, sim::TraceDay(trace, warm_days),
+                   sim::MissionRequest{start_s, warm_days, 0, false}, flown);
+  ASSERT_EQ(flown.visits.size(), paper.plan.poi_count());
+  const std::size_t done = 20;  // the pilot takes over after POI 20
+
+  // The advisor that sees the partial mission, and the one that does not.
+  ASSERT_TRUE(a->begin_mission(paper.setup, start_s));
+  ASSERT_TRUE(b->begin_mission(paper.setup, start_s));
+  for (std::size_t i = 0; i < done; ++i) {
+    const auto& v = flown.visits[i];
+    ASSERT_TRUE(a->decide(v.poi, v.clock_s));
+    ASSERT_TRUE(a->record_visit(v.poi, v.clock_s, v.decision, v.event));
+  }
+  int moved = 0;  // later POIs whose p̂ the partial mission changed in flight
+  for (std::size_t i = done; i < flown.visits.size(); ++i) {
+    const auto& v = flown.visits[i];
+    const auto pa = a->decide(v.poi, v.clock_s);
+    const auto pb = b->decide(v.poi, v.clock_s);
+    ASSERT_TRUE(pa && pb);
+    if (!(pa->p == pb->p || (std::isnan(pa->p) && std::isnan(pb->p)))) ++moved;
+  }
+  if (GetParam() == policies::PolicyKind::adaptive) {
+    EXPECT_GT(moved, 0) << "the partial mission taught the adaptive policy nothing in flight";
+  }
+  b->abandon_mission();  // b never flew it: nothing recorded
+  const Error why{ErrorCode::pilot_override,
+                  "the vehicle left GUIDED (now mode 5 LOITER, set by the pilot or another GCS) "
+                  "at vehicle time 812.4 s"};
+  const double ended_s = flown.visits[done - 1].clock_s + 7.5;
+  auto abandoned = a->abandon_mission(why, ended_s);
+  ASSERT_TRUE(abandoned) << abandoned.error().message;
+  EXPECT_EQ(abandoned->id, 1);
+  EXPECT_EQ(abandoned->visits, done);
+  EXPECT_EQ(a->mission_count(), warm_days);
+
+  // Listed, with what was known when it ended.
+  auto listed = a->abandoned_missions();
+  ASSERT_TRUE(listed);
+  ASSERT_EQ(listed->size(), 1u);
+  const auto& rec = listed->front();
+  EXPECT_EQ(rec.code, ErrorCode::pilot_override);
+  EXPECT_EQ(rec.reason, why.message);
+  EXPECT_EQ(rec.day, warm_days);
+  EXPECT_EQ(rec.start_clock_s, start_s);
+  EXPECT_EQ(rec.end_clock_s, ended_s);
+  EXPECT_EQ(rec.poi_count, static_cast<std::int64_t>(paper.plan.poi_count()));
+  ASSERT_EQ(rec.visits.size(), done);
+  for (std::size_t i = 0; i < done; ++i) {
+    EXPECT_EQ(rec.visits[i].poi, flown.visits[i].poi);
+    EXPECT_EQ(rec.visits[i].event, flown.visits[i].event);
+    EXPECT_EQ(rec.visits[i].decision, flown.visits[i].decision);
+    EXPECT_EQ(rec.visits[i].gain_s, paper.setup.legs()[i].gain_s);
+  }
+  ASSERT_TRUE(b->abandoned_missions());
+  EXPECT_TRUE(b->abandoned_missions()->empty());
+
+  // The next missions: day 8 flown again in full, then day 9, in the same advisors and in
+  // reopened ones: the same estimates, decisions and resets.
+  const auto same_next = [&](Advisor& x, Advisor& y, const std::string& where) {
+    for (int day = warm_days; day < warm_days + 2; ++day) {
+      sim::MissionResult full;
+      policies::ScriptedPolicy fly_script({policies::Decision::wait, policies::Decision::go});
+      sim::fly_mission(paper.setup, fly_script, sim::TraceDay(trace, day),
+                       sim::MissionRequest{start_s, day, 0, false}, full);
+      auto ex = x.begin_mission(paper.setup, start_s);
+      auto ey = y.begin_mission(paper.setup, start_s);
+      ASSERT_TRUE(ex && ey);
+      EXPECT_EQ(ex->day, day) << where;
+      EXPECT_EQ(ex->day, ey->day) << where;
+      EXPECT_EQ(ex->has_experience, ey->has_experience) << where;
+      ASSERT_EQ(ex->estimates.size(), ey->estimates.size());
+      for (std::size_t i = 0; i < ex->estimates.size(); ++i) {
+        expect_same_p(ex->estimates[i].p, ey->estimates[i].p, where);
+        EXPECT_EQ(ex->estimates[i].decision, ey->estimates[i].decision) << where;
+      }
+      for (const auto& v : full.visits) {
+        auto dx = x.decide(v.poi, v.clock_s);
+        auto dy = y.decide(v.poi, v.clock_s);
+        ASSERT_TRUE(dx && dy);
+        ASSERT_EQ(dx->decision, dy->decision) << where << " day " << day << " POI " << v.poi;
+        expect_same_p(dx->p, dy->p, where);
+        ASSERT_TRUE(x.record_visit(v.poi, v.clock_s, dx->decision, v.event));
+        ASSERT_TRUE(y.record_visit(v.poi, v.clock_s, dy->decision, v.event));
+      }
+      auto sx = x.end_mission(full.end_clock_s);
+      auto sy = y.end_mission(full.end_clock_s);
+      ASSERT_TRUE(sx && sy);
+      EXPECT_EQ(sx->reset, sy->reset) << where;
+      EXPECT_EQ(sx->daily_penalty_s, sy->daily_penalty_s) << where;
+    }
+    EXPECT_EQ(x.experience(), y.experience()) << where;
+  };
+  same_next(*a, *b, "the same advisors");
+  {
+    // The same abandoned mission in a store then closed (power cycle).
+    auto c = Advisor::open(saw_closed);
+    ASSERT_TRUE(c && c->begin_mission(paper.setup, start_s));
+    for (std::size_t i = 0; i < done; ++i) {
+      const auto& v = flown.visits[i];
+      ASSERT_TRUE(c->record_visit(v.poi, v.clock_s, v.decision, v.event));
+    }
+    ASSERT_TRUE(c->abandon_mission(why, ended_s));
+  }
+  auto ra = Advisor::open(saw_closed);
+  auto rb = Advisor::open(never_closed);
+  ASSERT_TRUE(ra && rb);
+  same_next(*ra, *rb, "reopened");
+  EXPECT_EQ(ra->abandoned_missions()->size(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Policies, AdvisorAbandoned,
+                         ::testing::Values(policies::PolicyKind::learned,
+                                           policies::PolicyKind::adaptive),
+                         [](const ::testing::TestParamInfo<policies::PolicyKind>& info) {
+                           return info.param == policies::PolicyKind::learned ? "Learned"
+                                                                              : "Adaptive";
+                         });
 
 TEST(AdvisorEstimates, TreeEstimatesAreTheFrequenciesOfTheLastHEntries) {
   TempDir dir;

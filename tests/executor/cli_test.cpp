@@ -293,11 +293,17 @@ TEST_F(FlyCli, BadInputExitsTwo) {
   EXPECT_EQ(run("calibrate --connect tcp:127.0.0.1:1 --legs 25,x 2>/dev/null").status, 2);
 }
 
-TEST_F(FlyCli, DeniedTakeoffLeavesTheStoreUnchanged) {
+// A refused takeoff ends the mission on the ground: the store keeps its missions, and gains an
+// abandoned one (vehicle_refused, the message, no results) that `history` lists and the next
+// decisions never see (`advise` gives the same as before).
+TEST_F(FlyCli, DeniedTakeoffIsRecordedAsAnAbandonedMission) {
   const std::string db = (dir_ / "exp.db").string();
   auto warm = run("run --policy learned --db " + db + " --plan " + plan_ + " --world " + world_ +
                   " --start 12:30 --traces 1-1 --days 0-1 --csv -");
   ASSERT_EQ(warm.status, 0);
+  const std::string advise = "advise --db " + db + " --plan " + plan_ + " --start 12:30 --json";
+  auto advice_before = run(advise);
+  ASSERT_EQ(advice_before.status, 0);
   // A vehicle that refuses NAV_TAKEOFF (the in-process emulator with a denial).
   staygo::testing::FakeVehicle vehicle(
       20, [](uint16_t c, float) { return c == staygo::mavlink::cmd::nav_takeoff; });
@@ -309,10 +315,34 @@ TEST_F(FlyCli, DeniedTakeoffLeavesTheStoreUnchanged) {
   e << err.rdbuf();
   EXPECT_EQ(fly.status, 1) << e.str();
   EXPECT_NE(e.str().find("mission aborted"), std::string::npos) << e.str();
-  EXPECT_NE(e.str().find("nothing was recorded"), std::string::npos) << e.str();
-  auto store = staygo::storage::Store::open(db);
-  ASSERT_TRUE(store.has_value());
-  EXPECT_EQ(store->missions()->size(), 2u);
+  EXPECT_NE(e.str().find("staygo fly: vehicle_refused: recorded in the store " + db +
+                         " as abandoned mission 1 (day 2, 0 of its results; not learned from)"),
+            std::string::npos)
+      << e.str();
+  {
+    auto store = staygo::storage::Store::open(db);
+    ASSERT_TRUE(store.has_value());
+    EXPECT_EQ(store->missions()->size(), 2u);
+    auto abandoned = store->abandoned_missions();
+    ASSERT_TRUE(abandoned.has_value());
+    ASSERT_EQ(abandoned->size(), 1u);
+    EXPECT_EQ(abandoned->front().code, staygo::ErrorCode::vehicle_refused);
+    EXPECT_NE(abandoned->front().reason.find("MAV_CMD_NAV_TAKEOFF refused (DENIED) twice"),
+              std::string::npos)
+        << abandoned->front().reason;
+    EXPECT_EQ(abandoned->front().day, 2);
+    EXPECT_TRUE(abandoned->front().visits.empty());
+  }
+  auto history = run("history --json --db " + db);
+  ASSERT_EQ(history.status, 0);
+  const auto rows = nlohmann::json::parse(history.out);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2]["status"], "abandoned");
+  EXPECT_EQ(rows[2]["code"], "vehicle_refused");
+  EXPECT_EQ(rows[2]["start"], "12:30:00.000");
+  auto advice_after = run(advise);
+  ASSERT_EQ(advice_after.status, 0);
+  EXPECT_EQ(advice_after.out, advice_before.out);
 }
 
 // Outputs that cannot be written: a read-only folder is refused before the flight (the probe),

@@ -7,14 +7,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <limits>
+#include <set>
 #include <sstream>
 
+#include "../storage/store_fixtures.hpp"
 #include "core/splitmix64.hpp"
 #include "executor/calibrate.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/mission_transfer.hpp"
+#include "executor/recorded_flight.hpp"
 #include "executor/vehicle_params.hpp"
 #include "fake_vehicle.hpp"
 #include "flight/flight_model.hpp"
@@ -22,6 +26,7 @@
 #include "flight/vehicle_params.hpp"
 #include "policies/static_policies.hpp"
 #include "sim/simulator.hpp"
+#include "storage/store.hpp"
 
 namespace staygo::executor {
 namespace {
@@ -252,6 +257,122 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"GoEverywhereProcLongerThanLegs", {Decision::go}, 30.0}),
     [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
+// ---- abandoned missions in the store (issue 15.5): the pilot's switch, an abort ----
+
+// A store whose one mission (day 0 at 08:00, the small plan, events at POIs 1 and 3) teaches the
+// learned policy to wait at POIs 1 and 3 and go at 2 and 4: the decisions ScriptedPolicy({wait,
+// go}) makes in the mode-change tests, now the store's advisor's own.
+void make_taught_store(const std::string& path, const sim::MissionSetup& setup) {
+  auto advisor = storage::Advisor::open(path);
+  ASSERT_TRUE(advisor) << advisor.error().message;
+  ASSERT_TRUE(advisor->begin_mission(setup, 8 * 3600.0, 0));
+  for (int poi = 1; poi <= 4; ++poi)
+    ASSERT_TRUE(advisor->record_visit(poi, 8 * 3600.0 + 60.0 * poi, Decision::wait, poi % 2 == 1));
+  ASSERT_TRUE(advisor->end_mission(8 * 3600.0 + 300));
+}
+
+// The next mission's estimates and decisions as a store's advisor begins it (day 1, 08:00).
+std::vector<std::pair<double, Decision>> next_estimates(const std::string& path,
+                                                        const sim::MissionSetup& setup) {
+  std::vector<std::pair<double, Decision>> out;
+  auto advisor = storage::Advisor::open(path);
+  if (!advisor) {
+    ADD_FAILURE() << advisor.error().message;
+    return out;
+  }
+  auto begun = advisor->begin_mission(setup, 8 * 3600.0, 1);
+  if (!begun) {
+    ADD_FAILURE() << begun.error().message;
+    return out;
+  }
+  for (const auto& e : begun->estimates) out.emplace_back(e.p, e.decision);
+  return out;
+}
+
+struct RecordedFly {
+  Expected<RecordedFlight> flown = Error{"not flown"};
+  std::vector<std::string> lines;  // the log
+};
+
+// fly_and_record as `staygo fly --db` runs it: the store's advisor decides (day 1, stream 0).
+RecordedFly fly_with_store(SimulatedVehicle& vehicle, const sim::MissionSetup& setup,
+                           const std::string& db, Processing& processing,
+                           LinkOptions link_options = {}, ExecutorOptions options = {}) {
+  RecordedFly out;
+  const Logger log = [&](const std::string& line) { out.lines.push_back(line); };
+  auto advisor = storage::Advisor::open(db);
+  if (!advisor) {
+    out.flown = advisor.error();
+    return out;
+  }
+  if (auto begun = advisor->begin_mission(setup, 8 * 3600.0, 1, 0); !begun) {
+    out.flown = begun.error();
+    return out;
+  }
+  VehicleLink vl(vehicle.connection(), link_options, log, vehicle.clock());
+  if (auto s = vl.wait_heartbeat(); !s) {
+    out.flown = s.error();
+    return out;
+  }
+  MissionExecutor ex(vl, setup, options, log);
+  out.flown = fly_and_record(ex, processing, {8 * 3600.0, 1, 0}, {&*advisor, nullptr}, log);
+  return out;
+}
+
+// The store after a flight that ended without completing: no new mission, one abandoned mission
+// with the flight's code and message, whose results are the first ones of the uninterrupted
+// flight `full` (the same decisions and events: the flights are the same until the switch), as
+// many as that flight had by the time this one stopped; the next mission is decided exactly as
+// by the store that never saw it (`taught`).
+// The results the store's one abandoned mission holds (0 without one).
+std::size_t abandoned_results(const std::string& db) {
+  storage::OpenOptions read_only;
+  read_only.mode = storage::OpenMode::read_only;
+  auto store = storage::Store::open(db, read_only);
+  if (!store) return 0;
+  auto abandoned = store->abandoned_missions();
+  return abandoned && abandoned->size() == 1 ? abandoned->front().visits.size() : 0;
+}
+
+void expect_abandoned_in(const std::string& db, const std::string& taught,
+                         const sim::MissionSetup& setup, const Error& error,
+                         const sim::MissionResult& full, const std::string& where) {
+  storage::OpenOptions read_only;
+  read_only.mode = storage::OpenMode::read_only;
+  auto store = storage::Store::open(db, read_only);
+  ASSERT_TRUE(store) << store.error().message;
+  EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
+  EXPECT_EQ(*store->mission_count(), 1) << where;
+  auto abandoned = store->abandoned_missions();
+  ASSERT_TRUE(abandoned);
+  ASSERT_EQ(abandoned->size(), 1u) << where;
+  const auto& a = abandoned->front();
+  EXPECT_EQ(a.code, error.code) << where;
+  EXPECT_EQ(a.reason, error.message) << where;
+  EXPECT_EQ(a.day, 1);
+  EXPECT_EQ(a.start_clock_s, 8 * 3600.0);
+  EXPECT_EQ(a.poi_count, 4);
+  ASSERT_LE(a.visits.size(), full.visits.size()) << where;
+  for (std::size_t i = 0; i < a.visits.size(); ++i) {
+    EXPECT_EQ(a.visits[i].poi, full.visits[i].poi) << where;
+    EXPECT_EQ(a.visits[i].decision, full.visits[i].decision) << where;
+    EXPECT_EQ(a.visits[i].event, full.visits[i].event) << where;
+  }
+  std::size_t results_by_end = 0;  // of the full flight, by the moment this one stopped
+  std::size_t results_before = 0;  // ... and 1.5 s before it (the switch is seen within 1.2 s)
+  for (const auto& e : full.timeline) {
+    if (e.kind != sim::EventKind::result) continue;
+    results_by_end += e.clock_s <= a.end_clock_s ? 1 : 0;
+    results_before += e.clock_s <= a.end_clock_s - 1.5 ? 1 : 0;
+  }
+  EXPECT_LE(a.visits.size(), results_by_end) << where << ": ended at " << a.end_clock_s;
+  EXPECT_GE(a.visits.size(), results_before) << where << ": ended at " << a.end_clock_s;
+  if (!a.visits.empty()) {
+    EXPECT_GE(a.end_clock_s, a.visits.back().clock_s);
+  }
+  EXPECT_EQ(next_estimates(db, setup), next_estimates(taught, setup)) << where;
+}
+
 TEST(AutoExecutor, RefusedUploadAbortsOnTheGroundWithAClearMessage) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::auto_mission);
   const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
@@ -315,30 +436,47 @@ TEST(AutoExecutor, MissingRequestsAndALostLinkAbortTheUploadCleanly) {
 }
 
 // The pilot's choice stands in AUTO too: a switch to LOITER at any moment ends the mission as
-// pilot_override, without BRAKE or RTL.
+// pilot_override, without BRAKE or RTL, recorded in the store as an abandoned mission.
 TEST(AutoExecutor, APilotsModeChangeIsRespected) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::auto_mission);
   const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
   const sim::FixedEvents events({true, false, true, false});
+  storage::testing::fixtures::TempDir dir;
+  const auto taught = dir.file("taught.db");
+  make_taught_store(taught, setup);
+  sim::MissionResult full;
+  {
+    SimulatedVehicle vehicle;
+    const auto db = dir.file("full.db");
+    std::filesystem::copy_file(taught, db);
+    ReplayedProcessing processing(events, 10.0);
+    auto flown = fly_with_store(vehicle, setup, db, processing, {}, auto_options());
+    ASSERT_TRUE(flown.flown.has_value()) << flown.flown.error().message;
+    full = flown.flown->result;
+  }
   SplitMix64 rng(15);
+  std::set<std::size_t> results_seen;
   for (int k = 0; k < 6; ++k) {
     const double at_s = 25.0 + 85.0 * rng.next_unit();  // in AUTO: after takeoff, before LAND
     SimulatedVehicle vehicle;
     vehicle.pilot_sets_mode_at(at_s, mavlink::copter_mode::loiter);
-    policies::ScriptedPolicy policy({Decision::wait, Decision::go});
+    const auto db = dir.file(fmt::format("switch{}.db", k));
+    std::filesystem::copy_file(taught, db);
     ReplayedProcessing processing(events, 10.0);
-    auto flown = fly_on(vehicle, setup, policy, processing, {}, auto_options());
-    ASSERT_FALSE(flown.result.has_value()) << at_s;
-    EXPECT_EQ(flown.result.error().code, ErrorCode::pilot_override)
-        << at_s << " s: " << flown.result.error().message;
-    EXPECT_NE(flown.result.error().message.find("left AUTO"), std::string::npos)
-        << flown.result.error().message;
+    auto flown = fly_with_store(vehicle, setup, db, processing, {}, auto_options());
+    ASSERT_FALSE(flown.flown.has_value()) << at_s;
+    const Error& error = flown.flown.error();
+    EXPECT_EQ(error.code, ErrorCode::pilot_override) << at_s << " s: " << error.message;
+    EXPECT_NE(error.message.find("left AUTO"), std::string::npos) << error.message;
     EXPECT_LE(vehicle.clock().now_s() - vehicle.pilot_switched_s(), 1.2) << at_s;
     for (const auto& c : vehicle.log()) {
       EXPECT_NE(c, "176:17") << at_s << " s: BRAKE over the pilot";
       EXPECT_NE(c, "176:6") << at_s << " s: RTL over the pilot";
     }
+    expect_abandoned_in(db, taught, setup, error, full, fmt::format("AUTO, switch at {} s", at_s));
+    results_seen.insert(abandoned_results(db));
   }
+  EXPECT_GT(results_seen.size(), 2u) << "the moments hardly differ in what was flown";
 }
 
 // The mission on the vehicle read back as the plan (fly --mode auto without --plan).
@@ -433,32 +571,55 @@ TEST(Executor, LinkLossIsDetectedAndReported) {
 // A pilot (a second GCS) switches the vehicle to LOITER at moments spread over the whole
 // mission: takeoff, legs, sensing, processing, the actions, the landing. Each time the mission
 // is abandoned within about one HEARTBEAT (1 s) of the switch, never at the end of a wait,
-// and staygo sends nothing after it (no BRAKE, no RTL over the pilot's choice).
+// staygo sends nothing after it (no BRAKE, no RTL over the pilot's choice), and the store holds
+// it as an abandoned mission (pilot_override), not learned from. The store's advisor decides
+// (wait at POIs 1 and 3, go at 2 and 4), as `fly --db` does.
 TEST(Executor, APilotsModeChangeIsSeenAtOnceAndRespected) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::guided);
   const sim::MissionSetup setup(small_plan(), *model, {1.0, 30.0, 5.0});
   const sim::FixedEvents events({true, false, true, false});
+  storage::testing::fixtures::TempDir dir;
+  const auto taught = dir.file("taught.db");
+  make_taught_store(taught, setup);
   double mission_end_s = 0;
+  sim::MissionResult full;
   {
     SimulatedVehicle vehicle;
-    policies::ScriptedPolicy policy({Decision::wait, Decision::go});
+    const auto db = dir.file("full.db");
+    std::filesystem::copy_file(taught, db);
     ReplayedProcessing processing(events, 30.0);
-    auto flown = fly_on(vehicle, setup, policy, processing);
-    ASSERT_TRUE(flown.result.has_value()) << flown.result.error().message;
+    auto flown = fly_with_store(vehicle, setup, db, processing);
+    ASSERT_TRUE(flown.flown.has_value()) << flown.flown.error().message;
+    full = flown.flown->result;
     mission_end_s = vehicle.clock().now_s();
+    std::vector<Decision> decided;
+    for (const auto& v : full.visits) decided.push_back(v.decision);
+    ASSERT_EQ(decided,
+              (std::vector<Decision>{Decision::wait, Decision::go, Decision::wait, Decision::go}));
   }
+  // The mode comes in the 1 Hz HEARTBEAT: a switch less than a HEARTBEAT before staygo's own
+  // LAND command is not seen yet, and LAND replaces it (README, "Failures"). Such moments are
+  // not drawn. The vehicle time of that command: the landing's clock, from the end's.
+  double land_command_s = 0;
+  for (const auto& e : full.timeline)
+    if (e.kind == sim::EventKind::land_start)
+      land_command_s = mission_end_s - (full.timeline.back().clock_s - e.clock_s);
   SplitMix64 rng(2026);
+  std::set<std::size_t> results_seen;
   for (int k = 0; k < 12; ++k) {
-    const double at_s = 2.0 + (mission_end_s - 4.0) * rng.next_unit();
+    double at_s = 2.0 + (mission_end_s - 4.0) * rng.next_unit();
+    while (at_s > land_command_s - 1.2 && at_s <= land_command_s)
+      at_s = 2.0 + (mission_end_s - 4.0) * rng.next_unit();
     SimulatedVehicle vehicle;
     vehicle.pilot_sets_mode_at(at_s, mavlink::copter_mode::loiter);
-    policies::ScriptedPolicy policy({Decision::wait, Decision::go});
+    const auto db = dir.file(fmt::format("switch{}.db", k));
+    std::filesystem::copy_file(taught, db);
     ReplayedProcessing processing(events, 30.0);
-    auto flown = fly_on(vehicle, setup, policy, processing);
-    ASSERT_FALSE(flown.result.has_value()) << "switch at " << at_s << " s went unnoticed";
-    EXPECT_EQ(flown.result.error().code, ErrorCode::pilot_override)
-        << at_s << " s: " << flown.result.error().message;
-    EXPECT_NE(flown.result.error().message.find("LOITER"), std::string::npos);
+    auto flown = fly_with_store(vehicle, setup, db, processing);
+    ASSERT_FALSE(flown.flown.has_value()) << "switch at " << at_s << " s went unnoticed";
+    const Error& error = flown.flown.error();
+    EXPECT_EQ(error.code, ErrorCode::pilot_override) << at_s << " s: " << error.message;
+    EXPECT_NE(error.message.find("LOITER"), std::string::npos);
     const double switched_s = vehicle.pilot_switched_s();
     ASSERT_FALSE(std::isnan(switched_s));
     EXPECT_LE(vehicle.clock().now_s() - switched_s, 1.2) << "switch at " << at_s << " s";
@@ -468,9 +629,70 @@ TEST(Executor, APilotsModeChangeIsSeenAtOnceAndRespected) {
       EXPECT_NE(c, "176:17") << at_s << " s: BRAKE over the pilot";
       EXPECT_NE(c, "176:6") << at_s << " s: RTL over the pilot";
     }
-    ASSERT_FALSE(flown.errors.empty());
-    EXPECT_NE(flown.errors.back().find("mission abandoned"), std::string::npos)
-        << flown.errors.back();
+    ASSERT_GE(flown.lines.size(), 2u);
+    EXPECT_NE(flown.lines[flown.lines.size() - 2].find("mission abandoned"), std::string::npos)
+        << flown.lines[flown.lines.size() - 2];
+    EXPECT_NE(flown.lines.back().find(fmt::format(
+                  "pilot_override: recorded in the store {} as abandoned mission 1", db)),
+              std::string::npos)
+        << flown.lines.back();
+    expect_abandoned_in(db, taught, setup, error, full, fmt::format("switch at {} s", at_s));
+    results_seen.insert(abandoned_results(db));
+  }
+  // The moments reach every stage: abandoned before the first result and after the last.
+  EXPECT_GE(results_seen.size(), 3u);
+  EXPECT_EQ(*results_seen.begin(), 0u);
+  EXPECT_EQ(*results_seen.rbegin(), 4u);
+}
+
+// An abort (the link lost in flight) is recorded the same way, with its own code, after the
+// safe action (BRAKE then RTL, sent though the vehicle is no longer heard), in GUIDED and AUTO.
+TEST(Executor, ALostLinkIsRecordedAsAnAbandonedMission) {
+  for (const auto mode : {FlightMode::guided, FlightMode::auto_mission}) {
+    const auto profile =
+        mode == FlightMode::guided ? flight::Profile::guided : flight::Profile::auto_mission;
+    const auto model = flight::make_kinematic_model({}, profile);
+    const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
+    const sim::FixedEvents events({true, false, true, false});
+    storage::testing::fixtures::TempDir dir;
+    const auto taught = dir.file("taught.db");
+    make_taught_store(taught, setup);
+    ExecutorOptions options;
+    options.mode = mode;
+    sim::MissionResult full;
+    double mission_end_s = 0;
+    {
+      SimulatedVehicle vehicle;
+      const auto db = dir.file("full.db");
+      std::filesystem::copy_file(taught, db);
+      ReplayedProcessing processing(events, 10.0);
+      auto flown = fly_with_store(vehicle, setup, db, processing, {}, options);
+      ASSERT_TRUE(flown.flown.has_value()) << flown.flown.error().message;
+      full = flown.flown->result;
+      mission_end_s = vehicle.clock().now_s();
+    }
+    SimulatedVehicle vehicle;
+    vehicle.silent_from(0.6 * mission_end_s);  // in the air, past POI 2's result
+    const auto db = dir.file("lost.db");
+    std::filesystem::copy_file(taught, db);
+    ReplayedProcessing processing(events, 10.0);
+    LinkOptions lo;
+    lo.heartbeat_timeout_s = 2.5;  // HEARTBEATs come at 1 Hz
+    auto flown = fly_with_store(vehicle, setup, db, processing, lo, options);
+    const std::string where(to_string(mode));
+    ASSERT_FALSE(flown.flown.has_value()) << where;
+    const Error& error = flown.flown.error();
+    EXPECT_EQ(error.code, ErrorCode::link_lost) << where << ": " << error.message;
+    const auto log = vehicle.log();
+    EXPECT_NE(std::find(log.begin(), log.end(), "176:17"), log.end()) << where << ": no BRAKE";
+    EXPECT_NE(std::find(log.begin(), log.end(), "176:6"), log.end()) << where << ": no RTL";
+    ASSERT_FALSE(flown.lines.empty());
+    EXPECT_NE(flown.lines.back().find("link_lost: recorded in the store"), std::string::npos)
+        << flown.lines.back();
+    expect_abandoned_in(db, taught, setup, error, full, where);
+    auto store = storage::Store::open(db);
+    ASSERT_TRUE(store);
+    EXPECT_GE(store->abandoned_missions()->front().visits.size(), 2u) << where;
   }
 }
 

@@ -340,7 +340,7 @@ TEST(Store, MigratesAVersion5AdaptiveStoreKeepingItsSettings) {
   }
   auto store = Store::open(path);
   ASSERT_TRUE(store) << store.error().message;
-  EXPECT_EQ(store->schema_version(), 6);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
   EXPECT_EQ(store->settings().adaptive.cell_switch, 0.05);
   EXPECT_EQ(store->settings().adaptive.change_hazard_visit, 0.003);
