@@ -141,7 +141,7 @@ const st::Schema<AdaptiveConfig>& adaptive_settings() {
                                  "Adaptive: probability that the POI after a changed one changed "
                                  "too"),
                      &AdaptiveConfig::change_persistence),
-          // 0 allowed: no local changes (the model of the stores before schema version 7).
+          // 0 allowed: no local changes (the model of the stores before schema version 8).
           st::number(st::Info{.name = "local_change_hazard",
                               .option = "--local-change-hazard",
                               .description = "Adaptive: prior probability that a local change "

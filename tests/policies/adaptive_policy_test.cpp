@@ -237,7 +237,7 @@ TEST(AdaptivePolicy, LearnsTheMissionHazardFromTheChangesItSees) {
 // A run of POIs that changed (a column of `moving`) is a local change: the change chain's local
 // state explains it, acts on it while it lasts and re-learns those POIs, without taking the
 // world for changed. The global-only chain (local_change_hazard 0, the model of the stores
-// before schema version 7) is the second method the test compares with.
+// before schema version 8) is the second method the test compares with.
 TEST(AdaptivePolicy, ARunOfChangedPoisIsALocalChange) {
   const auto plan = line_plan(50);
   AdaptiveConfig global_only;

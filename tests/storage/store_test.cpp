@@ -361,19 +361,19 @@ TEST(Store, MigratesAVersion5AdaptiveStoreKeepingItsSettings) {
   EXPECT_FALSE(edited->problems().empty());
 }
 
-// A version-6 store keeps its settings and gains the local changes' columns: hazard 0 (its
+// A version-7 store keeps its settings and gains the local changes' columns: hazard 0 (its
 // change chain knew only global changes, so its decisions stay as they were) and the declared
 // persistence; the settings checksum covers both.
-TEST(Store, MigratesAVersion6AdaptiveStoreWithoutLocalChanges) {
+TEST(Store, MigratesAVersion7AdaptiveStoreWithoutLocalChanges) {
   TempDir dir;
-  const auto path = dir.file("v6.db");
+  const auto path = dir.file("v7.db");
   Settings settings;
   settings.policy = policies::PolicyKind::adaptive;
   settings.adaptive.change_prior_count = 7;
   {
     SQLite::Database db(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
-    schema::migrate(db, 6, settings);
-    ASSERT_EQ(schema::user_version(db), 6);
+    schema::migrate(db, 7, settings);
+    ASSERT_EQ(schema::user_version(db), 7);
     ASSERT_FALSE(db.execAndGet("SELECT count(*) FROM pragma_table_info('settings') WHERE "
                                "name = 'local_change_hazard'")
                      .getInt());
@@ -383,7 +383,7 @@ TEST(Store, MigratesAVersion6AdaptiveStoreWithoutLocalChanges) {
   {
     auto old = Store::open(path, read_only);
     ASSERT_TRUE(old) << old.error().message;
-    EXPECT_EQ(old->schema_version(), 6);
+    EXPECT_EQ(old->schema_version(), 7);
     EXPECT_TRUE(old->problems().empty()) << old->problem_summary();
     EXPECT_EQ(old->settings().adaptive.local_change_hazard, 0);
     EXPECT_EQ(old->settings().adaptive.change_prior_count, 7);
