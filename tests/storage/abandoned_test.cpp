@@ -328,7 +328,7 @@ TEST(AbandonedMissions, AVersion6StoreReadsAndMigratesKeepingEverything) {
   {
     auto store = Store::open(path);
     ASSERT_TRUE(store) << store.error().message;
-    EXPECT_EQ(store->schema_version(), 7);
+    EXPECT_EQ(store->schema_version(), kSchemaVersion);
     EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
     EXPECT_EQ(store->settings().memory, std::optional<int>(9));
     const auto migrated = *store->missions();
