@@ -88,7 +88,10 @@ int run_reproduce(const ReproduceOptions& o) {
   request.params_file = o.params_file;
   request.calibration_file = o.calibration_file;
   ProgressBar bar(!o.quiet && isatty(STDERR_FILENO));
-  request.on_progress = [&](const experiments::Progress& p) { bar.update(p); };
+  // Without a bar, no progress reports: the reporting thread only polls (every 50 ms), and its
+  // last poll would keep the finished simulation waiting.
+  if (!o.quiet && isatty(STDERR_FILENO))
+    request.on_progress = [&](const experiments::Progress& p) { bar.update(p); };
   // Each experiment's figure is drawn as soon as its runs are flown, beside the others.
   std::optional<experiments::FigureDrawer> drawer;
   if (!o.no_figures) {

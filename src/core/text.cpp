@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 
 namespace staygo {
@@ -202,7 +204,65 @@ std::string format_clock(double clock_s, int decimals) {
   return fmt::format("{:02}:{:02}:{:02}.{:0{}}", h, m, s, frac, decimals);
 }
 
+namespace {
+
+// 10^k for the decimals the fast path of append_fixed takes.
+constexpr std::array<std::uint64_t, 10> kPowersOfTen{
+    1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+
+// append_fixed's exact path: value = m 2^e (m < 2^53) times 10^decimals is formed in 128-bit
+// integers and rounded to the nearest whole number, ties to even, as to_chars and fmt round the
+// exact binary value; then written as digits. False (nothing written) unless decimals is 0..9, the
+// value is finite and normal, and the rounded result fits in 64 bits: the caller's general path
+// takes those.
+bool append_fixed_exact(std::string& out, double value, int decimals) {
+  __extension__ using U128 = unsigned __int128;
+  if (decimals < 0 || decimals >= static_cast<int>(kPowersOfTen.size())) return false;
+  std::uint64_t bits = 0;
+  static_assert(sizeof bits == sizeof value);
+  std::memcpy(&bits, &value, sizeof bits);
+  const auto biased_exponent = static_cast<int>((bits >> 52) & 0x7FF);
+  if (biased_exponent == 0 || biased_exponent == 0x7FF) return false;  // 0, subnormal, inf, NaN
+  const std::uint64_t mantissa = (bits & ((std::uint64_t{1} << 52) - 1)) | (std::uint64_t{1} << 52);
+  const int exponent = biased_exponent - 1075;  // value = mantissa * 2^exponent
+  const std::uint64_t scale = kPowersOfTen[static_cast<std::size_t>(decimals)];
+  const U128 scaled = static_cast<U128>(mantissa) * scale;  // < 2^83
+  U128 rounded = 0;
+  if (exponent >= 0) {
+    if (exponent > 40) return false;
+    rounded = scaled << exponent;
+  } else {
+    const int shift = -exponent;
+    if (shift > 126) return false;
+    const U128 one = 1;
+    rounded = scaled >> shift;
+    const U128 rest = scaled & ((one << shift) - 1);
+    const U128 half = one << (shift - 1);
+    if (rest > half || (rest == half && (rounded & 1) != 0)) ++rounded;
+  }
+  if ((rounded >> 64) != 0) return false;
+  const auto units = static_cast<std::uint64_t>(rounded);
+  char buffer[48];
+  char* end = buffer;
+  if (bits >> 63) *end++ = '-';
+  end = std::to_chars(end, buffer + sizeof buffer, units / scale).ptr;
+  if (decimals > 0) {
+    *end++ = '.';
+    std::uint64_t fraction = units % scale;
+    for (int k = decimals - 1; k >= 0; --k) {
+      end[k] = static_cast<char>('0' + fraction % 10);
+      fraction /= 10;
+    }
+    end += decimals;
+  }
+  out.append(buffer, end);
+  return true;
+}
+
+}  // namespace
+
 void append_fixed(std::string& out, double value, int decimals) {
+  if (append_fixed_exact(out, value, decimals)) return;
   char buffer[64];
   const auto [end, ec] =
       std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);

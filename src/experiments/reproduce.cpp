@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -442,11 +443,20 @@ class CampaignTasks {
       if (runs_left_[e].load() == 0) on_experiment_flown_(out_, e);
   }
 
-  // One worker: flies tasks until none is left.
+  // One worker: flies tasks until none is left, then wakes wait_for_progress.
   void work() {
     const std::size_t tasks = roots_.size() * traces_;
     for (std::size_t task = next_++; task < tasks; task = next_++)
       fly_family(roots_[task / traces_], static_cast<int>(task % traces_));
+    std::lock_guard lock(progress_mutex_);
+    progress_.notify_all();
+  }
+
+  // Waits up to `period` or until a worker has run out of tasks (the last one to finish ends
+  // the wait at once, instead of the end of a period).
+  void wait_for_progress(std::chrono::milliseconds period) {
+    std::unique_lock lock(progress_mutex_);
+    progress_.wait_for(lock, period, [&] { return done() == total(); });
   }
 
  private:
@@ -625,6 +635,8 @@ class CampaignTasks {
   std::vector<std::atomic<std::size_t>> runs_left_;    // per experiment
   std::vector<std::vector<std::size_t>> experiments_of_run_;
   std::vector<std::size_t> order_;  // runs in the order they are flown
+  std::mutex progress_mutex_;
+  std::condition_variable progress_;
 };
 
 // Runs the tasks on request.jobs threads; with on_progress, the calling thread reports the
@@ -639,7 +651,7 @@ void fly_campaigns(const ReproduceRequest& request, const std::vector<std::strin
     const std::size_t total = tasks.total();
     std::size_t reported = 0;
     while (reported < total) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      tasks.wait_for_progress(std::chrono::milliseconds(50));
       const std::size_t now = tasks.done();
       if (now != reported) {
         reported = now;

@@ -479,45 +479,67 @@ class DecisionTree final : public Regressor {
     return node->value;
   }
 
-  // One descent for the whole grid: each node sends the grid's remaining points of its
-  // feature left or right once (float32(x) <= threshold, as do_predict_row), and a leaf fills
-  // the points that reach it.
+  // One descent for the whole grid: each axis's points are sorted once by their float32 value
+  // (NaN last), so the points of an axis that reach a node are a contiguous run of that order,
+  // and a node splits its run where float32(x) <= threshold stops holding (the test of
+  // do_predict_row); a leaf fills the rectangle of points that reach it.
   void do_predict_grid(std::span<const double> first, std::span<const double> second,
                        std::span<double> out) const override {
-    grid_first_.resize(first.size());
-    grid_second_.resize(second.size());
-    std::iota(grid_first_.begin(), grid_first_.end(), std::size_t{0});
-    std::iota(grid_second_.begin(), grid_second_.end(), std::size_t{0});
-    const std::array<std::span<const double>, 2> values{first, second};
-    descend_grid(0, {grid_first_.data(), grid_first_.size()},
-                 {grid_second_.data(), grid_second_.size()}, values, second.size(), out);
+    sort_axis(first, grid_axes_[0]);
+    sort_axis(second, grid_axes_[1]);
+    descend_grid(0, {0, first.size()}, {0, second.size()}, second.size(), out);
   }
 
  private:
-  void descend_grid(int id, std::span<std::size_t> first, std::span<std::size_t> second,
-                    const std::array<std::span<const double>, 2>& values, std::size_t columns,
+  // An axis of the grid: its point indexes in ascending order of value, and those values.
+  struct GridAxis {
+    std::vector<std::size_t> index;
+    std::vector<float> value;
+  };
+  struct Run {
+    std::size_t begin;
+    std::size_t end;
+  };
+
+  static void sort_axis(std::span<const double> values, GridAxis& axis) {
+    axis.index.resize(values.size());
+    std::iota(axis.index.begin(), axis.index.end(), std::size_t{0});
+    const auto key = [&](std::size_t k) { return static_cast<float>(values[k]); };
+    std::sort(axis.index.begin(), axis.index.end(), [&](std::size_t a, std::size_t b) {
+      const float x = key(a);
+      const float y = key(b);
+      return std::isnan(y) ? !std::isnan(x) : x < y;
+    });
+    axis.value.resize(values.size());
+    for (std::size_t k = 0; k < values.size(); ++k) axis.value[k] = key(axis.index[k]);
+  }
+
+  void descend_grid(int id, Run first, Run second, std::size_t columns,
                     std::span<double> out) const {
-    if (first.empty() || second.empty()) return;
+    if (first.begin == first.end || second.begin == second.end) return;
     const Node& node = nodes_[static_cast<std::size_t>(id)];
     if (node.feature < 0) {
-      for (std::size_t i : first)
-        for (std::size_t j : second) out[i * columns + j] = node.value;
+      const GridAxis& rows = grid_axes_[0];
+      const GridAxis& cols = grid_axes_[1];
+      for (std::size_t a = first.begin; a < first.end; ++a) {
+        const std::size_t row_start = rows.index[a] * columns;
+        for (std::size_t b = second.begin; b < second.end; ++b)
+          out[row_start + cols.index[b]] = node.value;
+      }
       return;
     }
-    std::span<std::size_t> split = node.feature == 0 ? first : second;
-    const auto& v = values[static_cast<std::size_t>(node.feature)];
-    const auto middle = std::partition(split.begin(), split.end(), [&](std::size_t k) {
-      return static_cast<float>(v[k]) <= node.threshold;
-    });
-    const auto left_count = static_cast<std::size_t>(middle - split.begin());
-    const auto left = split.first(left_count);
-    const auto right = split.subspan(left_count);
+    const Run& split = node.feature == 0 ? first : second;
+    const std::vector<float>& v = grid_axes_[static_cast<std::size_t>(node.feature)].value;
+    std::size_t middle = split.begin;
+    while (middle < split.end && v[middle] <= node.threshold) ++middle;
+    const Run left{split.begin, middle};
+    const Run right{middle, split.end};
     if (node.feature == 0) {
-      descend_grid(node.left, left, second, values, columns, out);
-      descend_grid(node.right, right, second, values, columns, out);
+      descend_grid(node.left, left, second, columns, out);
+      descend_grid(node.right, right, second, columns, out);
     } else {
-      descend_grid(node.left, first, left, values, columns, out);
-      descend_grid(node.right, first, right, values, columns, out);
+      descend_grid(node.left, first, left, columns, out);
+      descend_grid(node.right, first, right, columns, out);
     }
   }
 
@@ -533,9 +555,8 @@ class DecisionTree final : public Regressor {
   std::vector<float> merged_x_;
   std::vector<std::int32_t> merged_w_;
   std::vector<std::int32_t> merged_wy_;
-  // The grid's point indexes, permuted by do_predict_grid's descent.
-  mutable std::vector<std::size_t> grid_first_;
-  mutable std::vector<std::size_t> grid_second_;
+  // do_predict_grid's sorted axes, kept to reuse.
+  mutable std::array<GridAxis, 2> grid_axes_;
 };
 
 void DecisionTree::do_fit(const Matrix& features, const Vector& targets, const Vector& weights) {

@@ -73,8 +73,6 @@ void LearnedPolicy::begin_mission(const MissionContext& context) {
   stream_ = context.stream;
   poi_count_ = static_cast<int>(context.plan->poi_count());
   hours_ = learning::context_hours(context.start_clock_s, config_.op_time_s);
-  table_.assign(static_cast<std::size_t>(poi_count_) * 24,
-                std::numeric_limits<double>::quiet_NaN());
   observations_.clear();
   observations_.reserve(static_cast<std::size_t>(poi_count_));
 
@@ -84,29 +82,12 @@ void LearnedPolicy::begin_mission(const MissionContext& context) {
   if (!has_model_) return;
   if (auto fitted = regressor_->fit(data.features, data.targets, &data.weights); !fitted)
     throw std::logic_error("LearnedPolicy: " + fitted.error().message);
-  // The context's p̂ in one grid prediction (one tree descent), then clipped into the table.
-  grid_pois_.resize(static_cast<std::size_t>(poi_count_));
-  for (int poi = 1; poi <= poi_count_; ++poi)
-    grid_pois_[static_cast<std::size_t>(poi - 1)] = static_cast<double>(poi);
-  grid_hours_.assign(hours_.begin(), hours_.end());
-  grid_.resize(grid_pois_.size() * grid_hours_.size());
-  regressor_->predict_grid(grid_pois_, grid_hours_, grid_);
-  for (int poi = 1; poi <= poi_count_; ++poi) {
-    for (std::size_t h = 0; h < hours_.size(); ++h) {
-      table_[static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hours_[h])] =
-          clip01(grid_[static_cast<std::size_t>(poi - 1) * hours_.size() + h]);
-    }
-  }
 }
 
+// p̂ is asked of the fitted model when a visit needs it (one tree walk per visit), not
+// tabulated for the whole context before the mission: a mission visits each POI once.
 double LearnedPolicy::estimate(int poi, int hour) const {
   if (!has_model_) return std::numeric_limits<double>::quiet_NaN();
-  if (poi >= 1 && poi <= poi_count_ && hour >= 0 && hour < 24) {
-    const double p =
-        table_[static_cast<std::size_t>(poi - 1) * 24 + static_cast<std::size_t>(hour)];
-    if (!std::isnan(p)) return p;
-  }
-  // Outside the mission's context: ask the fitted model (paper-setup §5).
   const std::array<double, 2> x{static_cast<double>(poi), static_cast<double>(hour)};
   return clip01(regressor_->predict_row(x));
 }

@@ -1,8 +1,8 @@
 #pragma once
 // The paper's learned policy (§V, paper-setup §5). Before a mission it fits a regressor on the
 // experience memory's entries for the mission's context (the plan's POIs, hours from
-// hour(t_start) to hour(t_start + opT)) and tabulates p̂ for every POI and hour of that range;
-// at a POI it goes iff go_pays(p̂ at the actual hour); after the mission it records every
+// hour(t_start) to hour(t_start + opT)); at a POI it goes iff go_pays(p̂ at the actual hour),
+// p̂ the fitted model's prediction there, clipped to [0, 1]; after the mission it records every
 // visit's <poi, hour, event> and runs the anomaly detector on the daily penalty, resetting the
 // memory to the last mission on an anomaly. With no relevant experience (day 0, a new plan)
 // it waits everywhere.
@@ -53,8 +53,8 @@ class LearnedPolicy final : public Policy {
   const learning::ExperienceMemory& memory() const { return memory_; }
   // Whether this mission has a fitted model (false: no relevant experience, it waits).
   bool has_model() const { return has_model_; }
-  // p̂(poi, hour) for this mission, clipped to [0, 1]: from the table, or the fitted model for
-  // an hour outside the context; NaN without a model.
+  // p̂(poi, hour) for this mission: the fitted model's prediction clipped to [0, 1], for any
+  // POI and hour (also outside the context); NaN without a model.
   double estimate(int poi, int hour) const;
   const std::vector<int>& context_hours() const { return hours_; }
   std::span<const double> detector_window() const { return detector_.window(); }
@@ -76,11 +76,6 @@ class LearnedPolicy final : public Policy {
   bool has_model_ = false;
   int poi_count_ = 0;
   std::vector<int> hours_;
-  std::vector<double> table_;  // (poi - 1) * 24 + hour; NaN outside the context
-  // begin_mission's grid prediction: the POIs, the hours and p̂ (poi-major), kept to reuse.
-  std::vector<double> grid_pois_;
-  std::vector<double> grid_hours_;
-  std::vector<double> grid_;
   std::uint64_t stream_ = 0;
   std::vector<learning::Observation> observations_;
 };

@@ -47,6 +47,20 @@ TEST(Text, AppendFixedWritesFmtsBytes) {
   }
   // Exact ties at the last digit (k / 128 has 7 decimals): fmt rounds them to even.
   for (int k = -3000; k <= 3000; ++k) check(k / 128.0, 6);
+  // The exact integer path (decimals 0..9, results below 2^64) and its edges: every exponent
+  // from tiny to 2^70, every decimals it takes and the two beside them, ties at each decimals
+  // (k / 2^(d+1) is a tie at d decimals), and the largest results that still fit.
+  for (int i = 0; i < 20000; ++i) {
+    const int exponent = static_cast<int>(rng.next_unit() * 140) - 70;
+    const double v = (rng.next_unit() - 0.5) * std::ldexp(1.0, exponent);
+    for (int decimals = 0; decimals <= 10; ++decimals) check(v, decimals);
+  }
+  for (int decimals = 0; decimals <= 9; ++decimals) {
+    for (int k = -200; k <= 200; ++k) check(std::ldexp(k, -(decimals + 1)), decimals);
+    const double limit = 18446744073709551616.0 / std::pow(10.0, decimals);
+    for (double v : {limit, std::nextafter(limit, 0.0), limit * 0.999999, limit * 1.000001})
+      check(v, decimals);
+  }
   for (double v :
        {0.0, -0.0, -1e-9, 0.5e-6, 1e300, -1e300, 1e22, std::numeric_limits<double>::quiet_NaN(),
         std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),

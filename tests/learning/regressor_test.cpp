@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "core/splitmix64.hpp"
 #include "learning/experience_memory.hpp"
@@ -228,13 +229,19 @@ TEST(Regressor, GridPredictionEqualsPointPredictions) {
       }
       auto r = make(name);
       ASSERT_TRUE(r->fit(x, y));
-      const std::vector<double> first{30, 1, 2.5, 17, 16, 16, 0, 40, 15.5, 9};
-      const std::vector<double> second{9, 6, 7.5, 5, 12, 8};
+      // NaN goes right at every node (float32(NaN) <= t is false), as do_predict_row sends it.
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      const double inf = std::numeric_limits<double>::infinity();
+      const std::vector<double> first{30, 1, nan, 2.5, 17, 16, 16, 0, -inf, 40, 15.5, 9, inf};
+      const std::vector<double> second{9, 6, 7.5, nan, 5, 12, inf, 8, -inf};
       std::vector<double> grid(first.size() * second.size(), -1);
       r->predict_grid(first, second, grid);
       for (std::size_t i = 0; i < first.size(); ++i)
         for (std::size_t j = 0; j < second.size(); ++j)
-          EXPECT_EQ(grid[i * second.size() + j], at(*r, first[i], second[j]))
+          // The same number (NaN for NaN: linear and bayes pass a NaN feature through).
+          EXPECT_PRED2(
+              [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); },
+              grid[i * second.size() + j], at(*r, first[i], second[j]))
               << name << " seed " << seed << " at " << first[i] << "," << second[j];
     }
   }
