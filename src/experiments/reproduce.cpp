@@ -696,16 +696,30 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   if (!made_model) return made_model.error();
   std::unique_ptr<flight::FlightModel> model = std::move(*made_model);
   out.flight_description = model->describe();
-  if (auto validated = run_validations(request, *model, out); !validated) return validated.error();
+  // The validations need only the flight model, and the traces only the worlds: each runs on a
+  // thread of its own beside the mission setups (they write parts of `out` nothing else
+  // touches meanwhile), and both are joined before any campaign flies. An error of the
+  // validations still comes first, as when they ran before the rest.
+  Status validated = Ok{};
+  std::jthread validations([&] { validated = run_validations(request, *model, out); });
+  const auto validated_first = [&](const Error& later) -> Error {
+    if (validations.joinable()) validations.join();
+    return validated ? later : validated.error();
+  };
   auto worlds = load_worlds(request, *plan, out);
-  if (!worlds) return worlds.error();
+  if (!worlds) return validated_first(worlds.error());
+  Traces traces;
+  std::jthread tracing([&] { traces = generate_traces(*worlds, request.traces); });
   auto setups = make_mission_setups(setup, *plan, *model, worlds->stable, out);
-  if (!setups) return setups.error();
+  if (!setups) return validated_first(setups.error());
   for (const auto& s : setup.scenarios) out.scenario_names.push_back(s.name);
 
   const std::vector<std::string> run_owner = plan_runs(request, *setups, out);
-  if (auto checked = check_run_policies(out, worlds->stable); !checked) return checked.error();
-  const Traces traces = generate_traces(*worlds, request.traces);
+  if (auto checked = check_run_policies(out, worlds->stable); !checked)
+    return validated_first(checked.error());
+  validations.join();
+  if (!validated) return validated.error();
+  tracing.join();
 
   CampaignTasks tasks(out, request.traces, *worlds, traces, *setups, request.on_experiment_flown);
   tasks.report_empty_experiments();
