@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -442,11 +443,20 @@ class CampaignTasks {
       if (runs_left_[e].load() == 0) on_experiment_flown_(out_, e);
   }
 
-  // One worker: flies tasks until none is left.
+  // One worker: flies tasks until none is left, then wakes wait_for_progress.
   void work() {
     const std::size_t tasks = roots_.size() * traces_;
     for (std::size_t task = next_++; task < tasks; task = next_++)
       fly_family(roots_[task / traces_], static_cast<int>(task % traces_));
+    std::lock_guard lock(progress_mutex_);
+    progress_.notify_all();
+  }
+
+  // Waits up to `period` or until a worker has run out of tasks (the last one to finish ends
+  // the wait at once, instead of the end of a period).
+  void wait_for_progress(std::chrono::milliseconds period) {
+    std::unique_lock lock(progress_mutex_);
+    progress_.wait_for(lock, period, [&] { return done() == total(); });
   }
 
  private:
@@ -625,6 +635,8 @@ class CampaignTasks {
   std::vector<std::atomic<std::size_t>> runs_left_;    // per experiment
   std::vector<std::vector<std::size_t>> experiments_of_run_;
   std::vector<std::size_t> order_;  // runs in the order they are flown
+  std::mutex progress_mutex_;
+  std::condition_variable progress_;
 };
 
 // Runs the tasks on request.jobs threads; with on_progress, the calling thread reports the
@@ -639,7 +651,7 @@ void fly_campaigns(const ReproduceRequest& request, const std::vector<std::strin
     const std::size_t total = tasks.total();
     std::size_t reported = 0;
     while (reported < total) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      tasks.wait_for_progress(std::chrono::milliseconds(50));
       const std::size_t now = tasks.done();
       if (now != reported) {
         reported = now;
@@ -684,16 +696,30 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   if (!made_model) return made_model.error();
   std::unique_ptr<flight::FlightModel> model = std::move(*made_model);
   out.flight_description = model->describe();
-  if (auto validated = run_validations(request, *model, out); !validated) return validated.error();
+  // The validations need only the flight model, and the traces only the worlds: each runs on a
+  // thread of its own beside the mission setups (they write parts of `out` nothing else
+  // touches meanwhile), and both are joined before any campaign flies. An error of the
+  // validations still comes first, as when they ran before the rest.
+  Status validated = Ok{};
+  std::jthread validations([&] { validated = run_validations(request, *model, out); });
+  const auto validated_first = [&](const Error& later) -> Error {
+    if (validations.joinable()) validations.join();
+    return validated ? later : validated.error();
+  };
   auto worlds = load_worlds(request, *plan, out);
-  if (!worlds) return worlds.error();
+  if (!worlds) return validated_first(worlds.error());
+  Traces traces;
+  std::jthread tracing([&] { traces = generate_traces(*worlds, request.traces); });
   auto setups = make_mission_setups(setup, *plan, *model, worlds->stable, out);
-  if (!setups) return setups.error();
+  if (!setups) return validated_first(setups.error());
   for (const auto& s : setup.scenarios) out.scenario_names.push_back(s.name);
 
   const std::vector<std::string> run_owner = plan_runs(request, *setups, out);
-  if (auto checked = check_run_policies(out, worlds->stable); !checked) return checked.error();
-  const Traces traces = generate_traces(*worlds, request.traces);
+  if (auto checked = check_run_policies(out, worlds->stable); !checked)
+    return validated_first(checked.error());
+  validations.join();
+  if (!validated) return validated.error();
+  tracing.join();
 
   CampaignTasks tasks(out, request.traces, *worlds, traces, *setups, request.on_experiment_flown);
   tasks.report_empty_experiments();
