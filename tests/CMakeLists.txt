@@ -35,6 +35,11 @@ add_test(NAME readme_commands
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(readme_commands PROPERTIES TIMEOUT 900 LABELS no_sanitizer)
 
+# scripts/sitl/fly-sitl.sh (the real-autopilot check, not run in CI) against the emulator.
+add_test(NAME sitl_script_against_the_emulator
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sitl_script_test.sh $<TARGET_FILE:staygo>)
+set_tests_properties(sitl_script_against_the_emulator PROPERTIES TIMEOUT 300 LABELS no_sanitizer)
+
 # The CI checks can fail (a broken clang-tidy, findings, node-mavlink missing).
 add_test(NAME ci_checks_can_fail
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ci_checks_test.sh ${CMAKE_BINARY_DIR})
