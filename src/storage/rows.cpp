@@ -84,6 +84,27 @@ VisitRow visit_row(SQLite::Statement& v) {
   return visit;
 }
 
+// The visits of `table` (visits or abandoned_visits, keyed by `id_column`) into their rows;
+// a visit whose mission is missing counts as an orphan of that id.
+template <typename Row>
+void read_visits(SQLite::Database& db, const char* table, const char* id_column,
+                 const std::map<std::int64_t, std::size_t>& index, std::vector<Row>& rows,
+                 std::vector<std::pair<std::int64_t, std::int64_t>>& orphans) {
+  SQLite::Statement v(db, fmt::format("SELECT {0}, poi, clock_s, hour, decision, event, gain_s, "
+                                      "penalty_s FROM {1} ORDER BY {0}, poi",
+                                      id_column, table));
+  while (v.executeStep()) {
+    const auto id = v.getColumn(0).getInt64();
+    const auto at = index.find(id);
+    if (at == index.end()) {
+      if (orphans.empty() || orphans.back().first != id) orphans.emplace_back(id, 0);
+      ++orphans.back().second;
+      continue;
+    }
+    rows[at->second].visits.push_back(visit_row(v));
+  }
+}
+
 void read_abandoned(SQLite::Database& db, StoredRows& out) {
   SQLite::Statement m(db,
                       "SELECT id, plan_name, fingerprint, day, stream, start_clock_s, end_clock_s, "
@@ -108,20 +129,7 @@ void read_abandoned(SQLite::Database& db, StoredRows& out) {
     index[r.id] = out.abandoned.size();
     out.abandoned.push_back(std::move(r));
   }
-  SQLite::Statement v(db,
-                      "SELECT abandoned_id, poi, clock_s, hour, decision, event, gain_s, penalty_s "
-                      "FROM abandoned_visits ORDER BY abandoned_id, poi");
-  while (v.executeStep()) {
-    const auto id = v.getColumn(0).getInt64();
-    const auto at = index.find(id);
-    if (at == index.end()) {
-      auto& orphans = out.abandoned_orphans;
-      if (orphans.empty() || orphans.back().first != id) orphans.emplace_back(id, 0);
-      ++orphans.back().second;
-      continue;
-    }
-    out.abandoned[at->second].visits.push_back(visit_row(v));
-  }
+  read_visits(db, "abandoned_visits", "abandoned_id", index, out.abandoned, out.abandoned_orphans);
 }
 
 }  // namespace
@@ -161,19 +169,7 @@ StoredRows read_rows(SQLite::Database& db, int version) {
     index[r.id] = out.missions.size();
     out.missions.push_back(std::move(r));
   }
-  SQLite::Statement v(db,
-                      "SELECT mission_id, poi, clock_s, hour, decision, event, gain_s, penalty_s "
-                      "FROM visits ORDER BY mission_id, poi");
-  while (v.executeStep()) {
-    const auto id = v.getColumn(0).getInt64();
-    const auto at = index.find(id);
-    if (at == index.end()) {
-      if (out.orphans.empty() || out.orphans.back().first != id) out.orphans.emplace_back(id, 0);
-      ++out.orphans.back().second;
-      continue;
-    }
-    out.missions[at->second].visits.push_back(visit_row(v));
-  }
+  read_visits(db, "visits", "mission_id", index, out.missions, out.orphans);
   if (version >= 7) read_abandoned(db, out);
   if (snapshot) snapshot->commit();
   return out;

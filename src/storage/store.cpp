@@ -280,6 +280,42 @@ std::optional<T> most_common(const std::vector<rows::MissionRow>& missions, Of o
       ->first;
 }
 
+// A mission's visits into `table` (visits or abandoned_visits), keyed by `id_column`.
+void insert_visits(SQLite::Database& db, const char* table, const char* id_column, std::int64_t id,
+                   const std::vector<policies::VisitOutcome>& visits) {
+  SQLite::Statement visit(db, fmt::format("INSERT INTO {} ({}, poi, clock_s, hour, decision, "
+                                          "event, gain_s, penalty_s) VALUES (?, ?, ?, ?, ?, ?, "
+                                          "?, ?)",
+                                          table, id_column));
+  for (const auto& v : visits) {
+    visit.bind(1, id);
+    visit.bind(2, v.poi);
+    visit.bind(3, v.clock_s);
+    visit.bind(4, v.hour);
+    visit.bind(5, v.decision == policies::Decision::go ? "go" : "wait");
+    visit.bind(6, v.event ? 1 : 0);
+    visit.bind(7, v.gain_s);
+    visit.bind(8, v.penalty_s);
+    visit.exec();
+    visit.reset();
+  }
+}
+
+// The recorded_at the store's clock gave the row just inserted into `table`.
+std::string recorded_at(SQLite::Database& db, const char* table, std::int64_t id) {
+  SQLite::Statement recorded(db, fmt::format("SELECT recorded_at FROM {} WHERE id = ?", table));
+  recorded.bind(1, id);
+  if (!recorded.executeStep()) throw std::logic_error("the mission just inserted is missing");
+  return recorded.getColumn(0).getString();
+}
+
+void set_checksum(SQLite::Database& db, const char* table, std::int64_t id, std::uint32_t sum) {
+  SQLite::Statement update(db, fmt::format("UPDATE {} SET checksum = ? WHERE id = ?", table));
+  update.bind(1, static_cast<std::int64_t>(sum));
+  update.bind(2, id);
+  update.exec();
+}
+
 }  // namespace
 
 Expected<Store> Store::open(const std::string& path, const OpenOptions& options) {
@@ -617,30 +653,10 @@ Expected<std::int64_t> Store::insert_mission(const MissionRecord& m) {
     insert.bind(9, static_cast<std::int64_t>(m.stream));
     insert.exec();
     const auto id = db_->getLastInsertRowid();
-    SQLite::Statement visit(*db_,
-                            "INSERT INTO visits (mission_id, poi, clock_s, hour, decision, event, "
-                            "gain_s, penalty_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const auto& v : m.visits) {
-      visit.bind(1, id);
-      visit.bind(2, v.poi);
-      visit.bind(3, v.clock_s);
-      visit.bind(4, v.hour);
-      visit.bind(5, v.decision == policies::Decision::go ? "go" : "wait");
-      visit.bind(6, v.event ? 1 : 0);
-      visit.bind(7, v.gain_s);
-      visit.bind(8, v.penalty_s);
-      visit.exec();
-      visit.reset();
-    }
+    insert_visits(*db_, "visits", "mission_id", id, m.visits);
     // The checksum over the row as stored (recorded_at is the store's clock).
-    SQLite::Statement recorded(*db_, "SELECT recorded_at FROM missions WHERE id = ?");
-    recorded.bind(1, id);
-    if (!recorded.executeStep()) throw std::logic_error("the mission just inserted is missing");
-    SQLite::Statement sum(*db_, "UPDATE missions SET checksum = ? WHERE id = ?");
-    sum.bind(1, static_cast<std::int64_t>(
-                    rows::checksum(rows::row_of(m, id, recorded.getColumn(0).getString()))));
-    sum.bind(2, id);
-    sum.exec();
+    set_checksum(*db_, "missions", id,
+                 rows::checksum(rows::row_of(m, id, recorded_at(*db_, "missions", id))));
     transaction.commit();
     return id;
   } catch (const std::exception& e) {
@@ -706,29 +722,9 @@ Expected<std::int64_t> Store::insert_abandoned(const AbandonedMission& m) {
     insert.bind(10, m.reason);
     insert.exec();
     const auto id = db_->getLastInsertRowid();
-    SQLite::Statement visit(*db_,
-                            "INSERT INTO abandoned_visits (abandoned_id, poi, clock_s, hour, "
-                            "decision, event, gain_s, penalty_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const auto& v : m.visits) {
-      visit.bind(1, id);
-      visit.bind(2, v.poi);
-      visit.bind(3, v.clock_s);
-      visit.bind(4, v.hour);
-      visit.bind(5, v.decision == policies::Decision::go ? "go" : "wait");
-      visit.bind(6, v.event ? 1 : 0);
-      visit.bind(7, v.gain_s);
-      visit.bind(8, v.penalty_s);
-      visit.exec();
-      visit.reset();
-    }
-    SQLite::Statement recorded(*db_, "SELECT recorded_at FROM abandoned_missions WHERE id = ?");
-    recorded.bind(1, id);
-    if (!recorded.executeStep()) throw std::logic_error("the mission just inserted is missing");
-    SQLite::Statement sum(*db_, "UPDATE abandoned_missions SET checksum = ? WHERE id = ?");
-    sum.bind(1, static_cast<std::int64_t>(
-                    rows::checksum(rows::row_of(m, id, recorded.getColumn(0).getString()))));
-    sum.bind(2, id);
-    sum.exec();
+    insert_visits(*db_, "abandoned_visits", "abandoned_id", id, m.visits);
+    set_checksum(*db_, "abandoned_missions", id,
+                 rows::checksum(rows::row_of(m, id, recorded_at(*db_, "abandoned_missions", id))));
     transaction.commit();
     return id;
   } catch (const std::exception& e) {
