@@ -131,8 +131,12 @@ AdaptivePolicy::ChangeState AdaptivePolicy::predict_change(const ChangeState& fi
   return {1 - local - global, local, global};
 }
 
+AdaptivePolicy::ChangeState AdaptivePolicy::next_change_state() const {
+  return observed_ == 0 ? first_change_prior() : predict_change(change_filtered_);
+}
+
 double AdaptivePolicy::change_prior() const {
-  const ChangeState next = observed_ == 0 ? first_change_prior() : predict_change(change_filtered_);
+  const ChangeState next = next_change_state();
   return next[1] + next[2];
 }
 
@@ -184,8 +188,7 @@ Decision AdaptivePolicy::decide(const VisitContext& visit) {
 
 void AdaptivePolicy::observe(const VisitOutcome& visit) {
   if (!begun_ || observed_ >= poi_count_) return;
-  const ChangeState prior =
-      observed_ == 0 ? first_change_prior() : predict_change(change_filtered_);
+  const ChangeState prior = next_change_state();
   const auto p = predictions(visit.poi, visit.hour);
   const double same = visit.event ? p[0] : 1 - p[0];
   const double swapped = visit.event ? p[1] : 1 - p[1];

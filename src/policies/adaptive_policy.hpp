@@ -131,6 +131,8 @@ class AdaptivePolicy final : public Policy {
   using ChangeState = std::array<double, 3>;
   ChangeState predict_change(const ChangeState& filtered) const;
   ChangeState first_change_prior() const;
+  // The chain's prior for the next visit: the mission's first, or carried from the last result.
+  ChangeState next_change_state() const;
   ChangeState change_filtered_{};  // at the last observed POI, given the results so far
   int observed_ = 0;
   std::vector<VisitOutcome> today_;
