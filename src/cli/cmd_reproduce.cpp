@@ -92,20 +92,17 @@ int run_reproduce(const ReproduceOptions& o) {
   // last poll would keep the finished simulation waiting.
   if (!o.quiet && isatty(STDERR_FILENO))
     request.on_progress = [&](const experiments::Progress& p) { bar.update(p); };
-  // Each experiment's figure is drawn as soon as its runs are flown, beside the others.
-  std::optional<experiments::FigureDrawer> drawer;
-  if (!o.no_figures) {
-    drawer.emplace(o.out_dir);
-    request.on_experiment_flown = [&](const experiments::Reproduction& partial, std::size_t e) {
-      drawer->draw(partial, e);
-    };
-  }
+  // Each experiment's figure is drawn and its CSV written as soon as its runs are flown, beside
+  // the others.
+  experiments::ReportWriter writer({o.out_dir, !o.no_figures});
+  request.on_experiment_flown = [&](const experiments::Reproduction& partial, std::size_t e) {
+    writer.experiment_flown(partial, e);
+  };
   auto result = experiments::reproduce(request);
   bar.finish();
   if (!result) return input_error(result.error().message);
   const auto summary = experiments::summarize(*result);
-  auto written = experiments::write_report(*result, summary,
-                                           {o.out_dir, !o.no_figures, drawer ? &*drawer : nullptr});
+  auto written = writer.finish(*result, summary);
   if (!written) {
     fmt::print(stderr, "staygo: {}\n", written.error().message);
     return 1;

@@ -128,6 +128,58 @@ Status write_output_file(const fs::path& path, std::string_view content) {
   return write_replacing(path, target, &info, content);
 }
 
+Status move_output_file(const fs::path& staged, const fs::path& path) {
+  if (path.empty()) return Error{"an output file name is empty"};
+  // The bytes through write_output_file, for what a rename would not replace as it should.
+  const auto copy = [&]() -> Status {
+    const int in = ::open(staged.c_str(), O_RDONLY | O_CLOEXEC);
+    if (in < 0) return failure(path, "cannot read the file to move", errno);
+    std::string content;
+    char buffer[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(in, buffer, sizeof buffer);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const int err = errno;
+        ::close(in);
+        return failure(path, "cannot read the file to move", err);
+      }
+      if (n == 0) break;
+      content.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(in);
+    auto written = write_output_file(path, content);
+    ::unlink(staged.c_str());
+    return written;
+  };
+  struct stat info {};
+  bool existing = false;
+  if (::lstat(path.c_str(), &info) == 0) {
+    if (!S_ISREG(info.st_mode)) return copy();
+    existing = true;
+  } else if (errno != ENOENT) {
+    return copy();  // write_output_file names what is wrong with the path
+  }
+  const int fd = ::open(staged.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return failure(path, "cannot open the file to move", errno);
+  if (existing && ::fchmod(fd, info.st_mode & 07777) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return failure(path, "cannot keep its permissions", err);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return failure(path, "cannot flush", err);
+  }
+  if (::close(fd) != 0) return failure(path, "cannot close", errno);
+  if (::rename(staged.c_str(), path.c_str()) != 0) {
+    if (errno == EXDEV) return copy();
+    return failure(path, "cannot replace", errno);
+  }
+  return sync_folder(path, path.has_parent_path() ? path.parent_path() : fs::path("."));
+}
+
 Status probe_output_file(const fs::path& path) {
   if (path.empty()) return Error{"an output file name is empty"};
   std::error_code ec;

@@ -19,6 +19,13 @@ namespace staygo {
 // Writes `content` to `path` as above. The error reads "<path>: <what failed>: <reason>".
 Status write_output_file(const std::filesystem::path& path, std::string_view content);
 
+// Puts the complete file `staged` (written by another program, e.g. gnuplot, in a folder on
+// path's file system) under `path` with write_output_file's guarantee, without copying it:
+// fsynced, renamed over `path` (an existing file keeps its permissions), the folder synced.
+// Where write_output_file would not rename (a link, a device, a FIFO) or the rename crosses file
+// systems, its bytes are written by write_output_file and `staged` is removed. Errors name `path`.
+Status move_output_file(const std::filesystem::path& staged, const std::filesystem::path& path);
+
 // Checks, before a long computation, that `path` can be written: its folder exists and takes a
 // new file (one is created and removed). A device or FIFO is only checked to exist. The
 // error reads as write_output_file's would.

@@ -8,15 +8,14 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include "core/output_file.hpp"
 #include "report/report_rows.hpp"
@@ -187,16 +186,27 @@ Status GnuplotSession::finish(std::vector<std::map<std::string, std::string>>* i
         "figure {}: gnuplot failed (status {}){}", names_[std::min(failed, names_.size() - 1)],
         WIFEXITED(status) ? WEXITSTATUS(status) : status, first.empty() ? "" : ": " + first)};
   }
+  // Every image is checked, then moved (synced and renamed, not copied) under its name, all
+  // at once: their syncs overlap.
+  std::vector<fs::path> paths;
+  std::vector<std::future<Status>> moved;
   for (std::size_t i = 0; i < names_.size(); ++i) {
     for (const std::string ext : {".png", ".svg"}) {
-      const auto image = read_file(staging_ / (names_[i] + ext));
-      if (!image || !image_complete(*image, ext)) {
+      const fs::path staged = staging_ / (names_[i] + ext);
+      const auto image = read_file(staged);
+      paths.push_back(dir_ / (names_[i] + ext));
+      if (!image || !image_complete(*image, ext))
         return Error{fmt::format("{}: gnuplot could not write it (is the disk full?)",
-                                 (dir_ / (names_[i] + ext)).string())};
-      }
-      if (auto ok = write_file(dir_ / (names_[i] + ext), *image, written); !ok) return ok;
+                                 paths.back().string())};
       (*images)[i][ext] = *image;
+      moved.push_back(std::async(std::launch::async, [staged, path = paths.back()] {
+        return move_output_file(staged, path);
+      }));
     }
+  }
+  for (std::size_t k = 0; k < moved.size(); ++k) {
+    if (auto ok = moved[k].get(); !ok) return ok;
+    written->push_back(paths[k].string());
   }
   return Ok{};
 }
@@ -281,49 +291,92 @@ Expected<std::map<std::size_t, FigureDrawer::Figure>> FigureDrawer::finish() {
   return std::move(figures_by_experiment_);
 }
 
-Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
-                                                const nlohmann::json& summary,
-                                                const ReportOptions& options) {
-  const fs::path out = out_path(options.out_dir);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) return Error{fmt::format("{}: cannot create the folder: {}", out.string(), ec.message())};
-  std::vector<std::string> written;
+// One experiment's CSV: written on a thread of its own (its sync is a wait, not work).
+struct ReportWriter::Csv {
+  std::filesystem::path path;
+  std::future<Status> written;
+};
 
+ReportWriter::ReportWriter(const ReportOptions& options)
+    : options_(options), out_(out_path(options.out_dir)) {
+  if (options_.figures) drawer_.emplace(options_.out_dir);
+}
+
+ReportWriter::~ReportWriter() {
+  for (auto& [e, csv] : csv_)
+    if (csv->written.valid()) csv->written.wait();
+}
+
+Status ReportWriter::make_out_folder() {
+  std::lock_guard lock(mutex_);
+  if (!out_folder_) {
+    std::error_code ec;
+    fs::create_directories(out_, ec);
+    out_folder_ = ec ? Status(Error{fmt::format("{}: cannot create the folder: {}", out_.string(),
+                                                ec.message())})
+                     : Status(Ok{});
+  }
+  return *out_folder_;
+}
+
+void ReportWriter::start_csv(const Reproduction& r, std::size_t experiment, bool format_here) {
+  auto csv = std::make_unique<Csv>();
+  csv->path = out_ / (r.experiments.at(experiment).id + ".csv");
+  if (make_out_folder()) {
+    if (format_here) {
+      csv->written =
+          std::async(std::launch::async, [path = csv->path, text = experiment_csv(r, experiment)] {
+            return write_output_file(path, text);
+          });
+    } else {  // `r` outlives finish(), which waits for this
+      csv->written = std::async(std::launch::async, [path = csv->path, &r, experiment] {
+        return write_output_file(path, experiment_csv(r, experiment));
+      });
+    }
+  }
+  std::lock_guard lock(mutex_);
+  csv_.try_emplace(experiment, std::move(csv));
+}
+
+void ReportWriter::experiment_flown(const Reproduction& partial, std::size_t experiment) {
+  // The figure first: gnuplot draws it while the CSV is formed.
+  if (drawer_) drawer_->draw(partial, experiment);
+  start_csv(partial, experiment, true);
+}
+
+Expected<std::vector<std::string>> ReportWriter::finish(const Reproduction& reproduction,
+                                                        const nlohmann::json& summary) {
+  if (auto made = make_out_folder(); !made) return made.error();
   // The figures not drawn yet go to gnuplot first; it draws beside the CSV formatting (both
   // are pure functions of the reproduction, so the files do not depend on their timing).
-  std::optional<FigureDrawer> own_drawer;
-  FigureDrawer* drawer = options.drawer;
-  if (options.figures) {
-    if (drawer == nullptr) drawer = &own_drawer.emplace(options.out_dir);
+  if (drawer_) {
     for (std::size_t e = 0; e < reproduction.experiments.size(); ++e)
-      if (!drawer->drawn(e)) drawer->draw(reproduction, e);
+      if (!drawer_->drawn(e)) drawer_->draw(reproduction, e);
   }
-
-  // The CSVs, formatted in parallel (each experiment's text in its own slot).
-  std::vector<std::string> csv(reproduction.experiments.size());
   {
-    std::atomic<std::size_t> next{0};
-    auto format = [&] {
-      for (std::size_t e = next++; e < csv.size(); e = next++)
-        csv[e] = experiment_csv(reproduction, e);
-    };
-    std::vector<std::thread> threads;
-    const unsigned helpers = std::min<unsigned>(std::max(1U, std::thread::hardware_concurrency()),
-                                                static_cast<unsigned>(csv.size())) -
-                             (csv.empty() ? 0 : 1);
-    for (unsigned t = 0; t < helpers; ++t) threads.emplace_back(format);
-    format();
-    for (auto& t : threads) t.join();
+    std::unique_lock lock(mutex_);
+    for (std::size_t e = 0; e < reproduction.experiments.size(); ++e) {
+      if (csv_.count(e)) continue;
+      lock.unlock();
+      start_csv(reproduction, e, false);
+      lock.lock();
+    }
   }
+  std::vector<std::string> written;
   for (std::size_t e = 0; e < reproduction.experiments.size(); ++e) {
-    auto status = write_file(out / (reproduction.experiments[e].id + ".csv"), csv[e], &written);
-    if (!status) return status.error();
+    Csv& csv = *csv_.at(e);
+    if (auto status = csv.written.get(); !status) return status.error();
+    written.push_back(csv.path.string());
   }
-  if (auto status = write_file(out / "summary.json", summary.dump(2) + "\n", &written); !status)
+  if (auto status = write_file(out_ / "summary.json", summary.dump(2) + "\n", &written); !status)
     return status.error();
-  if (!options.figures) return written;
-  auto figures = drawer->finish();
+  if (!drawer_) return written;
+  // report.md needs no image: written while gnuplot may still be drawing, listed after them.
+  const std::string out_dir = options_.out_dir.empty() ? "results" : options_.out_dir;
+  std::vector<std::string> markdown;
+  const Status markdown_written = write_file(
+      out_ / "report.md", report_markdown(reproduction, summary, out_dir, true), &markdown);
+  auto figures = drawer_->finish();
   if (!figures) return figures.error();
   // Listed as before: every figure's data and script, then every image, in experiment order.
   std::map<std::string, std::string> png_base64;
@@ -333,18 +386,21 @@ Expected<std::vector<std::string>> write_report(const Reproduction& reproduction
     written.insert(written.end(), figure.image_files.begin(), figure.image_files.end());
     png_base64[figure.name] = base64(figure.images.at(".png"));
   }
-  const std::string out_dir = options.out_dir.empty() ? "results" : options.out_dir;
-  if (auto status = write_file(out / "report.md",
-                               report_markdown(reproduction, summary, out_dir, true), &written);
-      !status) {
-    return status.error();
-  }
-  if (auto status = write_file(out / "report.html",
+  if (!markdown_written) return markdown_written.error();
+  written.insert(written.end(), markdown.begin(), markdown.end());
+  if (auto status = write_file(out_ / "report.html",
                                report_html(reproduction, summary, out_dir, png_base64), &written);
       !status) {
     return status.error();
   }
   return written;
+}
+
+Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
+                                                const nlohmann::json& summary,
+                                                const ReportOptions& options) {
+  ReportWriter writer(options);
+  return writer.finish(reproduction, summary);
 }
 
 }  // namespace staygo::experiments

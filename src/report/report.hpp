@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -20,10 +21,6 @@ class FigureDrawer;
 struct ReportOptions {
   std::string out_dir = "results";
   bool figures = true;  // off: CSV and JSON only (no gnuplot needed)
-  // Figures already started while the reproduction ran (FigureDrawer::draw from
-  // ReproduceRequest::on_experiment_flown); write_report draws the rest and collects them all.
-  // The drawer must have been made for the same out_dir.
-  FigureDrawer* drawer = nullptr;
 };
 
 // Writes `text` to `path` and appends the path to `*written`; a failed open or write is an
@@ -104,7 +101,40 @@ class FigureDrawer {
   std::optional<Error> failure_;
 };
 
-// Files written, in order, for the caller to list.
+// Writes a reproduction's folder while it is still being simulated: experiment_flown() (from
+// ReproduceRequest::on_experiment_flown) hands experiment e's figure to a FigureDrawer, forms
+// its CSV and writes it on a thread of its own, so that only the last experiment's files are
+// left when the simulation ends; finish() writes the rest. The files are those write_report
+// writes, byte for byte, in any order of the experiments.
+class ReportWriter {
+ public:
+  explicit ReportWriter(const ReportOptions& options);
+  ~ReportWriter();  // waits for the writes still under way
+  ReportWriter(const ReportWriter&) = delete;
+  ReportWriter& operator=(const ReportWriter&) = delete;
+  // Safe to call from any thread, once per experiment, in any order; `partial` must hold
+  // every run experiment e shows.
+  void experiment_flown(const Reproduction& partial, std::size_t experiment);
+  // The experiments not handed over yet, summary.json, and (with figures) report.md and, once
+  // gnuplot has drawn, report.html. Files written, in write_report's order; the first failure
+  // in that order is the error.
+  Expected<std::vector<std::string>> finish(const Reproduction& reproduction,
+                                            const nlohmann::json& summary);
+
+ private:
+  struct Csv;
+  void start_csv(const Reproduction& r, std::size_t experiment, bool format_here);
+  Status make_out_folder();
+
+  ReportOptions options_;
+  std::filesystem::path out_;
+  std::optional<FigureDrawer> drawer_;
+  std::mutex mutex_;
+  std::optional<Status> out_folder_;  // made on first use
+  std::map<std::size_t, std::unique_ptr<Csv>> csv_;
+};
+
+// Files written, in order, for the caller to list: a ReportWriter given nothing before finish().
 Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
                                                 const nlohmann::json& summary,
                                                 const ReportOptions& options);

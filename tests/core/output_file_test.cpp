@@ -172,4 +172,53 @@ TEST_F(OutputFile, TheProbeSeesAReadOnlyFolderAndLeavesNothing) {
   EXPECT_NE(status.error().message.find((folder.path() / "a.csv").string()), std::string::npos);
 }
 
+// move_output_file: a file another program wrote (gnuplot's images, in a private folder) is
+// put under its name by a rename, with write_output_file's rules for what is already there.
+TEST_F(OutputFile, AMovedFileReplacesTheOldOneKeepingItsPermissions) {
+  fs::create_directories(dir_ / "staging");
+  std::ofstream(dir_ / "staging" / "a.png") << "new image\n";
+  ASSERT_TRUE(staygo::move_output_file(dir_ / "staging" / "a.png", dir_ / "a.png"));
+  EXPECT_EQ(slurp(dir_ / "a.png"), "new image\n");
+  EXPECT_FALSE(fs::exists(dir_ / "staging" / "a.png"));
+  std::ofstream(dir_ / "staging" / "a.png") << "newer\n";
+  fs::permissions(dir_ / "a.png", fs::perms::owner_read | fs::perms::owner_write);
+  ASSERT_TRUE(staygo::move_output_file(dir_ / "staging" / "a.png", dir_ / "a.png"));
+  EXPECT_EQ(slurp(dir_ / "a.png"), "newer\n");
+  EXPECT_EQ(fs::status(dir_ / "a.png").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(names(), (std::vector<std::string>{"a.png", "staging"}));
+  EXPECT_TRUE(fs::is_empty(dir_ / "staging"));
+}
+
+TEST_F(OutputFile, AMovedFileGoesThroughALinkAndIntoADevice) {
+  std::ofstream(dir_ / "target.png") << "old\n";
+  fs::create_symlink("target.png", dir_ / "link.png");
+  std::ofstream(dir_ / "staged.png") << "new\n";
+  ASSERT_TRUE(staygo::move_output_file(dir_ / "staged.png", dir_ / "link.png"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.png"));
+  EXPECT_EQ(slurp(dir_ / "target.png"), "new\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"link.png", "target.png"}));
+  std::ofstream(dir_ / "staged.png") << "bytes\n";
+  const auto full = staygo::move_output_file(dir_ / "staged.png", "/dev/full");
+  ASSERT_FALSE(full);
+  EXPECT_NE(full.error().message.find("/dev/full"), std::string::npos) << full.error().message;
+  struct stat info {};
+  ASSERT_EQ(::stat("/dev/full", &info), 0);
+  EXPECT_TRUE(S_ISCHR(info.st_mode));
+}
+
+TEST_F(OutputFile, AMoveIntoAReadOnlyFolderIsAnErrorNamingTheFile) {
+  staygo::testing::ReadOnlyFolder folder(dir_ / "ro", {{"kept.png", "old\n"}});
+  ASSERT_TRUE(folder.ok()) << "cannot make a read-only folder on this machine";
+  for (const char* name : {"new.png", "kept.png"}) {
+    std::ofstream(dir_ / "staged.png") << "new\n";
+    const auto status = staygo::move_output_file(dir_ / "staged.png", folder.path() / name);
+    ASSERT_FALSE(status) << name;
+    EXPECT_NE(status.error().message.find((folder.path() / name).string()), std::string::npos)
+        << status.error().message;
+  }
+  EXPECT_FALSE(fs::exists(folder.path() / "new.png"));
+  EXPECT_EQ(slurp(folder.path() / "kept.png"), "old\n");
+}
+
 }  // namespace

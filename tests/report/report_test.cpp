@@ -518,6 +518,44 @@ TEST(Report, BatchedFiguresAreThoseOfOneGnuplotEach) {
   fs::remove_all(a);
 }
 
+// staygo reproduce hands each experiment to a ReportWriter as soon as it is flown (its figure
+// and CSV start at once): in any order, the files are write_report's, byte for byte, listed
+// in the same order.
+TEST(Report, AWriterFedExperimentByExperimentWritesWhatWriteReportWrites) {
+  const bool figures = have_gnuplot();
+  const auto r = synthetic();
+  const auto s = summarize(r);
+  const auto whole = temp_dir("whole");
+  const auto fed = temp_dir("fed");
+  auto expected = write_report(r, s, {whole.string(), figures});
+  ASSERT_TRUE(expected) << expected.error().message;
+  std::vector<std::string> written;
+  {
+    ReportWriter writer({fed.string(), figures});
+    for (std::size_t e : {3, 0, 4}) writer.experiment_flown(r, e);  // E2, E3 left to finish()
+    auto done = writer.finish(r, s);
+    ASSERT_TRUE(done) << done.error().message;
+    written = *done;
+  }
+  ASSERT_EQ(written.size(), expected->size());
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    const fs::path a = (*expected)[i];
+    const fs::path b = written[i];
+    EXPECT_EQ(fs::relative(a, whole), fs::relative(b, fed));
+    std::string want = slurp(a);
+    // report.md and .html name their folder in the reproduction command.
+    for (auto at = want.find(whole.string()); at != std::string::npos;
+         at = want.find(whole.string(), at))
+      want.replace(at, whole.string().size(), fed.string());
+    EXPECT_TRUE(want == slurp(b)) << b;
+  }
+  std::size_t files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(fed)) files += entry.is_regular_file();
+  EXPECT_EQ(files, written.size());  // nothing else left behind (no staging folder)
+  fs::remove_all(whole);
+  fs::remove_all(fed);
+}
+
 // A failing script is named in the error, even when it is not the batch's first.
 TEST(Report, BatchNamesTheFigureGnuplotFailedOn) {
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not on PATH";
