@@ -15,6 +15,11 @@ with the true p, means over traces):
 - flip7, drift, seasonal, moving: the median per-mission RI <= 1 %, and the worst (maximum)
   per-mission RI at most half of the better worst case of learned and perceptron.
 
+When the benchmark also flew the reference `oracle-yesterday` (`staygo bench --policies ...
+oracle-yesterday`: the true p of the day before, i.e. perfect learning from past missions and
+none during one), each row also gives its value for the same goal: what knowing the past
+perfectly, but nothing of today, would reach.
+
 Only the standard library: bench.json's `worlds_metrics[world].policies[policy][scenario]`
 holds `mean_ri_percent_by_day` (days 1..D-1, index 0 = day 1) and `ri_percent` (mean, median,
 p95, max over every trace and day >= 1).
@@ -23,6 +28,7 @@ import json
 import sys
 
 POLICY = "adaptive"
+REFERENCE = "oracle-yesterday"
 WORLD_GOALS = ("flip7", "drift", "seasonal", "moving")
 
 
@@ -35,16 +41,16 @@ def fmt(x):
     return f"{x:.2f}"
 
 
-def goal_rows(bench):
-    """Yields (world, scenario, goal, value, met)."""
+def goal_rows(bench, policy=POLICY):
+    """Yields (world, scenario, goal, value, met) for `policy`."""
     metrics = bench["worlds_metrics"]
     for world in bench["worlds"]:
         w = metrics[world]
         policies = w["policies"]
-        if POLICY not in policies:
-            raise KeyError(f"world {world}: no '{POLICY}' policy")
+        if policy not in policies:
+            raise KeyError(f"world {world}: no '{policy}' policy")
         for sc in bench["scenarios"]:
-            ours = policies[POLICY][sc]
+            ours = policies[policy][sc]
             curve = day_curve(ours)
             if world == "stable":
                 days = [d for d in range(12, 31) if d in curve]
@@ -84,15 +90,20 @@ def main(argv):
         with open(argv[1], encoding="utf-8") as f:
             bench = json.load(f)
         rows = list(goal_rows(bench))
+        with_reference = all(REFERENCE in bench["worlds_metrics"][w]["policies"]
+                             for w in bench["worlds"])
+        reference = list(goal_rows(bench, REFERENCE)) if with_reference else None
     except (OSError, ValueError, KeyError, TypeError) as e:
         print(f"bench_goals.py: {argv[1]}: not a bench.json with learned, perceptron and "
               f"{POLICY} ({type(e).__name__}: {e})", file=sys.stderr)
         return 2
     print(f"Issue 10's goals for `{POLICY}` ({bench['traces']} traces, days {bench['scored_days']}):\n")
-    print("| world | scenario | goal | reached | met |")
-    print("|---|---|---|---|---|")
-    for world, sc, goal, value, met in rows:
-        print(f"| {world} | {sc} | {goal} | {value} | {'yes' if met else '**no**'} |")
+    extra = f" {REFERENCE} |" if reference else ""
+    print(f"| world | scenario | goal | reached | met |{extra}")
+    print("|---|---|---|---|---|" + ("---|" if reference else ""))
+    for i, (world, sc, goal, value, met) in enumerate(rows):
+        ref = f" {reference[i][3]} |" if reference else ""
+        print(f"| {world} | {sc} | {goal} | {value} | {'yes' if met else '**no**'} |{ref}")
     missed = sum(1 for r in rows if not r[4])
     print(f"\n{len(rows) - missed} of {len(rows)} goals met.")
     return 0 if missed == 0 else 1

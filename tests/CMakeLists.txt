@@ -40,6 +40,12 @@ add_test(NAME sitl_script_against_the_emulator
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sitl_script_test.sh $<TARGET_FILE:staygo>)
 set_tests_properties(sitl_script_against_the_emulator PROPERTIES TIMEOUT 300 LABELS no_sanitizer)
 
+# scripts/bench_goals.py (issue 10's goal table) against the goals computed again from bench.csv.
+add_test(NAME bench_goals_script
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_goals_test.py
+                 $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(bench_goals_script PROPERTIES TIMEOUT 300 LABELS no_sanitizer)
+
 # The CI checks can fail (a broken clang-tidy, findings, node-mavlink missing).
 add_test(NAME ci_checks_can_fail
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ci_checks_test.sh ${CMAKE_BINARY_DIR})

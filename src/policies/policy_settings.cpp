@@ -232,6 +232,8 @@ std::string_view to_string(PolicyKind kind) {
       return "perceptron";
     case PolicyKind::adaptive:
       return "adaptive";
+    case PolicyKind::oracle_yesterday:
+      return "oracle-yesterday";
   }
   return "?";
 }
@@ -248,7 +250,8 @@ const st::Schema<PolicySettings>& policy_settings() {
          {"oracle", PolicyKind::oracle},
          {"learned", PolicyKind::learned},
          {"perceptron", PolicyKind::perceptron},
-         {"adaptive", PolicyKind::adaptive}})};
+         {"adaptive", PolicyKind::adaptive},
+         {"oracle-yesterday", PolicyKind::oracle_yesterday}})};
     for (auto& f : st::nest(learner_settings(), &PolicySettings::learner))
       fields.push_back(std::move(f));
     for (auto& f : st::nest(perceptron_settings(), &PolicySettings::perceptron))

@@ -45,7 +45,7 @@ const settings::Schema<AdaptiveConfig>& adaptive_settings();
 Status check(const AdaptiveConfig& config);
 
 // The closed set of policies, in the registry's order (policies/registry.hpp).
-enum class PolicyKind { wait, go, random, oracle, learned, perceptron, adaptive };
+enum class PolicyKind { wait, go, random, oracle, learned, perceptron, adaptive, oracle_yesterday };
 std::string_view to_string(PolicyKind kind);
 
 // The policy a command flies: its kind and every configurable policy's settings (only the

@@ -23,6 +23,11 @@ std::unique_ptr<Policy> make_oracle(const PolicyEnvironment& environment) {
   return std::make_unique<OraclePolicy>(*environment.world);
 }
 
+std::unique_ptr<Policy> make_oracle_yesterday(const PolicyEnvironment& environment) {
+  if (environment.world == nullptr) throw std::logic_error("the oracle needs the world");
+  return std::make_unique<OraclePolicy>(*environment.world, 1);
+}
+
 std::unique_ptr<Policy> make_learned(const PolicyEnvironment& environment) {
   LearnerSettings config;  // the paper's: tree, H = 12, reset1, opT 30 min
   config.seed = environment.learning_seed;
@@ -41,6 +46,10 @@ constexpr RegisteredPolicy kPolicies[] = {
      make_plain<PerceptronPolicy>},
     {"adaptive", "learns during the mission, detects change (issue 10)", true,
      make_plain<AdaptivePolicy>},
+    {"oracle-yesterday",
+     "the optimal decision with the true p of the day before (a reference: perfect learning "
+     "from past missions, none during one)",
+     false, make_oracle_yesterday},
 };
 
 }  // namespace

@@ -33,7 +33,8 @@ Decision RandomPolicy::decide(const VisitContext&) {
 }
 
 Decision OraclePolicy::decide(const VisitContext& visit) {
-  const double p = world_->p(std::min(day_, world_->day_count() - 1), visit.poi, visit.hour);
+  const int day = std::clamp(day_ - lag_days_, 0, world_->day_count() - 1);
+  const double p = world_->p(day, visit.poi, visit.hour);
   return go_pays(p, visit.gain_s, visit.penalty_s) ? Decision::go : Decision::wait;
 }
 
@@ -50,6 +51,8 @@ Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
   if (name == "go") return std::unique_ptr<Policy>(std::make_unique<GoPolicy>());
   if (name == "random") return std::unique_ptr<Policy>(std::make_unique<RandomPolicy>());
   if (name == "oracle") return std::unique_ptr<Policy>(std::make_unique<OraclePolicy>(world));
+  if (name == "oracle-yesterday")
+    return std::unique_ptr<Policy>(std::make_unique<OraclePolicy>(world, 1));
   return Error{fmt::format("unknown policy '{}' ({})", name, policy_names())};
 }
 

@@ -40,15 +40,21 @@ class RandomPolicy final : public Policy {
 };
 
 // The optimal decision with the world's true probability at the visit's POI, hour and day.
+// With `lag_days` 1 (`oracle-yesterday`) it decides with the true p of the day before (day 0:
+// of day 0): everything learning from past missions could know, and nothing of today. A
+// reference for the benchmark: what a change since yesterday costs whoever learns perfectly
+// between missions but not during one.
 class OraclePolicy final : public Policy {
  public:
-  explicit OraclePolicy(const world::World& world) : world_(&world) {}
-  std::string name() const override { return "oracle"; }
+  explicit OraclePolicy(const world::World& world, int lag_days = 0)
+      : world_(&world), lag_days_(lag_days) {}
+  std::string name() const override { return lag_days_ == 0 ? "oracle" : "oracle-yesterday"; }
   void begin_mission(const MissionContext& context) override { day_ = context.day; }
   Decision decide(const VisitContext& visit) override;
 
  private:
   const world::World* world_;
+  int lag_days_;
   int day_ = 0;
 };
 
@@ -65,7 +71,8 @@ class ScriptedPolicy final : public Policy {
   std::size_t next_ = 0;
 };
 
-// "wait" | "go" | "random" | "oracle" (needs the world) -> the policy; "learned" is built by
+// "wait" | "go" | "random" | "oracle" | "oracle-yesterday" (these two need the world) -> the
+// policy; "learned" is built by
 // the caller from its LearnedConfig.
 Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
                                                      const world::World& world);

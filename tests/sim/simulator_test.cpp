@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/splitmix64.hpp"
 #include "core/text.hpp"
@@ -99,6 +101,41 @@ TEST(Simulator, OracleFollowsEquationThree) {
     // eq. (3): go iff (1 - p) procT > p penaltyT.
     EXPECT_EQ(v.decision == Decision::go, (1 - p) * 10 > p * penalty) << "poi " << v.poi;
   }
+}
+
+// oracle-yesterday decides with the true p of the day before (day 0 with day 0's, a day past
+// the world's last with the last day's), eq. (3) written out here.
+TEST(Simulator, YesterdaysOracleDecidesWithTheDayBefore) {
+  const testing::AffineFlight model;
+  const auto plan = line_plan(10, 50);
+  const MissionSetup setup(plan, model, {1, 10, 5});
+  world::World w("test", 3, 10, 0.0);
+  auto p_of = [](int day, int poi) {
+    return day == 1 ? 1 - poi / 10.0 : (day == 0 ? poi / 10.0 : 0.5 + 0.05 * (poi % 3));
+  };
+  for (int day = 0; day < 3; ++day)
+    for (int poi = 1; poi <= 10; ++poi)
+      for (int h = 0; h < 24; ++h) w.set_p(day, poi, h, p_of(day, poi));
+  auto made = policies::make_static_policy("oracle-yesterday", w);
+  ASSERT_TRUE(made);
+  EXPECT_EQ((*made)->name(), "oracle-yesterday");
+  const auto trace = world::generate_trace(w, 3);
+  const double penalty = model.penalty_time_s(50, 10);
+  int changed = 0;  // decisions that differ from today's oracle: the lag is seen
+  const std::pair<int, int> days[] = {{0, 0}, {1, 0}, {2, 1}, {5, 2}};  // (day, p known)
+  for (const auto& [day, known_day] : days) {
+    MissionResult r;
+    fly_mission(setup, **made, TraceDay(trace, std::min(day, 2)), {12 * 3600.0, day, 0, false}, r);
+    ASSERT_EQ(r.visits.size(), 10U);
+    for (const auto& v : r.visits) {
+      const double p = p_of(known_day, v.poi);
+      EXPECT_EQ(v.decision == Decision::go, (1 - p) * 10 > p * penalty)
+          << "day " << day << " poi " << v.poi;
+      const double today = p_of(std::min(day, 2), v.poi);
+      changed += ((1 - p) * 10 > p * penalty) != ((1 - today) * 10 > today * penalty);
+    }
+  }
+  EXPECT_GT(changed, 0);
 }
 
 TEST(Simulator, RandomPolicyUsesTheSpecStream) {
