@@ -4,17 +4,21 @@
 - every kind of grid error exits 2 with one line naming the file, line and key, and does no
   work (the output folder is not even created);
 - a grid run unsharded and in 3 shards (one process each), merged: identical bytes;
-- a shard killed half-way leaves nothing counted as done: merge names it (exit 1), a rerun of
+- a shard killed part-way (between its 10 % and 20 % progress lines) leaves nothing counted as done: merge names it (exit 1), a rerun of
   it completes, complete shards are skipped untouched, and the merge equals the unsharded run.
 
 usage: cli_sweep_test.py STAYGO_BINARY
 """
+import array
+import fcntl
 import os
 import shutil
 import signal
 import subprocess
 import sys
 import tempfile
+import termios
+import time
 
 STAYGO = os.path.abspath(sys.argv[1])
 FAILURES = []
@@ -122,8 +126,12 @@ def main():
         check(len(rows) == 13 and rows[0] == "cell,proc_time_s,WPNAV_SPEED,policy,mean_ri,median_ri,worst_ri,gain,resets",
               f"sweep.csv: {rows[:2]}")
 
-        # A shard killed half-way. A grid long enough that the shard is still running when its
-        # first progress line (10 %) is read: 2 shards of 30 cells of 16 traces x 41 days.
+        # A shard killed part-way. It must not be able to finish before the kill, whatever the
+        # scheduler does, so its stderr is a pipe left with room for one progress line only:
+        # the shard writes its 10 % line, then blocks writing its 20 % line (a blocking write
+        # of at most PIPE_BUF bytes waits until all of it fits), and it writes its 100 % line
+        # before it commits its file. The test waits until the 10 % line is in the pipe
+        # (FIONREAD, nothing read), so the kill lands between 10 % and 20 %, every run.
         kill_grid = os.path.join(tmp, "kill.toml")
         with open(kill_grid, "w") as f:
             f.write("[sweep]\ntraces = 16\ndays = 41\nmetrics = [\"mean_ri\", \"worst_ri\"]\n"
@@ -132,13 +140,28 @@ def main():
         r = run("sweep", kill_grid, "--out", whole, "--jobs", "2", "--quiet", "--no-figures")
         check(r.returncode == 0, f"unsharded kill grid: {r.stderr}")
         split = os.path.join(tmp, "kill_split")
+        read_end, write_end = os.pipe()
+        fcntl.fcntl(write_end, fcntl.F_SETPIPE_SZ, 4096)
+        # Room for one line of at most 60 bytes, not for two of at least 31 each.
+        filler = fcntl.fcntl(write_end, fcntl.F_GETPIPE_SZ) - 60
+        os.write(write_end, b"#" * filler)
         p = subprocess.Popen([STAYGO, "sweep", kill_grid, "--out", split, "--shard", "1/2", "--jobs", "1"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        first = p.stderr.readline()
-        check("10%" in first, f"first progress line: {first!r}")
+                             stdout=subprocess.DEVNULL, stderr=write_end)
+        os.close(write_end)
+        waiting = array.array("i", [0])
+        while p.poll() is None:
+            fcntl.ioctl(read_end, termios.FIONREAD, waiting)
+            if waiting[0] > filler:
+                break
+            time.sleep(0.01)  # how soon the line is seen, never whether the kill is in time
+        check(p.poll() is None, f"the shard ended before it was killed ({p.returncode})")
         p.send_signal(signal.SIGKILL)
         p.wait()
-        check(p.returncode == -signal.SIGKILL, f"the shard ended before it was killed ({p.returncode})")
+        with os.fdopen(read_end, "rb") as f:
+            first = f.read()[filler:].decode()
+        check(p.returncode == -signal.SIGKILL, f"the shard was not killed ({p.returncode})")
+        check(first.startswith("staygo sweep: shard 1/2: 10%") and first.count("\n") == 1,
+              f"written before the kill: {first!r}")
         check(not os.path.exists(os.path.join(split, "shards", "shard-1-of-2.tsv")),
               "a killed shard left its result file")
         r = run("sweep", kill_grid, "--out", split, "--shard", "0/2", "--quiet")
