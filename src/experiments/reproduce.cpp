@@ -7,6 +7,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -200,22 +201,50 @@ struct MissionSetups {
 Expected<MissionSetups> make_mission_setups(const SetupConfig& setup, const mission::Plan& plan,
                                             const flight::FlightModel& model,
                                             const world::World& stable, const Reproduction& out) {
+  std::vector<double> procs;  // in order of first use
+  for (const auto& e : out.experiments)
+    for (double proc : e.proc_times_s)
+      if (std::find(procs.begin(), procs.end(), proc) == procs.end()) procs.push_back(proc);
   MissionSetups made_setups;
-  auto& setups = made_setups.by_proc;
-  for (const auto& e : out.experiments) {
-    for (double proc : e.proc_times_s) {
-      if (setups.count(proc)) continue;
-      auto tasks = setup.tasks;
-      tasks.proc_s = proc;
-      auto made = sim::MissionSetup::make(plan, model, tasks);
-      if (!made) return made.error();
-      setups[proc] = std::move(*made);
-      for (const auto& s : setup.scenarios) {
-        auto start = sim::scenario_start_clock_s(s, *setups[proc], stable);
-        if (!start) return start.error();
-        made_setups.start_clock_s[{s.name, proc}] = *start;
-      }
+  if (procs.empty()) return made_setups;
+  // The first procT's setup integrates the legs; every other procT takes its flight times and
+  // asks only its penalties, each on a thread of its own, with its scenarios' start clocks.
+  struct Made {
+    std::unique_ptr<sim::MissionSetup> setup;
+    std::vector<double> start_clock_s;  // per scenario
+  };
+  const auto start_clocks = [&](Made& made) -> Status {
+    for (const auto& s : setup.scenarios) {
+      auto start = sim::scenario_start_clock_s(s, *made.setup, stable);
+      if (!start) return start.error();
+      made.start_clock_s.push_back(*start);
     }
+    return Ok{};
+  };
+  auto tasks = setup.tasks;
+  tasks.proc_s = procs.front();
+  auto first = sim::MissionSetup::make(plan, model, tasks);
+  if (!first) return first.error();
+  std::vector<Made> made(procs.size());
+  made.front().setup = std::move(*first);
+  std::vector<std::future<Status>> pending;
+  for (std::size_t i = 1; i < procs.size(); ++i) {
+    pending.push_back(std::async(std::launch::async, [&, i]() -> Status {
+      auto other = sim::MissionSetup::make_with_proc_time(*made.front().setup, model, procs[i]);
+      if (!other) return other.error();
+      made[i].setup = std::move(*other);
+      return start_clocks(made[i]);
+    }));
+  }
+  Status first_clocks = start_clocks(made.front());
+  // The first error in procT order, as when they were made one after the other.
+  std::vector<Status> statuses{std::move(first_clocks)};
+  for (auto& p : pending) statuses.push_back(p.get());
+  for (std::size_t i = 0; i < procs.size(); ++i) {
+    if (!statuses[i]) return statuses[i].error();
+    for (std::size_t k = 0; k < setup.scenarios.size(); ++k)
+      made_setups.start_clock_s[{setup.scenarios[k].name, procs[i]}] = made[i].start_clock_s[k];
+    made_setups.by_proc[procs[i]] = std::move(made[i].setup);
   }
   return made_setups;
 }
@@ -284,6 +313,9 @@ Traces generate_traces(const Worlds& worlds, int count) {
 struct OracleGroups {
   std::vector<std::size_t> of_run;
   std::size_t count = 0;
+  // Per group of the changing world: the stable world's group of the same scenario and procT,
+  // if any (its first days are the changing world's, see shared_world_days).
+  std::vector<std::optional<std::size_t>> stable_twin;
 };
 
 OracleGroups group_oracles(const std::vector<Run>& runs) {
@@ -294,6 +326,13 @@ OracleGroups group_oracles(const std::vector<Run>& runs) {
     groups.of_run.push_back(it->second);
   }
   groups.count = index.size();
+  groups.stable_twin.resize(groups.count);
+  for (const auto& [key, group] : index) {
+    const auto& [changing, scenario, proc] = key;
+    if (!changing) continue;
+    if (auto twin = index.find({false, scenario, proc}); twin != index.end())
+      groups.stable_twin[group] = twin->second;
+  }
   return groups;
 }
 
@@ -327,12 +366,20 @@ int shared_world_days(const Worlds& worlds, const Traces& traces) {
 //  - across the stable and changing worlds, while the worlds and traces agree (the changing world
 //    is the stable one until its change day), given the same settings.
 // Each run's parent is the more general run (stable world first, then larger H, then fewer resets)
-// sharing the most days with it; that order keeps the forks a forest.
+// sharing the most days with it; that order keeps the forks a forest. The other policies' runs
+// in the changing world fork from their stable runs (E4's from E5's at procT 10).
 struct Forks {
   std::vector<std::optional<std::size_t>> parent;  // per run
   std::vector<int> day;                            // per run: its first own day
   std::vector<std::vector<std::size_t>> children;  // per run, by fork day
 };
+
+// The policies other than the learned one that a fork copies (CampaignTasks::fork).
+bool copyable(policies::PolicyKind kind) {
+  using policies::PolicyKind;
+  return kind == PolicyKind::wait || kind == PolicyKind::go || kind == PolicyKind::random ||
+         kind == PolicyKind::adaptive;
+}
 
 Forks plan_forks(const std::vector<Run>& runs, const Worlds& worlds, int world_days) {
   const std::size_t n = runs.size();
@@ -366,7 +413,21 @@ Forks plan_forks(const std::vector<Run>& runs, const Worlds& worlds, int world_d
     return shared;
   };
   for (std::size_t b = 0; b < n; ++b) {
-    if (runs[b].policy.kind != policies::PolicyKind::learned) continue;
+    if (runs[b].policy.kind != policies::PolicyKind::learned) {
+      // wait, go, random and adaptive fly the changing world as the stable one until the worlds
+      // differ: such a run forks from the same policy's stable run (a copy, see fork()).
+      if (!runs[b].changing_world || world_days <= 0 || !copyable(runs[b].policy.kind)) continue;
+      for (std::size_t a = 0; a < n; ++a) {
+        if (runs[a].changing_world || runs[a].policy.kind != runs[b].policy.kind ||
+            runs[a].scenario != runs[b].scenario || runs[a].proc_s != runs[b].proc_s)
+          continue;
+        forks.parent[b] = a;
+        forks.day[b] = std::min({world_days, days_of(runs[a]), days_of(runs[b])});
+        forks.children[a].push_back(b);
+        break;
+      }
+      continue;
+    }
     int best = 0;
     for (std::size_t a = 0; a < n; ++a) {
       if (a == b || runs[a].policy.kind != policies::PolicyKind::learned) continue;
@@ -410,7 +471,8 @@ class CampaignTasks {
         total_(runs_.size() * traces_),
         oracle_groups_(group_oracles(runs_)),
         oracle_(oracle_groups_.count * traces_),
-        forks_(plan_forks(runs_, worlds, shared_world_days(worlds, trace_sets))),
+        world_days_(shared_world_days(worlds, trace_sets)),
+        forks_(plan_forks(runs_, worlds, world_days_)),
         on_experiment_flown_(std::move(on_experiment_flown)),
         traces_left_(runs_.size()),
         runs_left_(out.cells.size()),
@@ -494,9 +556,7 @@ class CampaignTasks {
       campaign.trace_index = k;
       campaign.last_day = w.day_count() - 1;
       const sim::MissionSetup& setup = *setups_.by_proc.at(run.proc_s);
-      const auto oracle_times =
-          oracle_.times(oracle_groups_.of_run[node.run] * traces_ + static_cast<std::size_t>(k),
-                        setup, w, trace, campaign);
+      const auto oracle_times = oracle_times_of(node.run, k, setup, campaign);
       auto& rows = run.by_trace[static_cast<std::size_t>(k)];
       // Days from..last_day flown onto rows.
       auto fly = [&](int from, int last_day) {
@@ -535,14 +595,59 @@ class CampaignTasks {
     }
   }
 
-  // A learned policy's fork for another run's settings (plan_forks forks learned runs only).
+  // A policy's fork for another run: the learned policy's for the child's settings; the others
+  // (plan_forks: the same policy in the other world) as copies, since all they carry from one
+  // mission to the next is in the object (random reseeds every mission).
   static Expected<std::unique_ptr<policies::Policy>> fork(const policies::Policy& policy,
                                                           const PolicySpec& child) {
-    const auto* learned = dynamic_cast<const policies::LearnedPolicy*>(&policy);
-    if (learned == nullptr) return Error{"fork: not a learned policy"};
-    auto forked = learned->fork(child.learned);
-    if (!forked) return forked.error();
-    return std::unique_ptr<policies::Policy>(std::move(*forked));
+    using policies::PolicyKind;
+    if (const auto* learned = dynamic_cast<const policies::LearnedPolicy*>(&policy)) {
+      auto forked = learned->fork(child.learned);
+      if (!forked) return forked.error();
+      return std::unique_ptr<policies::Policy>(std::move(*forked));
+    }
+    const auto* adaptive = dynamic_cast<const policies::AdaptivePolicy*>(&policy);
+    if (adaptive && child.kind == PolicyKind::adaptive)
+      return std::unique_ptr<policies::Policy>(
+          std::make_unique<policies::AdaptivePolicy>(*adaptive));
+    const auto* random = dynamic_cast<const policies::RandomPolicy*>(&policy);
+    if (random && child.kind == PolicyKind::random)
+      return std::unique_ptr<policies::Policy>(std::make_unique<policies::RandomPolicy>(*random));
+    if (dynamic_cast<const policies::WaitPolicy*>(&policy) && child.kind == PolicyKind::wait)
+      return std::unique_ptr<policies::Policy>(std::make_unique<policies::WaitPolicy>());
+    if (dynamic_cast<const policies::GoPolicy*>(&policy) && child.kind == PolicyKind::go)
+      return std::unique_ptr<policies::Policy>(std::make_unique<policies::GoPolicy>());
+    return Error{
+        fmt::format("fork: the {} policy cannot fork into {}", policy.name(), child.label)};
+  }
+
+  // The oracle's times for run r on trace k (campaign: its request). In the changing world, the
+  // days it shares with the stable world are the stable oracle's (the same p and events on
+  // those days; shared_world_days), so only the later days are flown.
+  std::span<const double> oracle_times_of(std::size_t r, int k, const sim::MissionSetup& setup,
+                                          const sim::CampaignRequest& campaign) {
+    const auto trace_k = static_cast<std::size_t>(k);
+    const std::size_t group = oracle_groups_.of_run[r];
+    const world::World& w = world_of(r);
+    const world::Trace& trace =
+        runs_[r].changing_world ? trace_sets_.changing[trace_k] : trace_sets_.stable[trace_k];
+    const auto& twin = oracle_groups_.stable_twin[group];
+    const int shared = std::min(world_days_, worlds_.stable.day_count());
+    if (!runs_[r].changing_world || !twin || shared <= 0)
+      return oracle_.times(group * traces_ + trace_k, setup, w, trace, campaign);
+    return oracle_.times(group * traces_ + trace_k, [&] {
+      sim::CampaignRequest stable_days = campaign;
+      stable_days.first_day = 0;
+      stable_days.last_day = worlds_.stable.day_count() - 1;
+      const auto head = oracle_.times(*twin * traces_ + trace_k, setup, worlds_.stable,
+                                      trace_sets_.stable[trace_k], stable_days);
+      sim::CampaignRequest later = campaign;
+      later.first_day = shared;
+      std::vector<double> times(head.begin(), head.begin() + shared);
+      const auto flown = sim::oracle_campaign(setup, w, trace, later);
+      times.insert(times.end(), flown.begin(), flown.end());
+      return times;
+    });
   }
 
   // A run that will not be flown, and every run that forks from it, count as done.
@@ -623,6 +728,7 @@ class CampaignTasks {
   std::size_t total_;
   OracleGroups oracle_groups_;
   sim::SharedOracle oracle_;  // [group * traces + trace]
+  int world_days_;            // the first days the stable and changing worlds share
   Forks forks_;
   std::vector<std::size_t> roots_;  // the families' first runs, in the order they are flown
   std::atomic<std::size_t> next_{0};

@@ -77,6 +77,12 @@ class SharedOracle {
                    [&] { times_[key] = oracle_campaign(setup, world, trace, request); });
     return times_[key];
   }
+  // The same for times the caller forms (from another key's, say: never from this key's).
+  template <class Compute>
+  std::span<const double> times(std::size_t key, Compute&& compute) {
+    std::call_once(once_[key], [&] { times_[key] = compute(); });
+    return times_[key];
+  }
 
  private:
   std::unique_ptr<std::once_flag[]> once_;

@@ -35,7 +35,6 @@ MissionSetup::MissionSetup(mission::Plan plan, const flight::FlightModel& model,
     if (fresh) it->second = leg_m > 0 ? model.leg_time_s(leg_m) : 0.0;
     return it->second;
   };
-  std::map<double, double> penalty_cache;
   takeoff_s_ = model.takeoff_time_s();
   land_s_ = model.land_time_s();
   first_leg_s_ = leg_time(plan_.leg_m(0));
@@ -44,13 +43,30 @@ MissionSetup::MissionSetup(mission::Plan plan, const flight::FlightModel& model,
     LegCost cost;
     cost.leg_m = plan_.leg_m(i);
     cost.flight_s = leg_time(cost.leg_m);
+    legs_.push_back(cost);
+  }
+  price_legs(model);
+}
+
+void MissionSetup::price_legs(const flight::FlightModel& model) {
+  std::map<double, double> penalty_cache;
+  for (LegCost& cost : legs_) {
     cost.result_after_arrival = tasks_.proc_s >= cost.flight_s;
     cost.gain_s = std::min(tasks_.proc_s, cost.flight_s);
     auto [it, fresh] = penalty_cache.try_emplace(cost.leg_m, 0.0);
     if (fresh) it->second = model.penalty_time_s(cost.leg_m, tasks_.proc_s);
     cost.penalty_s = it->second;
-    legs_.push_back(cost);
   }
+}
+
+Expected<std::unique_ptr<MissionSetup>> MissionSetup::make_with_proc_time(
+    const MissionSetup& other, const flight::FlightModel& model, double proc_s) {
+  for (const LegCost& leg : other.legs_)
+    if (auto ok = model.check_penalty(leg.leg_m, proc_s); !ok) return ok.error();
+  auto setup = std::make_unique<MissionSetup>(other);
+  setup->tasks_.proc_s = proc_s;
+  setup->price_legs(model);
+  return setup;
 }
 
 }  // namespace staygo::sim

@@ -34,6 +34,11 @@ class MissionSetup {
   // For a model that answers everything (the kinematic model) or was checked: asking a
   // calibration table outside its range here is a broken invariant (std::logic_error).
   MissionSetup(mission::Plan plan, const flight::FlightModel& model, mission::TaskTimes tasks);
+  // As make(plan, model, tasks with proc_s) for the plan and model `other` was made with: the
+  // flight times do not depend on procT, so only the penalties are asked of the model (the
+  // reproduction's six procT values integrate each leg once, not six times).
+  static Expected<std::unique_ptr<MissionSetup>> make_with_proc_time(
+      const MissionSetup& other, const flight::FlightModel& model, double proc_s);
 
   const mission::Plan& plan() const { return plan_; }
   const mission::TaskTimes& tasks() const { return tasks_; }
@@ -45,6 +50,9 @@ class MissionSetup {
   const std::vector<LegCost>& legs() const { return legs_; }
 
  private:
+  // The legs' procT-dependent costs (gain, penalty, when the result arrives).
+  void price_legs(const flight::FlightModel& model);
+
   mission::Plan plan_;
   mission::TaskTimes tasks_;
   double takeoff_s_ = 0;

@@ -8,6 +8,7 @@
 
 #include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
+#include "policies/static_policies.hpp"
 #include "report/summary.hpp"
 #include "sim/campaign.hpp"
 #include "world/trace.hpp"
@@ -133,6 +134,53 @@ TEST(Reproduce, EveryLearnedRunEqualsItsCampaignFlownAlone) {
   }
   // E1 7 + E2 7 + E3 2 + E5 5 more procT, per scenario.
   EXPECT_EQ(compared, 3 * (7 + 7 + 2 + 5));
+}
+
+// The other policies' runs of the changing world fork from their stable runs at the change day
+// (E4's wait, go, random and adaptive from E5's at procT 10), and the changing world's oracle
+// takes the stable one's days before it: every such run, every row (the oracle's time
+// included), equals its campaign flown alone from day 0 with its own oracle.
+TEST(Reproduce, EveryRunOfTheOtherPoliciesEqualsItsCampaignFlownAlone) {
+  auto r = reproduce(small_request(2));
+  ASSERT_TRUE(r);
+  auto model = make_flight_model(paper_setup());
+  const auto stable = *world::builtin_world("stable");
+  const auto changing = *world::builtin_world("changing");
+  const int k = 2;
+  const auto stable_trace = world::generate_trace(stable, k);
+  const auto changing_trace = world::generate_trace(changing, k);
+  int compared = 0;
+  for (const auto& run : r->runs) {
+    if (run.policy.kind == policies::PolicyKind::learned) continue;
+    auto tasks = paper_setup().tasks;
+    tasks.proc_s = run.proc_s;
+    const sim::MissionSetup setup(mission::paper_plan(), **model, tasks);
+    const auto& world = run.changing_world ? changing : stable;
+    std::unique_ptr<policies::Policy> policy;
+    if (run.policy.kind == policies::PolicyKind::adaptive) {
+      policy = std::make_unique<policies::AdaptivePolicy>();
+    } else {
+      policy = std::move(*policies::make_static_policy(run.policy.label, world));
+    }
+    sim::CampaignRequest request;
+    request.start_clock_s = run.start_clock_s;
+    request.trace_index = k;
+    request.last_day = world.day_count() - 1;
+    const auto rows = sim::run_campaign(
+        setup, world, run.changing_world ? changing_trace : stable_trace, *policy, request);
+    const auto& flown = run.by_trace[k];
+    ASSERT_EQ(rows.size(), flown.size()) << run.policy.label;
+    for (std::size_t d = 0; d < rows.size(); ++d) {
+      std::string a, b;
+      sim::append_csv_fields(a, rows[d]);
+      sim::append_csv_fields(b, flown[d]);
+      EXPECT_EQ(a, b) << run.policy.label << " " << run.scenario << " procT " << run.proc_s
+                      << (run.changing_world ? " changing" : " stable") << " day " << d;
+    }
+    compared += run.changing_world ? 1 : 0;
+  }
+  // E4's four, per scenario: they are forks, compared here.
+  EXPECT_EQ(compared, 3 * 4);
 }
 
 // E4's adaptive line is the adaptive policy with its declared defaults, flown directly.
