@@ -80,6 +80,9 @@ int run_sweep(const SweepOptions& o) {
                               [&](std::size_t done, std::size_t total) { progress(done, total); });
   if (!run) return failure(run.error());
   if (!o.quiet) {
+    if (run->stale_temporaries_removed > 0)
+      fmt::print("{}: removed {} temporar{} left by a killed run of this shard\n", label,
+                 run->stale_temporaries_removed, run->stale_temporaries_removed == 1 ? "y" : "ies");
     if (run->skipped)
       fmt::print("{}: already complete for this grid ({} cells): skipped\n", label, run->cells);
     else

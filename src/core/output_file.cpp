@@ -5,7 +5,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <signal.h>
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -22,6 +25,53 @@ namespace fs = std::filesystem;
 
 Error failure(const fs::path& path, std::string_view what, int error_number) {
   return Error{fmt::format("{}: {}: {}", path.string(), what, std::strerror(error_number))};
+}
+
+// This host's name as it goes into a temporary's name: anything but letters, digits, '-', '_'
+// and '.' becomes '_' (a name never holds a '/').
+const std::string& host_tag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return std::string("host");
+    std::string text(name);
+    for (char& c : text)
+      if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '-' && c != '_' && c != '.')
+        c = '_';
+    return text;
+  }();
+  return tag;
+}
+
+// ".NAME.HOST.": what every temporary of `target` written on this host starts with.
+std::string temporary_prefix(const fs::path& target) {
+  return fmt::format(".{}.{}.", target.filename().string(), host_tag());
+}
+
+// A new temporary's name beside `target`: ".NAME.HOST.PID-K.tmp". The host and the process
+// say who may remove it when its writer died (remove_stale_temporaries); K tells apart the
+// temporaries of one process.
+fs::path temporary_for(const fs::path& folder, const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  return folder /
+         fmt::format("{}{}-{}.tmp", temporary_prefix(target), ::getpid(), counter.fetch_add(1));
+}
+
+// The writing process of a temporary named `prefix` (temporary_prefix: its file, this host)
+// then "PID-K.tmp"; 0 for any other name.
+pid_t temporary_writer(const std::string& name, const std::string& prefix) {
+  constexpr std::string_view suffix = ".tmp";
+  if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return 0;
+  const std::string_view middle(name.data() + prefix.size(),
+                                name.size() - prefix.size() - suffix.size());
+  const auto dash = middle.find('-');
+  if (dash == std::string_view::npos || dash == 0 || dash + 1 == middle.size()) return 0;
+  const auto digits = [](std::string_view t) {
+    return std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (!digits(middle.substr(0, dash)) || !digits(middle.substr(dash + 1)) || dash > 9) return 0;
+  return static_cast<pid_t>(std::stol(std::string(middle.substr(0, dash))));
 }
 
 // Writes all of `content`, resuming after short writes and signals. Returns 0 or errno.
@@ -72,12 +122,10 @@ Status sync_folder(const fs::path& shown, const fs::path& folder) {
 Status write_replacing(const fs::path& shown, const fs::path& target, const struct stat* existing,
                        std::string_view content) {
   const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  static std::atomic<unsigned> counter{0};
   fs::path temporary;
   int fd = -1;
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    temporary = folder / fmt::format(".{}.{}-{}.tmp", target.filename().string(), ::getpid(),
-                                     counter.fetch_add(1));
+    temporary = temporary_for(folder, target);
     // Mode 0666 less the umask, as for any new file; an existing file's mode is kept below.
     fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && errno != EEXIST) return failure(shown, "cannot create", errno);
@@ -149,13 +197,35 @@ Status probe_output_file(const fs::path& path) {
   return Ok{};
 }
 
+Expected<std::size_t> remove_stale_temporaries(const fs::path& path) {
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const std::string prefix = temporary_prefix(path);
+  std::error_code ec;
+  fs::directory_iterator entries(folder, ec);
+  if (ec == std::errc::no_such_file_or_directory) return std::size_t{0};
+  if (ec)
+    return Error{ErrorCode::io_error,
+                 fmt::format("{}: cannot list its folder: {}", path.string(), ec.message())};
+  std::size_t removed = 0;
+  for (const auto& entry : entries) {
+    const fs::path& temporary = entry.path();
+    const pid_t writer = temporary_writer(temporary.filename().string(), prefix);
+    // Alive, or not ours to signal (EPERM): its file may be being written.
+    if (writer <= 0 || writer == ::getpid() || ::kill(writer, 0) == 0 || errno != ESRCH) continue;
+    if (::unlink(temporary.c_str()) != 0 && errno != ENOENT)
+      return Error{
+          ErrorCode::io_error,
+          failure(temporary, "cannot remove this temporary of a dead process", errno).message};
+    ++removed;
+  }
+  return removed;
+}
+
 Expected<StreamedOutputFile> StreamedOutputFile::create(const fs::path& path) {
   if (path.empty()) return Error{"an output file name is empty"};
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  static std::atomic<unsigned> counter{0};
   for (int attempt = 0; attempt < 100; ++attempt) {
-    fs::path temporary = folder / fmt::format(".{}.{}-{}.tmp", path.filename().string(), ::getpid(),
-                                              counter.fetch_add(1));
+    fs::path temporary = temporary_for(folder, path);
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) return StreamedOutputFile(path, std::move(temporary), fd);
     if (errno != EEXIST)

@@ -24,9 +24,17 @@ Status write_output_file(const std::filesystem::path& path, std::string_view con
 // error reads as write_output_file's would.
 Status probe_output_file(const std::filesystem::path& path);
 
+// Temporaries are named ".NAME.HOST.PID-K.tmp" beside the file NAME: HOST this host's name,
+// PID the writing process. Removes the temporaries of `path` that a process of this host left
+// when it died (killed before its rename: no live process has that PID) and returns how many.
+// A temporary of another host, of a live process or of another file is never touched: on a
+// folder shared by a cluster's nodes, another node's writer cannot be seen from here. (Two
+// containers given the same host name but separate process ids would defeat this.)
+Expected<std::size_t> remove_stale_temporaries(const std::filesystem::path& path);
+
 // A regular file written in pieces (a sweep shard's results, cell by cell) with the same
 // guarantee, without holding the whole content in memory: the pieces go to a temporary file
-// beside `path` (a name starting with '.'), commit() fsyncs it and renames it over `path`.
+// beside `path` (named as above), commit() fsyncs it and renames it over `path`.
 // Before commit(), or when the process dies, `path` is untouched; the destructor of an
 // uncommitted file removes its temporary (a killed process leaves it behind, never the name).
 class StreamedOutputFile {

@@ -530,6 +530,10 @@ Expected<ShardRun> run_shard(const Grid& grid, const fs::path& dir, ShardId shar
   const auto file = shard_file(dir, shard);
   const auto cells = shard_cells(grid, shard);
   run.cells = cells.size();
+  // A run of this shard killed on this host left its temporary: this run replaces it.
+  auto removed = remove_stale_temporaries(file);
+  if (!removed) return removed.error();
+  run.stale_temporaries_removed = *removed;
   if (fs::exists(file) && check_shard(grid, file, shard)) {
     run.skipped = true;
     return run;

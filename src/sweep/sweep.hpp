@@ -140,10 +140,13 @@ struct ShardRun {
   bool skipped = false;  // already complete for this grid
   double campaign_s = 0;
   double wall_s = 0;
+  std::size_t stale_temporaries_removed = 0;  // left by killed runs of this shard on this host
 };
 // Runs the cells of `shard` on `jobs` threads into DIR/shards/shard-I-of-N.tsv (a manifest
 // line, a line per cell, an end line; written to a temporary and renamed when complete) and
 // copies the grid to DIR/grid.toml. A shard already complete for the same grid is skipped.
+// First removes the temporaries of this shard's file left by dead processes of this host
+// (remove_stale_temporaries), whether the shard then runs or is skipped.
 // `progress(done, total)` is called as cells complete, from one thread at a time.
 Expected<ShardRun> run_shard(const Grid& grid, const std::filesystem::path& dir, ShardId shard,
                              int jobs,

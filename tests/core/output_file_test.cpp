@@ -2,10 +2,12 @@
 // naming the file; devices and FIFOs written in place, never replaced.
 #include "core/output_file.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -170,6 +172,94 @@ TEST_F(OutputFile, TheProbeSeesAReadOnlyFolderAndLeavesNothing) {
   const auto status = staygo::probe_output_file(folder.path() / "a.csv");
   ASSERT_FALSE(status);
   EXPECT_NE(status.error().message.find((folder.path() / "a.csv").string()), std::string::npos);
+}
+
+// A process that dies before its commit (killed, or _exit: no destructor runs) leaves its
+// temporary. remove_stale_temporaries removes those of dead processes of this host, and keeps
+// a live process's (this one's, a child still writing), another host's, another file's and any
+// name it does not make.
+TEST_F(OutputFile, StaleTemporariesOfDeadWritersOnThisHostAreRemovedAndNothingElse) {
+  const fs::path target = dir_ / "results.tsv";
+  // A child that opens a temporary of `file`, then dies at once or waits to be killed.
+  const auto child_writing = [](const fs::path& file, bool wait) {
+    int ready[2];
+    EXPECT_EQ(::pipe(ready), 0);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      auto out = staygo::StreamedOutputFile::create(file);
+      if (!out || !out->write("cells\n")) ::_exit(1);
+      (void)!::write(ready[1], "r", 1);
+      if (wait) ::pause();
+      ::_exit(0);
+    }
+    char c = 0;
+    EXPECT_EQ(::read(ready[0], &c, 1), 1);
+    ::close(ready[0]);
+    ::close(ready[1]);
+    return pid;
+  };
+  const auto reap = [](pid_t pid) {
+    int status = 0;
+    return ::waitpid(pid, &status, 0) == pid;
+  };
+  const pid_t dead = child_writing(target, false);
+  ASSERT_TRUE(reap(dead));
+  const pid_t other_file = child_writing(dir_ / "other.tsv", false);
+  ASSERT_TRUE(reap(other_file));
+  ASSERT_EQ(names().size(), 2U);
+  // The dead writer's name: ".results.tsv.HOST.PID-K.tmp".
+  std::string left;
+  for (const auto& name : names())
+    if (name.rfind(".results.tsv.", 0) == 0) left = name;
+  const std::string pid_part = fmt::format(".{}-", dead);
+  const auto at = left.rfind(pid_part);
+  ASSERT_NE(at, std::string::npos) << left;
+  ASSERT_GT(at, std::string(".results.tsv").size()) << left;
+  const std::string host = left.substr(13, at - 13);
+  ASSERT_FALSE(host.empty());
+  EXPECT_EQ(left.substr(left.size() - 4), ".tmp");
+  // Names it must keep: another host's, malformed ones, pid 0 (kill(0) would be the group).
+  const std::vector<std::string> foreign = {
+      ".results.tsv.other-node" + pid_part + "0.tmp",
+      ".results.tsv." + host + ".abc-0.tmp",
+      ".results.tsv." + host + ".-0.tmp",
+      ".results.tsv." + host + ".0-0.tmp",
+      ".results.tsv." + host + pid_part + "0.tmp.bak",
+      "results.tsv." + host + pid_part + "0.tmp",
+  };
+  for (const auto& name : foreign) std::ofstream(dir_ / name) << "x";
+  // Live writers: this process, and a child still writing.
+  auto mine = staygo::StreamedOutputFile::create(target);
+  ASSERT_TRUE(mine);
+  const pid_t writing = child_writing(target, true);
+  const auto before = names();
+  ASSERT_EQ(before.size(), 2 + foreign.size() + 2);
+
+  auto removed = staygo::remove_stale_temporaries(target);
+  ASSERT_TRUE(removed) << removed.error().message;
+  EXPECT_EQ(*removed, 1U);
+  auto want = before;
+  want.erase(std::find(want.begin(), want.end(), left));
+  EXPECT_EQ(names(), want);
+
+  // Killed, the child's temporary is stale too; then nothing is left to remove.
+  ASSERT_EQ(::kill(writing, SIGKILL), 0);
+  ASSERT_TRUE(reap(writing));
+  removed = staygo::remove_stale_temporaries(target);
+  ASSERT_TRUE(removed) << removed.error().message;
+  EXPECT_EQ(*removed, 1U);
+  EXPECT_EQ(names().size(), want.size() - 1);
+  removed = staygo::remove_stale_temporaries(target);
+  ASSERT_TRUE(removed);
+  EXPECT_EQ(*removed, 0U);
+  // This process's own file commits as usual.
+  ASSERT_TRUE(mine->write("done\n"));
+  ASSERT_TRUE(mine->commit());
+  EXPECT_EQ(slurp(target), "done\n");
+  // A folder that does not exist holds nothing to remove.
+  removed = staygo::remove_stale_temporaries(dir_ / "none" / "results.tsv");
+  ASSERT_TRUE(removed);
+  EXPECT_EQ(*removed, 0U);
 }
 
 }  // namespace

@@ -4,16 +4,20 @@
 - every kind of grid error exits 2 with one line naming the file, line and key, and does no
   work (the output folder is not even created);
 - a grid run unsharded and in 3 shards (one process each), merged: identical bytes;
-- a shard killed part-way (between its 10 % and 20 % progress lines) leaves nothing counted as done: merge names it (exit 1), a rerun of
-  it completes, complete shards are skipped untouched, and the merge equals the unsharded run.
+- a shard killed part-way (between its 10 % and 20 % progress lines) leaves nothing counted as
+  done, only its temporary: merge names it (exit 1), a rerun of it removes the temporary (and no
+  other host's, live process's or shard's) and completes, complete shards are skipped untouched,
+  and the merge equals the unsharded run.
 
 usage: cli_sweep_test.py STAYGO_BINARY
 """
 import array
 import fcntl
 import os
+import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -164,6 +168,17 @@ def main():
               f"written before the kill: {first!r}")
         check(not os.path.exists(os.path.join(split, "shards", "shard-1-of-2.tsv")),
               "a killed shard left its result file")
+        # What it leaves is its temporary, named with this host and its (now dead) pid.
+        shards = os.path.join(split, "shards")
+        host = re.sub(r"[^A-Za-z0-9._-]", "_", socket.gethostname())
+        dead = p.pid
+
+        def temporary(shard, host, pid, k=0):
+            return os.path.join(shards, f".shard-{shard}-of-2.tsv.{host}.{pid}-{k}.tmp")
+
+        left = os.listdir(shards)
+        check(len(left) == 1 and re.fullmatch(rf"\.shard-1-of-2\.tsv\.{re.escape(host)}\.{dead}-\d+\.tmp",
+                                              left[0]), f"after the kill, shards/ holds {left}")
         r = run("sweep", kill_grid, "--out", split, "--shard", "0/2", "--quiet")
         check(r.returncode == 0, f"shard 0/2: {r.stderr}")
         r = run("sweep", "merge", split, "--no-figures")
@@ -172,13 +187,26 @@ def main():
         check(not os.path.exists(os.path.join(split, "sweep.csv")), "merge wrote with a shard missing")
         shard0 = os.path.join(split, "shards", "shard-0-of-2.tsv")
         before = os.stat(shard0)
+        # A temporary of shard 0 by a dead process of this host: even a skipped rerun removes it.
+        open(temporary(0, host, dead), "w").close()
         r = run("sweep", kill_grid, "--out", split, "--shard", "0/2")
         check(r.returncode == 0 and "already complete" in r.stdout, f"rerun of a complete shard: {r.stdout!r}")
+        check("removed 1 temporary left by a killed run" in r.stdout, f"rerun of shard 0: {r.stdout!r}")
+        check(not os.path.exists(temporary(0, host, dead)), "a dead process's temporary of shard 0 is left")
         after = os.stat(shard0)
         check((before.st_ino, before.st_mtime_ns) == (after.st_ino, after.st_mtime_ns),
               "a complete shard was rewritten")
-        r = run("sweep", kill_grid, "--out", split, "--shard", "1/2", "--quiet")
+        # The rerun of the killed shard removes its temporary and nothing that may be in use:
+        # another node's (its process cannot be seen from here), a live process's (this test's
+        # pid), another shard's.
+        kept = [temporary(1, "other-node", dead), temporary(1, host, os.getpid()), temporary(0, host, dead, 1)]
+        for name in kept:
+            open(name, "w").close()
+        r = run("sweep", kill_grid, "--out", split, "--shard", "1/2")
         check(r.returncode == 0, f"rerun of the killed shard: {r.stderr}")
+        check("removed 1 temporary left by a killed run" in r.stdout, f"rerun of shard 1: {r.stdout!r}")
+        want = sorted([os.path.basename(n) for n in kept] + ["shard-0-of-2.tsv", "shard-1-of-2.tsv"])
+        check(sorted(os.listdir(shards)) == want, f"after the rerun, shards/ holds {sorted(os.listdir(shards))}")
         r = run("sweep", "merge", split, "--no-figures")
         check(r.returncode == 0, f"merge after the rerun: {r.stderr}")
         for name in ["sweep.csv", "sweep.json"]:
