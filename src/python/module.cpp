@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -186,15 +187,44 @@ py::dict timings(const py::dict& options) {
 
 // ---- simulate and run -----------------------------------------------------------------------
 
+// The traces of one world by index (trace k from seed k, paper-setup §4), each drawn once and
+// kept: drawing one costs about a thousand missions. Drawn with the GIL released; the map is
+// touched with it held. Past `max_traces` kept, all are dropped (a sweep of traces: start again).
+class TraceCache {
+ public:
+  explicit TraceCache(std::size_t max_traces = std::numeric_limits<std::size_t>::max())
+      : max_traces_(max_traces) {}
+
+  std::shared_ptr<const world::Trace> trace(const world::World& world, int index) {
+    auto it = traces_.find(index);
+    if (it != traces_.end()) return it->second;
+    std::shared_ptr<const world::Trace> drawn;
+    {
+      py::gil_scoped_release release;
+      drawn = std::make_shared<const world::Trace>(
+          world::generate_trace(world, static_cast<std::uint64_t>(index)));
+    }
+    if (traces_.size() >= max_traces_) traces_.clear();
+    traces_.emplace(index, drawn);
+    return drawn;
+  }
+
+ private:
+  std::size_t max_traces_;
+  std::map<int, std::shared_ptr<const world::Trace>> traces_;
+};
+
 // What simulate() resolved before, by the setup's options: resolving a setup (reading its files,
 // integrating every leg) and drawing a trace cost about a thousand missions, and a notebook calls
 // simulate() in loops. The key is the setup options' texts, and for a value that names a file,
 // its size and modification time, so an edited file is read again.
 class ResolvedCache {
  public:
+  static constexpr std::size_t kMaxEntries = 64;
+
   struct Entry {
     std::shared_ptr<const cli::ResolvedSetup> setup;
-    std::map<int, std::shared_ptr<const world::Trace>> traces;
+    TraceCache traces{kMaxEntries};
   };
 
   // The entry of `o.setup` (resolved now if new); errors raise as resolve's. Shared, so that a
@@ -218,21 +248,13 @@ class ResolvedCache {
   // The trace of --trace K on this entry's world (drawn once), or --trace-file's (read each
   // call: a file is cheap to read and may change).
   std::shared_ptr<const world::Trace> trace_of(Entry& entry, const cli::SimulateOptions& o) {
-    if (o.trace_file.empty()) {
-      auto it = entry.traces.find(o.trace);
-      if (it != entry.traces.end()) return it->second;
-    }
+    if (o.trace_file.empty()) return entry.traces.trace(*entry.setup->world, o.trace);
     Expected<world::Trace> trace = Error{""};
     {
       py::gil_scoped_release release;
       trace = cli::load_or_generate_trace(o.trace_file, *entry.setup->world, o.trace);
     }
-    auto shared = std::make_shared<const world::Trace>(value_or_raise(std::move(trace)));
-    if (o.trace_file.empty()) {
-      if (entry.traces.size() >= kMaxEntries) entry.traces.clear();
-      entry.traces.emplace(o.trace, shared);
-    }
-    return shared;
+    return std::make_shared<const world::Trace>(value_or_raise(std::move(trace)));
   }
 
   // A call's options parsed (CLI11 builds dozens of options: more than a mission costs), with
@@ -263,8 +285,6 @@ class ResolvedCache {
   }
 
  private:
-  static constexpr std::size_t kMaxEntries = 64;
-
   // Options as a key: every option, or only the setup's (`setup_only`).
   static std::string key_of(const py::dict& options, bool setup_only) {
     static const std::set<std::string> setup_keys = [] {
@@ -432,7 +452,7 @@ class Simulator {
     if (day < 0 || day >= setup_.world->day_count())
       throw py::value_error(fmt::format("day {} is outside the world's days 0..{}", day,
                                         setup_.world->day_count() - 1));
-    const auto& events = trace_of(trace);
+    const auto events = traces_.trace(*setup_.world, trace);
     std::unique_ptr<policies::Policy> owned;
     if (py::isinstance<py::str>(policy)) {
       // A name's options are read once (building the CLI11 options costs more than a mission).
@@ -452,7 +472,7 @@ class Simulator {
     } else {
       owned = std::make_unique<PythonPolicy>(policy);
     }
-    const sim::TraceDay today(events, day);
+    const sim::TraceDay today(*events, day);
     {
       py::gil_scoped_release release;
       sim::fly_mission(*setup_.mission, *owned, today,
@@ -471,8 +491,8 @@ class Simulator {
   // The same mission flown n times in C++ alone (the wait policy): seconds per mission, for
   // the Python-vs-C++ speed ratio measured in one process (python/examples/speed.py).
   double time_cpp_mission(int trace, int day, int n) {
-    const auto& events = trace_of(trace);
-    const sim::TraceDay today(events, day);
+    const auto events = traces_.trace(*setup_.world, trace);
+    const sim::TraceDay today(*events, day);
     policies::WaitPolicy wait;
     py::gil_scoped_release release;
     const auto start = std::chrono::steady_clock::now();
@@ -485,18 +505,8 @@ class Simulator {
   }
 
  private:
-  const world::Trace& trace_of(int trace) {
-    auto it = traces_.find(trace);
-    if (it == traces_.end())
-      it = traces_
-               .emplace(trace,
-                        world::generate_trace(*setup_.world, static_cast<std::uint64_t>(trace)))
-               .first;
-    return it->second;
-  }
-
   cli::ResolvedSetup setup_;
-  std::map<int, world::Trace> traces_;
+  TraceCache traces_;  // every trace flown, kept
   std::map<std::string, std::unique_ptr<cli::PolicyOptions>> policy_options_;
   sim::MissionResult result_;
 };

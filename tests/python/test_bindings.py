@@ -496,3 +496,25 @@ def test_long_calls_release_the_gil():
             assert ticks > 5 * max(held, 10_000), f"{name}: {ticks} ticks, held control {held}"
     finally:
         sys.setswitchinterval(old)
+
+
+def test_simulator_and_simulate_fly_the_same_trace_whatever_was_drawn_before(cli):
+    """Simulator.fly and simulate keep their drawn traces through one TraceCache (simulate's
+    dropped past 64 traces of a setup): a mission is the staygo command's whichever traces were
+    drawn before it, in any order, again after the cache was emptied."""
+    options = dict(world="changing", scenario="in-out")
+    sim = staygo.Simulator(**options)
+    for policy in ["go", "wait"]:
+        for trace, day in [(3, 20), (0, 5), (3, 20), (70, 1), (0, 5)]:
+            time_s, decisions = sim.fly(policy, trace=trace, day=day)
+            m = staygo.simulate(policy, trace=trace, day=day, **options)
+            assert time_s == m.mission_time_s
+            assert [bool(d) for d in decisions] == list(m.decisions["decision"] == "go")
+            expected = json.loads(cli("simulate", "--policy", policy, "--world", "changing",
+                                      "--scenario", "in-out", "--trace", trace, "--day", day,
+                                      "--json"))
+            assert time_s == expected["mission_time_s"]
+    first = [staygo.simulate("go", trace=k, day=2, **options).mission_time_s for k in range(66)]
+    again = [staygo.simulate("go", trace=k, day=2, **options).mission_time_s for k in (0, 1, 65)]
+    assert again == [first[0], first[1], first[65]]
+    assert len(set(first)) > 1  # the traces differ, so a wrong trace would show
