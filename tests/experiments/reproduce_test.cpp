@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
+#include <vector>
 
 #include "policies/adaptive_policy.hpp"
 #include "policies/learned_policy.hpp"
@@ -95,45 +99,59 @@ TEST(Reproduce, RunsEqualAnIndependentCampaign) {
   }
 }
 
-// Learned runs that share their first days with another are forked from it (E1's memories from
-// H = inf, E2's from E1's until the change day): every learned run, every row, equals its
-// campaign flown alone from day 0.
-TEST(Reproduce, EveryLearnedRunEqualsItsCampaignFlownAlone) {
-  auto r = reproduce(small_request(2));
-  ASSERT_TRUE(r);
+// Each run of the reproduction on trace k for which make_policy gives a policy, flown alone
+// from day 0 in its world with its own oracle: every row must equal the reproduction's. Returns
+// the runs compared.
+template <class MakePolicy>
+std::vector<const Run*> expect_runs_equal_alone(const Reproduction& r, int k,
+                                                MakePolicy make_policy) {
+  std::vector<const Run*> compared;
   auto model = make_flight_model(paper_setup());
   const auto stable = *world::builtin_world("stable");
   const auto changing = *world::builtin_world("changing");
-  const int k = 1;
-  const auto stable_trace = world::generate_trace(stable, k);
-  const auto changing_trace = world::generate_trace(changing, k);
-  int compared = 0;
-  for (const auto& run : r->runs) {
-    if (run.policy.kind != policies::PolicyKind::learned) continue;
+  const auto stable_trace = world::generate_trace(stable, static_cast<std::uint64_t>(k));
+  const auto changing_trace = world::generate_trace(changing, static_cast<std::uint64_t>(k));
+  for (const auto& run : r.runs) {
+    const auto& world = run.changing_world ? changing : stable;
+    std::unique_ptr<policies::Policy> policy = make_policy(run, world);
+    if (!policy) continue;
     auto tasks = paper_setup().tasks;
     tasks.proc_s = run.proc_s;
     const sim::MissionSetup setup(mission::paper_plan(), **model, tasks);
-    const auto& world = run.changing_world ? changing : stable;
-    auto policy = std::move(*policies::LearnedPolicy::make(run.policy.learned));
     sim::CampaignRequest request;
     request.start_clock_s = run.start_clock_s;
     request.trace_index = k;
     request.last_day = world.day_count() - 1;
     const auto rows = sim::run_campaign(
         setup, world, run.changing_world ? changing_trace : stable_trace, *policy, request);
-    const auto& flown = run.by_trace[k];
-    ASSERT_EQ(rows.size(), flown.size()) << run.policy.label;
-    for (std::size_t d = 0; d < rows.size(); ++d) {
+    const auto& flown = run.by_trace[static_cast<std::size_t>(k)];
+    EXPECT_EQ(rows.size(), flown.size()) << run.policy.label;
+    for (std::size_t d = 0; d < std::min(rows.size(), flown.size()); ++d) {
       std::string a, b;
       sim::append_csv_fields(a, rows[d]);
       sim::append_csv_fields(b, flown[d]);
       EXPECT_EQ(a, b) << run.policy.label << " " << run.scenario << " procT " << run.proc_s
                       << (run.changing_world ? " changing" : " stable") << " day " << d;
     }
-    ++compared;
+    compared.push_back(&run);
   }
+  return compared;
+}
+
+// Learned runs that share their first days with another are forked from it (E1's memories from
+// H = inf, E2's from E1's until the change day): every learned run, every row, equals its
+// campaign flown alone from day 0.
+TEST(Reproduce, EveryLearnedRunEqualsItsCampaignFlownAlone) {
+  auto r = reproduce(small_request(2));
+  ASSERT_TRUE(r);
+  const auto compared = expect_runs_equal_alone(
+      *r, 1,
+      [](const experiments::Run& run, const world::World&) -> std::unique_ptr<policies::Policy> {
+        if (run.policy.kind != policies::PolicyKind::learned) return nullptr;
+        return std::move(*policies::LearnedPolicy::make(run.policy.learned));
+      });
   // E1 7 + E2 7 + E3 2 + E5 5 more procT, per scenario.
-  EXPECT_EQ(compared, 3 * (7 + 7 + 2 + 5));
+  EXPECT_EQ(compared.size(), 3U * (7 + 7 + 2 + 5));
 }
 
 // The other policies' runs of the changing world fork from their stable runs at the change day
@@ -143,44 +161,19 @@ TEST(Reproduce, EveryLearnedRunEqualsItsCampaignFlownAlone) {
 TEST(Reproduce, EveryRunOfTheOtherPoliciesEqualsItsCampaignFlownAlone) {
   auto r = reproduce(small_request(2));
   ASSERT_TRUE(r);
-  auto model = make_flight_model(paper_setup());
-  const auto stable = *world::builtin_world("stable");
-  const auto changing = *world::builtin_world("changing");
-  const int k = 2;
-  const auto stable_trace = world::generate_trace(stable, k);
-  const auto changing_trace = world::generate_trace(changing, k);
-  int compared = 0;
-  for (const auto& run : r->runs) {
-    if (run.policy.kind == policies::PolicyKind::learned) continue;
-    auto tasks = paper_setup().tasks;
-    tasks.proc_s = run.proc_s;
-    const sim::MissionSetup setup(mission::paper_plan(), **model, tasks);
-    const auto& world = run.changing_world ? changing : stable;
-    std::unique_ptr<policies::Policy> policy;
-    if (run.policy.kind == policies::PolicyKind::adaptive) {
-      policy = std::make_unique<policies::AdaptivePolicy>();
-    } else {
-      policy = std::move(*policies::make_static_policy(run.policy.label, world));
-    }
-    sim::CampaignRequest request;
-    request.start_clock_s = run.start_clock_s;
-    request.trace_index = k;
-    request.last_day = world.day_count() - 1;
-    const auto rows = sim::run_campaign(
-        setup, world, run.changing_world ? changing_trace : stable_trace, *policy, request);
-    const auto& flown = run.by_trace[k];
-    ASSERT_EQ(rows.size(), flown.size()) << run.policy.label;
-    for (std::size_t d = 0; d < rows.size(); ++d) {
-      std::string a, b;
-      sim::append_csv_fields(a, rows[d]);
-      sim::append_csv_fields(b, flown[d]);
-      EXPECT_EQ(a, b) << run.policy.label << " " << run.scenario << " procT " << run.proc_s
-                      << (run.changing_world ? " changing" : " stable") << " day " << d;
-    }
-    compared += run.changing_world ? 1 : 0;
-  }
+  const auto compared = expect_runs_equal_alone(
+      *r, 2,
+      [](const experiments::Run& run,
+         const world::World& world) -> std::unique_ptr<policies::Policy> {
+        if (run.policy.kind == policies::PolicyKind::learned) return nullptr;
+        if (run.policy.kind == policies::PolicyKind::adaptive)
+          return std::make_unique<policies::AdaptivePolicy>();
+        return std::move(*policies::make_static_policy(run.policy.label, world));
+      });
   // E4's four, per scenario: they are forks, compared here.
-  EXPECT_EQ(compared, 3 * 4);
+  EXPECT_EQ(std::count_if(compared.begin(), compared.end(),
+                          [](const experiments::Run* run) { return run->changing_world; }),
+            3 * 4);
 }
 
 // E4's adaptive line is the adaptive policy with its declared defaults, flown directly.
