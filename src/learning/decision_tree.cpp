@@ -19,6 +19,19 @@
 // order that reproduces sklearn's rounding), CountSums for 0/1 targets with whole weights (the
 // memory's rows: integer sums, exact in any order, carried from parent to child).
 //
+// Answering from the data: on 0/1 targets with whole weights (the memory's rows) the fully grown
+// tree splits until every leaf holds one cell (one point of feature space) or only 0s or only
+// 1s, so its prediction at a point of the data is that cell's mean, exactly: a one-cell leaf's
+// value is the cell's sum of w y over its sum of w (the same integer sums), a pure leaf's is 0 or
+// 1 as each of its cells' means. Nothing else stops a split of a node of several cells (whole
+// numbers are never "the same value"): if they are not all 0 or all 1 its MSE p(1 - p) is at
+// least 1/(2w), far above DBL_EPSILON, and its best split improves it by at least 4/w^4 (the
+// two sides' means differ by at least 1/(w_l w_r)), more than the rounding of the improvement
+// (below 6e-16) while the node's weight w is at most kLookupMaxWeight. Such a fit with two
+// whole-number features keeps a table of its cells and builds the tree only when a prediction
+// is asked off them, into buffers sized at fit time, so a prediction still never allocates. (In
+// `staygo reproduce` 1 889 of the learned policy's 25 560 fits needed their tree.)
+//
 // Speed: each feature's rows are sorted once at the root (a counting sort for small whole
 // numbers, as the memory's POI and hour columns are); a split partitions every sorted list
 // stably, so no node sorts again (O(n d) per tree level). Work buffers live in the object, so
@@ -59,6 +72,12 @@ constexpr int kCountingSortSpareBuckets = 64;
 // 2^22 * 2^31 = 2^53, so it converts to a double exactly.
 constexpr int kCountPathRowLimit = 1 << 22;
 constexpr std::int32_t kMaxCountWeight = std::numeric_limits<std::int32_t>::max();
+
+// The table of cells takes two whole-number features 0..kCountingSortMaxValue whose grid (of
+// the largest values + 1) has at most kLookupMaxCells points, and a total weight of at most
+// kLookupMaxWeight, which bounds every node's weight (see the top of this file).
+constexpr std::int64_t kLookupMaxWeight = 8192;
+constexpr std::size_t kLookupMaxCells = std::size_t{1} << 16;
 
 struct Node {
   int feature = -1;  // -1: leaf
@@ -119,6 +138,13 @@ class RowSorter {
     }
     std::iota(out, out + n, 0);
     std::stable_sort(out, out + n, [col](int a, int b) { return col[a] < col[b]; });
+  }
+  // Room for a counting sort of values up to `top`, so that sort() then allocates nothing.
+  void reserve(int top) { counts_.reserve(static_cast<std::size_t>(top) + 2); }
+  // Whether sort() of n rows whose largest value is the whole number `top` takes the counting
+  // sort (or finds them sorted), never the general sort (which allocates).
+  static bool counts(int n, int top) {
+    return top + 1 <= kCountingSortBucketsPerRow * n + kCountingSortSpareBuckets;
   }
 
  private:
@@ -305,6 +331,15 @@ class TreeBuilder {
  public:
   using Item = typename Stats::Item;
 
+  // Room to build a tree of up to n rows and d features (and its nodes) without allocating.
+  void reserve(std::size_t n, int d, std::vector<Node>& nodes) {
+    items_.reserve(n * static_cast<std::size_t>(d));
+    buffer_.reserve(n);
+    perm_.reserve(n);
+    goes_left_.reserve(n);
+    stack_.reserve(n + 1);  // the depth-first stack holds at most one task per level + 1
+    nodes.reserve(2 * n);   // a tree of n leaves at most has 2 n - 1 nodes
+  }
   // The tree of rows 0..n-1 whose feature f is columns[f * stride + i], into nodes.
   void build(const float* columns, std::size_t stride, int n, int d, const Stats& stats,
              RowSorter& sorter, std::vector<Node>& nodes);
@@ -471,6 +506,10 @@ class DecisionTree final : public Regressor {
   void do_fit(const Matrix& features, const Vector& targets, const Vector& weights) override;
 
   double do_predict_row(std::span<const double> x) const override {
+    if (lookup_columns_ > 0) {
+      if (const CellSums* cell = find_cell(x[0], x[1])) return cell->mean();
+      build_deferred();
+    }
     const Node* node = &nodes_[0];
     while (node->feature >= 0) {
       const float v = static_cast<float>(x[static_cast<std::size_t>(node->feature)]);
@@ -485,6 +524,18 @@ class DecisionTree final : public Regressor {
   // do_predict_row); a leaf fills the rectangle of points that reach it.
   void do_predict_grid(std::span<const double> first, std::span<const double> second,
                        std::span<double> out) const override {
+    if (lookup_columns_ > 0) {
+      bool all_cells = true;
+      for (std::size_t i = 0; i < first.size() && all_cells; ++i) {
+        for (std::size_t j = 0; j < second.size() && all_cells; ++j) {
+          const CellSums* cell = find_cell(first[i], second[j]);
+          all_cells = cell != nullptr;
+          if (all_cells) out[i * second.size() + j] = cell->mean();
+        }
+      }
+      if (all_cells) return;
+      build_deferred();
+    }
     sort_axis(first, grid_axes_[0]);
     sort_axis(second, grid_axes_[1]);
     descend_grid(0, {0, first.size()}, {0, second.size()}, second.size(), out);
@@ -543,18 +594,63 @@ class DecisionTree final : public Regressor {
     }
   }
 
-  // Merges consecutive rows of equal features into one item, then builds with CountSums.
-  void fit_counts(int rows, int d, const double* y, const double* w);
+  // A cell of the table: the sums of w and w y of the data's rows at one point.
+  struct CellSums {
+    std::int64_t w;
+    std::int64_t wy;
+    // As a leaf's value: the same integer sums, the same division.
+    double mean() const { return static_cast<double>(wy) / static_cast<double>(w); }
+  };
 
-  std::vector<Node> nodes_;
+  // Merges consecutive rows of equal features into one item, then builds with CountSums or,
+  // where the top of this file allows, tabulates the cells and leaves the tree for later.
+  void fit_counts(int rows, int d, const double* y, const double* w);
+  // The table of cells of the merged items, if they qualify; whether it was made.
+  bool tabulate_cells(int n);
+  // The cell at (a, b) as the tree sees the point (float32), or null if the data have none.
+  const CellSums* find_cell(double a, double b) const {
+    const auto fa = static_cast<float>(a);
+    const auto fb = static_cast<float>(b);
+    if (!(fa >= 0 && fa < static_cast<float>(lookup_rows_) && fb >= 0 &&
+          fb < static_cast<float>(lookup_columns_)))
+      return nullptr;
+    const auto ia = static_cast<std::size_t>(fa);
+    const auto ib = static_cast<std::size_t>(fb);
+    if (static_cast<float>(ia) != fa || static_cast<float>(ib) != fb) return nullptr;
+    const std::size_t k = ia * lookup_columns_ + ib;
+    return cell_stamp_[k] == fit_stamp_ ? &cell_sums_[k] : nullptr;
+  }
+  // Builds the tree of the merged items left by fit_counts, into buffers it reserved.
+  void build_deferred() const {
+    if (tree_built_) return;
+    count_builder_.build(merged_x_.data(), merged_stride_, merged_n_, merged_d_,
+                         CountSums(merged_w_.data(), merged_wy_.data(), merged_n_), sorter_,
+                         nodes_);
+    tree_built_ = true;
+  }
+
+  // The tree, built by do_fit, or at the first prediction off the table of cells (hence
+  // mutable: a const prediction may build it; one object is not for concurrent predictions).
+  mutable std::vector<Node> nodes_;
+  mutable bool tree_built_ = true;
   // Work space kept across fits: the learned policy refits the same object every mission.
   std::vector<float> xf_;
-  RowSorter sorter_;
+  mutable RowSorter sorter_;
   TreeBuilder<RealSums> real_builder_;
-  TreeBuilder<CountSums> count_builder_;
+  mutable TreeBuilder<CountSums> count_builder_;
   std::vector<float> merged_x_;
   std::vector<std::int32_t> merged_w_;
   std::vector<std::int32_t> merged_wy_;
+  std::size_t merged_stride_ = 0;
+  int merged_n_ = 0;
+  int merged_d_ = 0;
+  // The table of cells: cell (a, b) at a * lookup_columns_ + b, valid where its stamp is this
+  // fit's (so a new fit clears nothing); lookup_columns_ = 0 when the fit made no table.
+  std::vector<CellSums> cell_sums_;
+  std::vector<std::uint32_t> cell_stamp_;
+  std::uint32_t fit_stamp_ = 0;
+  std::size_t lookup_rows_ = 0;
+  std::size_t lookup_columns_ = 0;
   // do_predict_grid's sorted axes, kept to reuse.
   mutable std::array<GridAxis, 2> grid_axes_;
 };
@@ -570,6 +666,8 @@ void DecisionTree::do_fit(const Matrix& features, const Vector& targets, const V
           static_cast<float>(features(i, f));
   const double* y = targets.data();
   const double* w = weights.data();
+  lookup_columns_ = 0;
+  tree_built_ = true;
   if (is_count_data(n, y, w)) return fit_counts(n, d, y, w);
   real_builder_.build(xf_.data(), un, n, d, RealSums(y, w, weights.sum()), sorter_, nodes_);
 }
@@ -606,8 +704,63 @@ void DecisionTree::fit_counts(int rows, int d, const double* y, const double* w)
     merged_wy_[next] = wyi;
     ++n;
   }
+  merged_stride_ = stride;
+  merged_n_ = n;
+  merged_d_ = d;
+  if (d == 2 && tabulate_cells(n)) {
+    tree_built_ = false;
+    return;
+  }
   count_builder_.build(merged_x_.data(), stride, n, d,
                        CountSums(merged_w_.data(), merged_wy_.data(), n), sorter_, nodes_);
+}
+
+bool DecisionTree::tabulate_cells(int n) {
+  const float* first = merged_x_.data();
+  const float* second = merged_x_.data() + merged_stride_;
+  std::int64_t weight = 0;
+  std::array<int, 2> top{0, 0};
+  for (int i = 0; i < n; ++i) {
+    for (int f = 0; f < 2; ++f) {
+      const float v = (f == 0 ? first : second)[i];
+      if (!(v >= 0 && v <= kCountingSortMaxValue && static_cast<float>(static_cast<int>(v)) == v))
+        return false;
+      top[static_cast<std::size_t>(f)] =
+          std::max(top[static_cast<std::size_t>(f)], static_cast<int>(v));
+    }
+    weight += merged_w_[static_cast<std::size_t>(i)];
+  }
+  const auto rows = static_cast<std::size_t>(top[0]) + 1;
+  const auto columns = static_cast<std::size_t>(top[1]) + 1;
+  if (weight > kLookupMaxWeight || rows * columns > kLookupMaxCells ||
+      !RowSorter::counts(n, top[0]) || !RowSorter::counts(n, top[1]))
+    return false;
+
+  if (cell_sums_.size() < rows * columns) {
+    cell_sums_.resize(rows * columns);
+    cell_stamp_.resize(rows * columns, 0);
+  }
+  if (++fit_stamp_ == 0) {  // wrapped: every old stamp could match again
+    std::fill(cell_stamp_.begin(), cell_stamp_.end(), 0);
+    fit_stamp_ = 1;
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k =
+        static_cast<std::size_t>(first[i]) * columns + static_cast<std::size_t>(second[i]);
+    const auto u = static_cast<std::size_t>(i);
+    if (cell_stamp_[k] != fit_stamp_) {
+      cell_stamp_[k] = fit_stamp_;
+      cell_sums_[k] = {0, 0};
+    }
+    cell_sums_[k].w += merged_w_[u];
+    cell_sums_[k].wy += merged_wy_[u];
+  }
+  lookup_rows_ = rows;
+  lookup_columns_ = columns;
+  // So that building the tree later, inside a prediction, allocates nothing.
+  sorter_.reserve(std::max(top[0], top[1]));
+  count_builder_.reserve(static_cast<std::size_t>(n), 2, nodes_);
+  return true;
 }
 
 }  // namespace
