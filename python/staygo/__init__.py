@@ -149,22 +149,23 @@ def _list(value):
 
 
 def reproduce(*, setup=None, traces=0, jobs=0, only=None, plan="", world="",
-              changing_world="", params="", calibration="", out="", figures=True):
+              changing_world="", params="", calibration="", out="", figures=True, png=False):
     """The paper's evaluation (``staygo reproduce``); returns summary.json as a dict (plus
-    missions_flown). ``out`` writes the CSV, figures and report there, as the CLI does."""
+    missions_flown). ``out`` writes the CSV, figures (SVG; ``png=True`` adds PNGs) and report
+    there, as the CLI does."""
     return _staygo._reproduce(setup, traces, jobs, _list(only), plan, world, changing_world,
-                              params, calibration, out, figures)
+                              params, calibration, out, figures, png)
 
 
 def bench(*, setup=None, worlds=None, policies=None, traces=20, days=61, jobs=0, plan="",
-          params="", calibration="", out="", figures=True, external=None):
+          params="", calibration="", out="", figures=True, png=False, external=None):
     """The decision benchmark (``staygo bench``); returns bench.json as a dict.
 
     ``external={"dqn": "dqn_missions.csv"}`` ranks policies flown elsewhere (``--external``):
     each CSV gives mission_time_s per world, scenario, trace and day, scored against the
     benchmark's oracle (see python/examples/dqn.py)."""
     return _staygo._bench(setup, _list(worlds), _list(policies), traces, days, jobs, plan,
-                          params, calibration, out, figures, dict(external or {}))
+                          params, calibration, out, figures, png, dict(external or {}))
 
 
 class Advisor:

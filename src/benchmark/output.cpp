@@ -83,7 +83,7 @@ std::string panels_script(const std::string& name, const std::vector<std::string
                           const std::vector<std::string>& colours, const std::string& xlabel,
                           const std::string& ylabel, const std::string& x_setup,
                           const std::vector<std::pair<double, double>>& yranges,
-                          const std::string& using_x, const std::string& extra) {
+                          const std::string& using_x, const std::string& extra, bool png) {
   const double strip = 0.11;
   const std::size_t panels = std::max<std::size_t>(1, titles.size());
   std::string body = "set multiplot\nunset key\n";
@@ -115,12 +115,11 @@ std::string panels_script(const std::string& name, const std::vector<std::string
                         k ? ", \\\n     " : "", colours[k], quoted(series_titles[k]));
   }
   body += "\nunset multiplot\n";
-  return experiments::png_and_svg_script(
+  return experiments::figure_images_script(
       fmt::format("# {}\n# Written by staygo bench; restyle and run `gnuplot {}.gp` in this "
                   "folder.\n",
                   name, name),
-      "size 1500,500 noenhanced font 'Sans,12'", quoted(name + ".png"), quoted(name + ".svg"),
-      body);
+      "size 1500,500 noenhanced font 'Sans,12'", name, body, png);
 }
 
 std::pair<double, double> range_from_zero(const std::vector<double>& values) {
@@ -220,7 +219,7 @@ nlohmann::json bench_json(const BenchResult& r) {
   return j;
 }
 
-std::vector<BenchFigure> bench_figures(const BenchResult& r) {
+std::vector<BenchFigure> bench_figures(const BenchResult& r, bool png) {
   std::vector<BenchFigure> out;
   std::vector<std::string> colours, titles;
   for (std::size_t p = 0; p < r.policies.size(); ++p) {
@@ -269,8 +268,9 @@ std::vector<BenchFigure> bench_figures(const BenchResult& r) {
                   "lc rgb '#404040'\n",
                   r.change_days[w])
             : std::string();
-    f.script = panels_script(f.name, panel_titles, titles, colours, "day", "mean RI (%)",
-                             fmt::format("set xrange [1:{}]\n", r.days - 1), ranges, "1", arrow);
+    f.script =
+        panels_script(f.name, panel_titles, titles, colours, "day", "mean RI (%)",
+                      fmt::format("set xrange [1:{}]\n", r.days - 1), ranges, "1", arrow, png);
     out.push_back(std::move(f));
   }
 
@@ -304,7 +304,7 @@ std::vector<BenchFigure> bench_figures(const BenchResult& r) {
     xtics += fmt::format("{}{} {}", w ? ", " : "", quoted(r.worlds[w]), w);
   xtics += ")\n";
   f.script = panels_script(f.name, {"(a) median per-mission RI", "(b) worst case (maximum)"},
-                           titles, colours, "world", "RI (%)", xtics, ranges, "1", "");
+                           titles, colours, "world", "RI (%)", xtics, ranges, "1", "", png);
   out.push_back(std::move(f));
   return out;
 }
@@ -391,13 +391,13 @@ std::string bench_report(const BenchResult& r, const nlohmann::json&,
     if (with_figures) {
       for (const auto& f : figures)
         if (f.name == "bench_" + r.worlds[w])
-          md += fmt::format("![{}](figures/{}.png)\n\n*{}*\n\n", f.name, f.name, f.caption);
+          md += fmt::format("![{}](figures/{}.svg)\n\n*{}*\n\n", f.name, f.name, f.caption);
     }
   }
   if (with_figures) {
     for (const auto& f : figures)
       if (f.name == "bench_median_worst")
-        md += fmt::format("## Median and worst case\n\n![{}](figures/{}.png)\n\n*{}*\n\n", f.name,
+        md += fmt::format("## Median and worst case\n\n![{}](figures/{}.svg)\n\n*{}*\n\n", f.name,
                           f.name, f.caption);
   }
   md +=
@@ -405,7 +405,9 @@ std::string bench_report(const BenchResult& r, const nlohmann::json&,
       "- `bench.json`: the metrics above, per scenario and over all scenarios, with each "
       "mean-RI-per-day curve\n";
   if (with_figures)
-    md += "- `figures/`: each figure as PNG and SVG, with its gnuplot data and script\n";
+    md +=
+        "- `figures/`: each figure as SVG (and PNG with `--png`), with its gnuplot data and "
+        "script\n";
   return md;
 }
 
@@ -427,7 +429,7 @@ Expected<std::vector<std::string>> write_bench(const BenchResult& r,
   if (ec) return Error{fmt::format("{}: cannot create the folder: {}", dir.string(), ec.message())};
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     return Error{"figures: gnuplot is not on PATH (install gnuplot-nox, or use --no-figures)"};
-  const auto figures = bench_figures(r);
+  const auto figures = bench_figures(r, options.png);
   for (const auto& f : figures) {
     if (auto s = write_file(dir / (f.name + ".dat"), f.dat, &written); !s) return s.error();
     if (auto s = write_file(dir / (f.name + ".gp"), f.script, &written); !s) return s.error();
@@ -439,7 +441,7 @@ Expected<std::vector<std::string>> write_bench(const BenchResult& r,
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < figures.size(); i = next++)
-      status[i] = run_gnuplot(dir, figures[i].name, &images[i], &image_files[i]);
+      status[i] = run_gnuplot(dir, figures[i].name, options.png, &images[i], &image_files[i]);
   };
   std::vector<std::thread> threads;
   for (int j = 1; j < std::max(1, options.jobs); ++j) threads.emplace_back(worker);

@@ -17,14 +17,14 @@ std::string bench_csv(const BenchResult& result);
 nlohmann::json bench_json(const BenchResult& result);
 
 // One gnuplot figure: its data file text and its script (reading <name>.dat, writing
-// <name>.png and <name>.svg in its folder).
+// <name>.svg, and <name>.png when `png`, in its folder).
 struct BenchFigure {
   std::string name;
   std::string caption;
   std::string dat;
   std::string script;
 };
-std::vector<BenchFigure> bench_figures(const BenchResult& result);
+std::vector<BenchFigure> bench_figures(const BenchResult& result, bool png = false);
 
 // report.md; `command` is the command line that made it.
 std::string bench_report(const BenchResult& result, const nlohmann::json& metrics,
@@ -34,6 +34,7 @@ std::string bench_report(const BenchResult& result, const nlohmann::json& metric
 struct BenchOutputOptions {
   std::string out_dir = "bench";
   bool figures = true;  // off: bench.csv and bench.json only
+  bool png = false;     // on: each figure also as a PNG (experiments::image_extensions)
   std::string command;  // for the report
   int jobs = 1;         // gnuplot processes at once
 };

@@ -25,6 +25,7 @@ struct BenchOptions {
   int jobs = 0;  // 0: every core
   bool quiet = false;
   bool no_figures = false;
+  bool png = false;
   std::string setup_file;
   std::string plan;
   std::string params_file;
@@ -61,7 +62,7 @@ int run_bench(const BenchOptions& o) {
   auto result = benchmark::run_benchmark(request);
   if (!result) return input_error(result.error().message);
   auto written =
-      benchmark::write_bench(*result, {o.out_dir, !o.no_figures, o.command, request.jobs});
+      benchmark::write_bench(*result, {o.out_dir, !o.no_figures, o.png, o.command, request.jobs});
   if (!written) {
     fmt::print(stderr, "staygo: {}\n", written.error().message);
     return 1;
@@ -104,8 +105,12 @@ const Registration registration{
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
           ->check(whole_number(1, 1024));
       app.add_flag("--quiet", o->quiet, "Print nothing");
-      app.add_flag("--no-figures", o->no_figures,
-                   "bench.csv and bench.json only: no gnuplot, no report");
+      auto* no_figures = app.add_flag("--no-figures", o->no_figures,
+                                      "bench.csv and bench.json only: no gnuplot, no report");
+      app.add_flag("--png", o->png,
+                   "Also draw each figure as a PNG (the SVG is always drawn; a PNG costs about ten "
+                   "times its CPU)")
+          ->excludes(no_figures);
       app.add_option("--setup", o->setup_file, "A setup TOML in the shape of config/paper.toml");
       app.add_option("--plan", o->plan, "Your mission plan instead of the setup's");
       app.add_option("--params", o->params_file, "ArduPilot parameter file over the setup's");

@@ -25,6 +25,7 @@ struct ReproduceOptions {
   std::vector<std::string> only;
   bool quiet = false;
   bool no_figures = false;
+  bool png = false;
   std::string setup_file;
   std::string plan;
   std::string world;
@@ -94,7 +95,7 @@ int run_reproduce(const ReproduceOptions& o) {
     request.on_progress = [&](const experiments::Progress& p) { bar.update(p); };
   // Each experiment's figure is drawn and its CSV written as soon as its runs are flown, beside
   // the others.
-  experiments::ReportWriter writer({o.out_dir, !o.no_figures});
+  experiments::ReportWriter writer({o.out_dir, !o.no_figures, o.png});
   request.on_experiment_flown = [&](const experiments::Reproduction& partial, std::size_t e) {
     writer.experiment_flown(partial, e);
   };
@@ -142,7 +143,12 @@ const Registration registration{
           ->check(whole_number(1, 1024));
       app.add_option("--only", o->only, "Only these experiments, e.g. E1,E3")->delimiter(',');
       app.add_flag("--quiet", o->quiet, "Print nothing (no progress bar, no summary)");
-      app.add_flag("--no-figures", o->no_figures, "CSV and JSON only: skip gnuplot and the report");
+      auto* no_figures = app.add_flag("--no-figures", o->no_figures,
+                                      "CSV and JSON only: skip gnuplot and the report");
+      app.add_flag("--png", o->png,
+                   "Also draw each figure as a PNG (the SVG is always drawn; a PNG costs about ten "
+                   "times its CPU)")
+          ->excludes(no_figures);
       app.add_option("--setup", o->setup_file, "A setup TOML in the shape of config/paper.toml");
       app.add_option("--plan", o->plan, "Your mission plan instead of the paper's");
       app.add_option("--world", o->world, "Your world (TOML) instead of the stable world");

@@ -20,6 +20,7 @@ struct SweepOptions {
   int jobs = 0;  // 0: every core
   bool quiet = false;
   bool no_figures = false;
+  bool png = false;
   std::string merge_dir;
 };
 
@@ -90,7 +91,7 @@ int run_sweep(const SweepOptions& o) {
                  run->cells, grid->cell_count(), run->wall_s, run->campaign_s, jobs);
   }
   if (sharded) return 0;
-  auto written = sweep::merge(o.out_dir, {!o.no_figures, jobs});
+  auto written = sweep::merge(o.out_dir, {!o.no_figures, o.png, jobs});
   if (!written) return failure(written.error());
   if (!o.quiet) {
     fmt::print("wrote:\n");
@@ -102,7 +103,7 @@ int run_sweep(const SweepOptions& o) {
 int run_merge(const SweepOptions& o) {
   const int jobs =
       o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  auto written = sweep::merge(o.merge_dir, {!o.no_figures, jobs});
+  auto written = sweep::merge(o.merge_dir, {!o.no_figures, o.png, jobs});
   if (!written) return failure(written.error());
   if (!o.quiet) {
     fmt::print("wrote:\n");
@@ -126,15 +127,26 @@ const Registration registration{
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
           ->check(whole_number(1, 1024));
       app.add_flag("--quiet", o->quiet, "No progress and no summary");
-      app.add_flag("--no-figures", o->no_figures,
-                   "Unsharded: merge into sweep.csv and sweep.json only (no gnuplot)");
+      auto* no_figures =
+          app.add_flag("--no-figures", o->no_figures,
+                       "Unsharded: merge into sweep.csv and sweep.json only (no gnuplot)");
+      app.add_flag("--png", o->png,
+                   "Also draw each figure as a PNG (the SVG is always drawn; a PNG costs about ten "
+                   "times its CPU)")
+          ->excludes(no_figures);
       auto* merge = app.add_subcommand(
           "merge",
           "Check that every shard in DIR is complete and write sweep.csv, sweep.json and the "
           "figures (a heatmap per pair of the grid's heatmaps, a line plot per axis)");
       merge->add_option("dir", o->merge_dir, "The results' folder")->required();
       merge->add_flag("--quiet", o->quiet, "Print nothing");
-      merge->add_flag("--no-figures", o->no_figures, "sweep.csv and sweep.json only (no gnuplot)");
+      auto* merge_no_figures = merge->add_flag("--no-figures", o->no_figures,
+                                               "sweep.csv and sweep.json only (no gnuplot)");
+      merge
+          ->add_flag("--png", o->png,
+                     "Also draw each figure as a PNG (the SVG is always drawn; a PNG costs about "
+                     "ten times its CPU)")
+          ->excludes(merge_no_figures);
       merge->add_option("--jobs", o->jobs, "gnuplot processes at once (default: every core)")
           ->check(whole_number(1, 1024));
       return [o, merge] { return merge->parsed() ? run_merge(*o) : run_sweep(*o); };

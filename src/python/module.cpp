@@ -519,7 +519,7 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
                    const std::vector<std::string>& only, const std::string& plan,
                    const std::string& world, const std::string& changing_world,
                    const std::string& params, const std::string& calibration,
-                   const std::string& out, bool figures) {
+                   const std::string& out, bool figures, bool png) {
   experiments::ReproduceRequest request;
   request.setup = setup ? setup->config : experiments::paper_setup();
   if (traces != 0) {  // 0: the setup's; else checked as the CLI's --traces and the TOML's
@@ -545,7 +545,7 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
     result = experiments::reproduce(request);
     if (result) {
       summary = experiments::summarize(*result);
-      if (!out.empty()) written = experiments::write_report(*result, summary, {out, figures});
+      if (!out.empty()) written = experiments::write_report(*result, summary, {out, figures, png});
     }
   }
   if (!result) raise_error(result.error());
@@ -562,7 +562,7 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
 py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>& worlds,
                const std::vector<std::string>& policies, int traces, int days, int jobs,
                const std::string& plan, const std::string& params, const std::string& calibration,
-               const std::string& out, bool figures,
+               const std::string& out, bool figures, bool png,
                const std::map<std::string, std::string>& external) {
   benchmark::BenchRequest request;
   for (const auto& [name, file] : external) request.external.push_back({name, file});
@@ -586,7 +586,8 @@ py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>
     if (result) {
       metrics = benchmark::bench_json(*result);
       if (!out.empty())
-        written = benchmark::write_bench(*result, {out, figures, "staygo.bench()", request.jobs});
+        written =
+            benchmark::write_bench(*result, {out, figures, png, "staygo.bench()", request.jobs});
     }
   }
   if (!result) raise_error(result.error());
@@ -836,10 +837,12 @@ PYBIND11_MODULE(_staygo, m) {
   m.def("_run", &run, py::arg("options"), py::arg("policy"));
   m.def("_reproduce", &reproduce, py::arg("setup"), py::arg("traces"), py::arg("jobs"),
         py::arg("only"), py::arg("plan"), py::arg("world"), py::arg("changing_world"),
-        py::arg("params"), py::arg("calibration"), py::arg("out"), py::arg("figures"));
+        py::arg("params"), py::arg("calibration"), py::arg("out"), py::arg("figures"),
+        py::arg("png"));
   m.def("_bench", &bench, py::arg("setup"), py::arg("worlds"), py::arg("policies"),
         py::arg("traces"), py::arg("days"), py::arg("jobs"), py::arg("plan"), py::arg("params"),
-        py::arg("calibration"), py::arg("out"), py::arg("figures"), py::arg("external"));
+        py::arg("calibration"), py::arg("out"), py::arg("figures"), py::arg("png"),
+        py::arg("external"));
 
   py::class_<Simulator>(m, "Simulator",
                         "A setup, world and scenario resolved once, to fly many missions fast.")

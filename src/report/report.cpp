@@ -81,7 +81,8 @@ std::string output_of_figure(const std::string& log, std::size_t* index) {
 
 }  // namespace
 
-GnuplotSession::GnuplotSession(fs::path dir) : dir_(std::move(dir)) {}
+GnuplotSession::GnuplotSession(fs::path dir, bool png)
+    : dir_(std::move(dir)), extensions_(image_extensions(png)) {}
 
 GnuplotSession::~GnuplotSession() {
   if (input_fd_ >= 0) ::close(input_fd_);
@@ -191,7 +192,7 @@ Status GnuplotSession::finish(std::vector<std::map<std::string, std::string>>* i
   std::vector<fs::path> paths;
   std::vector<std::future<Status>> moved;
   for (std::size_t i = 0; i < names_.size(); ++i) {
-    for (const std::string ext : {".png", ".svg"}) {
+    for (const std::string& ext : extensions_) {
       const fs::path staged = staging_ / (names_[i] + ext);
       const auto image = read_file(staged);
       paths.push_back(dir_ / (names_[i] + ext));
@@ -212,20 +213,20 @@ Status GnuplotSession::finish(std::vector<std::map<std::string, std::string>>* i
 }
 
 // Declared in report.hpp (the benchmark and sweep draw their figures through it too).
-Status run_gnuplot_batch(const fs::path& dir, const std::vector<std::string>& names,
+Status run_gnuplot_batch(const fs::path& dir, const std::vector<std::string>& names, bool png,
                          std::vector<std::map<std::string, std::string>>* images,
                          std::vector<std::string>* written) {
-  GnuplotSession session(dir);
+  GnuplotSession session(dir, png);
   for (const auto& name : names) {
     if (auto ok = session.add(name); !ok) return ok;
   }
   return session.finish(images, written);
 }
 
-Status run_gnuplot(const fs::path& dir, const std::string& name,
+Status run_gnuplot(const fs::path& dir, const std::string& name, bool png,
                    std::map<std::string, std::string>* images, std::vector<std::string>* written) {
   std::vector<std::map<std::string, std::string>> drawn;
-  if (auto status = run_gnuplot_batch(dir, {name}, &drawn, written); !status) return status;
+  if (auto status = run_gnuplot_batch(dir, {name}, png, &drawn, written); !status) return status;
   *images = std::move(drawn.front());
   return Ok{};
 }
@@ -236,8 +237,11 @@ fs::path out_path(const std::string& out_dir) {
 }
 }  // namespace
 
-FigureDrawer::FigureDrawer(const std::string& out_dir)
-    : figures_(out_path(out_dir) / "figures"), session_(figures_) {}
+FigureDrawer::FigureDrawer(const std::string& out_dir, bool png)
+    : figures_(out_path(out_dir) / "figures"),
+      png_(png),
+      images_per_figure_(image_extensions(png).size()),
+      session_(figures_, png) {}
 
 bool FigureDrawer::drawn(std::size_t experiment) {
   std::lock_guard lock(mutex_);
@@ -248,7 +252,7 @@ void FigureDrawer::draw(const Reproduction& partial, std::size_t experiment) {
   // The figure's text is formed outside the lock (it reads only this experiment's runs).
   const FigureData f = figure_data(partial, experiment);
   const std::string dat = figure_dat(f);
-  const std::string script = figure_script(f);
+  const std::string script = figure_script(f, png_);
   std::lock_guard lock(mutex_);
   if (failure_ || figures_by_experiment_.count(experiment)) return;
   if (figures_by_experiment_.empty()) {
@@ -281,12 +285,13 @@ Expected<std::map<std::size_t, FigureDrawer::Figure>> FigureDrawer::finish() {
   std::vector<std::map<std::string, std::string>> images;
   std::vector<std::string> image_files;
   if (auto status = session_.finish(&images, &image_files); !status) return status.error();
-  // finish() wrote a PNG and an SVG per figure, in the order gnuplot drew them.
+  // finish() wrote each figure's images, in the order gnuplot drew them.
+  const auto per = static_cast<std::ptrdiff_t>(images_per_figure_);
   for (std::size_t i = 0; i < order_.size(); ++i) {
     Figure& figure = figures_by_experiment_.at(order_[i]);
     figure.images = std::move(images[i]);
-    figure.image_files.assign(image_files.begin() + static_cast<std::ptrdiff_t>(2 * i),
-                              image_files.begin() + static_cast<std::ptrdiff_t>(2 * i + 2));
+    const auto first = static_cast<std::ptrdiff_t>(i) * per;
+    figure.image_files.assign(image_files.begin() + first, image_files.begin() + first + per);
   }
   return std::move(figures_by_experiment_);
 }
@@ -299,7 +304,7 @@ struct ReportWriter::Csv {
 
 ReportWriter::ReportWriter(const ReportOptions& options)
     : options_(options), out_(out_path(options.out_dir)) {
-  if (options_.figures) drawer_.emplace(options_.out_dir);
+  if (options_.figures) drawer_.emplace(options_.out_dir, options_.png);
 }
 
 ReportWriter::~ReportWriter() {
@@ -379,17 +384,17 @@ Expected<std::vector<std::string>> ReportWriter::finish(const Reproduction& repr
   auto figures = drawer_->finish();
   if (!figures) return figures.error();
   // Listed as before: every figure's data and script, then every image, in experiment order.
-  std::map<std::string, std::string> png_base64;
+  std::map<std::string, std::string> svg_base64;
   for (const auto& [e, figure] : *figures)
     written.insert(written.end(), figure.sources.begin(), figure.sources.end());
   for (const auto& [e, figure] : *figures) {
     written.insert(written.end(), figure.image_files.begin(), figure.image_files.end());
-    png_base64[figure.name] = base64(figure.images.at(".png"));
+    svg_base64[figure.name] = base64(figure.images.at(".svg"));
   }
   if (!markdown_written) return markdown_written.error();
   written.insert(written.end(), markdown.begin(), markdown.end());
   if (auto status = write_file(out_ / "report.html",
-                               report_html(reproduction, summary, out_dir, png_base64), &written);
+                               report_html(reproduction, summary, out_dir, svg_base64), &written);
       !status) {
     return status.error();
   }

@@ -1,6 +1,6 @@
 #pragma once
 // Writes a reproduction to a folder: one tidy CSV per experiment, summary.json, the figures
-// (PNG and SVG, drawn by gnuplot) and report.md / report.html.
+// (SVG, and PNG when asked, drawn by gnuplot) and report.md / report.html.
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -21,40 +21,46 @@ class FigureDrawer;
 struct ReportOptions {
   std::string out_dir = "results";
   bool figures = true;  // off: CSV and JSON only (no gnuplot needed)
+  bool png = false;     // on: each figure also as a PNG (see image_extensions)
 };
+
+// The files a figure is drawn to: NAME.svg always, and NAME.png before it when `png`. The SVG
+// is the default alone because it is vector (for papers) and cheap: gnuplot's pngcairo spends
+// about ten times the SVG's CPU on a figure, most of it compressing the PNG.
+std::vector<std::string> image_extensions(bool png);
 
 // Writes `text` to `path` and appends the path to `*written`; a failed open or write is an
 // error naming the file.
 Status write_file(const std::filesystem::path& path, const std::string& text,
                   std::vector<std::string>* written);
 
-// A gnuplot script that draws `body` twice, to a PNG (pngcairo) and then an SVG with the same
-// `terminal_options` ("size 1500,500 noenhanced font 'Sans,12'"), as run_gnuplot expects:
-// `header` is its opening comment lines; the output paths come quoted for gnuplot.
-std::string png_and_svg_script(const std::string& header, const std::string& terminal_options,
-                               const std::string& png_quoted, const std::string& svg_quoted,
-                               const std::string& body);
+// A gnuplot script that draws `body` to NAME.svg and, when `png`, first to NAME.png
+// (pngcairo), with the same `terminal_options` ("size 1500,500 noenhanced font 'Sans,12'"), as
+// run_gnuplot expects: `header` is its opening comment lines.
+std::string figure_images_script(const std::string& header, const std::string& terminal_options,
+                                 const std::string& name, const std::string& body, bool png);
 
-// Runs the gnuplot script DIR/NAME.gp in a private folder inside DIR, checks that NAME.png and
-// NAME.svg are complete, and only then writes them to DIR (their bytes into (*images)[".png"] /
-// [".svg"], their paths appended to *written). An error names the figure and quotes gnuplot's
-// first line, or names the image it could not write.
-Status run_gnuplot(const std::filesystem::path& dir, const std::string& name,
+// Runs the gnuplot script DIR/NAME.gp in a private folder inside DIR, checks that its images
+// (image_extensions(png)) are complete, and only then writes them to DIR (their bytes into
+// (*images)[".svg"] / [".png"], their paths appended to *written). An error names the figure
+// and quotes gnuplot's first line, or names the image it could not write.
+Status run_gnuplot(const std::filesystem::path& dir, const std::string& name, bool png,
                    std::map<std::string, std::string>* images, std::vector<std::string>* written);
 // The same for several figures drawn in order by one gnuplot process (each script from a fresh
 // session; every image has the bytes a gnuplot of its own draws): (*images)[i] for names[i].
 Status run_gnuplot_batch(const std::filesystem::path& dir, const std::vector<std::string>& names,
-                         std::vector<std::map<std::string, std::string>>* images,
+                         bool png, std::vector<std::map<std::string, std::string>>* images,
                          std::vector<std::string>* written);
 
 // One gnuplot process fed one figure after the other through its standard input, so it draws
 // while the caller goes on working (starting gnuplot costs about as much as drawing one of our
 // figures, so one process serves them all). Each figure's script (already written to dir) runs
-// from a fresh session in a private folder inside dir, so its PNG and SVG never appear under
-// their final names half-written; finish() checks each image and writes it to dir.
+// from a fresh session in a private folder inside dir, so its images never appear under their
+// final names half-written; finish() checks each image and writes it to dir.
 class GnuplotSession {
  public:
-  explicit GnuplotSession(std::filesystem::path dir);
+  // `png`: the scripts also draw a PNG (image_extensions).
+  GnuplotSession(std::filesystem::path dir, bool png);
   ~GnuplotSession();  // stops gnuplot (if finish() was not called) and removes the folder
   GnuplotSession(const GnuplotSession&) = delete;
   GnuplotSession& operator=(const GnuplotSession&) = delete;
@@ -68,6 +74,7 @@ class GnuplotSession {
  private:
   std::filesystem::path dir_;
   std::filesystem::path staging_;
+  std::vector<std::string> extensions_;
   std::vector<std::string> names_;
   int input_fd_ = -1;  // gnuplot's standard input
   int pid_ = -1;
@@ -79,11 +86,11 @@ class GnuplotSession {
 // Safe to call from any thread, once per experiment, in any order.
 class FigureDrawer {
  public:
-  explicit FigureDrawer(const std::string& out_dir);
+  FigureDrawer(const std::string& out_dir, bool png);
   // `partial` must hold every run experiment e shows (the others may still be flying).
   void draw(const Reproduction& partial, std::size_t experiment);
   bool drawn(std::size_t experiment);
-  // Waits for gnuplot: each figure's name, its files (.dat, .gp; then .png, .svg) and images.
+  // Waits for gnuplot: each figure's name, its files (.dat, .gp; then its images) and images.
   struct Figure {
     std::string name;
     std::vector<std::string> sources;
@@ -95,6 +102,8 @@ class FigureDrawer {
  private:
   std::mutex mutex_;
   std::filesystem::path figures_;
+  bool png_;
+  std::size_t images_per_figure_;
   GnuplotSession session_;
   std::vector<std::size_t> order_;  // experiments in the order gnuplot was given them
   std::map<std::size_t, Figure> figures_by_experiment_;

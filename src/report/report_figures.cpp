@@ -222,7 +222,7 @@ std::string figure_dat(const FigureData& f) {
   return out;
 }
 
-std::string figure_script(const FigureData& f) {
+std::string figure_script(const FigureData& f, bool png) {
   const bool by_day = f.xlabel == "day";
   // Panels side by side above a strip that holds the one legend, so no curve hides behind it.
   const std::size_t panels = std::max<std::size_t>(1, f.scenarios.size());
@@ -296,22 +296,29 @@ std::string figure_script(const FigureData& f) {
   }
   body += "\nunset multiplot\n";
 
-  return png_and_svg_script(
+  return figure_images_script(
       fmt::format("# {}: {}\n# Written by staygo reproduce; restyle and run `gnuplot {}.gp` in "
                   "this folder.\n",
                   f.name, f.caption, f.name),
-      "size 1500,500 noenhanced font 'Sans,12'", quoted(f.name + ".png"), quoted(f.name + ".svg"),
-      body);
+      "size 1500,500 noenhanced font 'Sans,12'", f.name, body, png);
 }
 
-std::string png_and_svg_script(const std::string& header, const std::string& terminal_options,
-                               const std::string& png_quoted, const std::string& svg_quoted,
-                               const std::string& body) {
-  // `reset` between the two: the SVG starts from gnuplot's defaults, as the PNG did.
-  return fmt::format(
-      "{}set encoding utf8\nset terminal pngcairo {}\nset output {}\n{}"
-      "reset\nset encoding utf8\nset terminal svg {}\nset output {}\n{}unset output\n",
-      header, terminal_options, png_quoted, body, terminal_options, svg_quoted, body);
+std::string figure_images_script(const std::string& header, const std::string& terminal_options,
+                                 const std::string& name, const std::string& body, bool png) {
+  std::string script = header;
+  // `reset` after the PNG: the SVG starts from gnuplot's defaults, as it does alone.
+  if (png) {
+    script += fmt::format("set encoding utf8\nset terminal pngcairo {}\nset output {}\n{}reset\n",
+                          terminal_options, quoted(name + ".png"), body);
+  }
+  script += fmt::format("set encoding utf8\nset terminal svg {}\nset output {}\n{}unset output\n",
+                        terminal_options, quoted(name + ".svg"), body);
+  return script;
+}
+
+std::vector<std::string> image_extensions(bool png) {
+  if (png) return {".png", ".svg"};
+  return {".svg"};
 }
 
 }  // namespace staygo::experiments

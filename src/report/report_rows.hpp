@@ -60,19 +60,20 @@ struct FigureData {
 FigureData figure_data(const Reproduction& r, std::size_t experiment);
 // The .dat text: one gnuplot data block per scenario (blocks separated by two blank lines).
 std::string figure_dat(const FigureData& f);
-// The .gp script, reading `<name>.dat` and writing `<name>.png` and `<name>.svg` in its folder.
-std::string figure_script(const FigureData& f);
+// The .gp script, reading `<name>.dat` and writing `<name>.svg` (and `<name>.png` before it when
+// `png`) in its folder.
+std::string figure_script(const FigureData& f, bool png);
 
 // The reproduction command a reader can run again.
 std::string reproduction_command(const Reproduction& r, const std::string& out_dir);
 
-// report.md; figures are linked as figures/<name>.png when `with_figures`.
+// report.md; figures are linked as figures/<name>.svg when `with_figures`.
 std::string report_markdown(const Reproduction& r, const nlohmann::json& summary,
                             const std::string& out_dir, bool with_figures);
-// report.html, self-contained: `png_base64` maps a figure name to its PNG in base64.
+// report.html, self-contained: `svg_base64` maps a figure name to its SVG in base64.
 std::string report_html(const Reproduction& r, const nlohmann::json& summary,
                         const std::string& out_dir,
-                        const std::map<std::string, std::string>& png_base64);
+                        const std::map<std::string, std::string>& svg_base64);
 
 std::string base64(const std::string& bytes);
 

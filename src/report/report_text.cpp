@@ -252,9 +252,9 @@ std::vector<Block> document(const Reproduction& r, const nlohmann::json& s,
       "`summary.json`: the numbers of the table above, the paper's, the configuration and timing."};
   if (with_figures) {
     data_items.push_back(
-        "`figures/*.png`, `figures/*.svg`: the figures; `figures/*.dat` and `figures/*.gp`: their "
-        "data and gnuplot scripts, to restyle a figure (`cd figures && gnuplot "
-        "E1_past_fixed.gp`).");
+        "`figures/*.svg`: the figures (and `figures/*.png` with `--png`); `figures/*.dat` and "
+        "`figures/*.gp`: their data and gnuplot scripts, to restyle a figure (`cd figures && "
+        "gnuplot E1_past_fixed.gp`).");
   }
   doc.push_back({Block::Kind::list, 0, {}, data_items, {}, {}});
   return doc;
@@ -306,9 +306,8 @@ std::string render_markdown(const std::vector<Block>& doc) {
         break;
       case Block::Kind::figure:
         ++figure;
-        out +=
-            fmt::format("![{0}](figures/{0}.png)\n\n*Figure {1}.* {2} ([SVG](figures/{0}.svg))\n\n",
-                        b.figure, figure, b.text);
+        out += fmt::format("![{0}](figures/{0}.svg)\n\n*Figure {1}.* {2}\n\n", b.figure, figure,
+                           b.text);
         break;
     }
   }
@@ -361,7 +360,7 @@ std::string html_inline(const std::string& s) {
 }
 
 std::string render_html(const std::vector<Block>& doc,
-                        const std::map<std::string, std::string>& png_base64) {
+                        const std::map<std::string, std::string>& svg_base64) {
   std::string out =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<title>staygo reproduction report</title>\n<style>\n"
@@ -415,8 +414,8 @@ std::string render_html(const std::vector<Block>& doc,
       case Block::Kind::figure: {
         ++figure;
         out += "<figure>\n";
-        if (auto it = png_base64.find(b.figure); it != png_base64.end()) {
-          out += fmt::format("<img alt=\"{}\" src=\"data:image/png;base64,{}\">\n", b.figure,
+        if (auto it = svg_base64.find(b.figure); it != svg_base64.end()) {
+          out += fmt::format("<img alt=\"{}\" src=\"data:image/svg+xml;base64,{}\">\n", b.figure,
                              it->second);
         }
         out += fmt::format("<figcaption><strong>Figure {}.</strong> {}</figcaption>\n</figure>\n",
@@ -438,8 +437,8 @@ std::string report_markdown(const Reproduction& r, const nlohmann::json& summary
 
 std::string report_html(const Reproduction& r, const nlohmann::json& summary,
                         const std::string& out_dir,
-                        const std::map<std::string, std::string>& png_base64) {
-  return render_html(document(r, summary, out_dir, true), png_base64);
+                        const std::map<std::string, std::string>& svg_base64) {
+  return render_html(document(r, summary, out_dir, true), svg_base64);
 }
 
 }  // namespace staygo::experiments

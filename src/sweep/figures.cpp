@@ -39,14 +39,13 @@ std::string tics(const Axis& axis) {
   return out;
 }
 
-// The script drawn twice: PNG then SVG, as run_gnuplot expects (report.hpp).
-std::string both_terminals(const std::string& name, const std::string& body) {
-  return experiments::png_and_svg_script(
+// The script of the figure's images, as run_gnuplot expects (report.hpp).
+std::string images_script(const std::string& name, const std::string& body, bool png) {
+  return experiments::figure_images_script(
       fmt::format("# {}\n# Written by staygo sweep merge; restyle and run `gnuplot {}.gp` in "
                   "this folder.\n",
                   name, name),
-      "size 900,650 noenhanced font 'Sans,11'", gp_quoted(name + ".png"), gp_quoted(name + ".svg"),
-      body);
+      "size 900,650 noenhanced font 'Sans,11'", name, body, png);
 }
 
 std::string unit_of(Metric m) { return m == Metric::resets ? "resets per trace" : "%"; }
@@ -54,7 +53,7 @@ std::string unit_of(Metric m) { return m == Metric::resets ? "resets per trace" 
 }  // namespace
 
 std::vector<SweepFigure> sweep_figures(const Grid& grid,
-                                       const std::vector<std::vector<double>>& values) {
+                                       const std::vector<std::vector<double>>& values, bool png) {
   std::vector<SweepFigure> out;
   const auto m = static_cast<std::size_t>(
       std::find(grid.metrics.begin(), grid.metrics.end(), grid.figure_metric) -
@@ -93,7 +92,7 @@ std::vector<SweepFigure> sweep_figures(const Grid& grid,
         gp_quoted(f.caption), gp_quoted(xa.name), gp_quoted(yb.name), gp_quoted(ylabel), tics(xa),
         tics(yb), xa.values.size() - 1, yb.values.size() - 1, gp_quoted(f.name + ".dat"),
         gp_quoted(f.name + ".dat"));
-    f.script = both_terminals(f.name, body);
+    f.script = images_script(f.name, body, png);
     out.push_back(std::move(f));
   }
 
@@ -127,7 +126,7 @@ std::vector<SweepFigure> sweep_figures(const Grid& grid,
         "plot {} using 1:2:3:4 with yerrorlines lw 2 pt 7 lc rgb '#1f77b4' notitle\n",
         gp_quoted(f.caption), gp_quoted(axis.name), gp_quoted(ylabel), tics(axis),
         k > 12 ? " rotate by 90 right" : "", k - 1, gp_quoted(f.name + ".dat"));
-    f.script = both_terminals(f.name, body);
+    f.script = images_script(f.name, body, png);
     out.push_back(std::move(f));
   }
   return out;

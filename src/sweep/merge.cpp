@@ -87,9 +87,9 @@ nlohmann::ordered_json sweep_json(const Grid& grid,
 }
 
 Status write_figures(const fs::path& dir, const Grid& grid,
-                     const std::vector<std::vector<double>>& values, int jobs,
+                     const std::vector<std::vector<double>>& values, int jobs, bool png,
                      std::vector<std::string>* written) {
-  const auto figures = sweep_figures(grid, values);
+  const auto figures = sweep_figures(grid, values, png);
   if (figures.empty()) return Ok{};
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -114,7 +114,7 @@ Status write_figures(const fs::path& dir, const Grid& grid,
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < figures.size(); i = next++)
-      status[i] = experiments::run_gnuplot(dir, figures[i].name, &images[i], &files[i]);
+      status[i] = experiments::run_gnuplot(dir, figures[i].name, png, &images[i], &files[i]);
   };
   std::vector<std::thread> threads;
   for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
@@ -178,7 +178,9 @@ Expected<std::vector<std::string>> merge(const fs::path& dir, const MergeOptions
         return Error{ErrorCode::io_error, ok.error().message};
       written.push_back(json.string());
       if (options.figures) {
-        if (auto ok = write_figures(dir / "figures", *grid, values, options.jobs, &written); !ok)
+        if (auto ok =
+                write_figures(dir / "figures", *grid, values, options.jobs, options.png, &written);
+            !ok)
           return ok.error();
       }
       return written;

@@ -158,8 +158,8 @@ Status check_shard(const Grid& grid, const std::filesystem::path& file, ShardId 
 
 // ---- merging -----------------------------------------------------------------------------
 
-// One gnuplot figure: its data file, its script (reading NAME.dat, writing NAME.png and
-// NAME.svg in its folder) and a caption.
+// One gnuplot figure: its data file, its script (reading NAME.dat, writing NAME.svg, and
+// NAME.png when `png`, in its folder) and a caption.
 struct SweepFigure {
   std::string name;
   std::string caption;
@@ -169,16 +169,19 @@ struct SweepFigure {
 // A heatmap per pair of grid.heatmaps and a line plot per axis, of grid.figure_metric averaged
 // over the other axes; `values[cell]` holds the cell's metrics in grid.metrics order.
 std::vector<SweepFigure> sweep_figures(const Grid& grid,
-                                       const std::vector<std::vector<double>>& values);
+                                       const std::vector<std::vector<double>>& values,
+                                       bool png = false);
 
 struct MergeOptions {
   bool figures = true;  // off: sweep.csv and sweep.json only (no gnuplot)
+  bool png = false;     // on: each figure also as a PNG (experiments::image_extensions)
   int jobs = 1;         // gnuplot processes at once
 };
 
 // Reads DIR/grid.toml and every shard of it in DIR/shards, checks that all N are present and
 // complete (the error names the missing ones), and writes DIR/sweep.csv, DIR/sweep.json and
-// DIR/figures (each figure's .dat, .gp, .png, .svg). Returns the files written.
+// DIR/figures (each figure's .dat, .gp, .svg, and .png with options.png). Returns the files
+// written.
 Expected<std::vector<std::string>> merge(const std::filesystem::path& dir,
                                          const MergeOptions& options = {});
 

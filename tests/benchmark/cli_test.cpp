@@ -58,11 +58,12 @@ TEST(BenchCli, WritesEveryOutputIdenticallyForAnyJobs) {
   std::sort(files.begin(), files.end());
   std::vector<std::string> first;
   for (const auto& f : files) first.push_back(read(a / f));
-  for (const std::string want :
-       {"bench.csv", "bench.json", "report.md", "figures/bench_stable.png",
-        "figures/bench_stable.svg", "figures/bench_seasonal.png", "figures/bench_median_worst.png",
-        "figures/bench_median_worst.svg", "figures/bench_median_worst.gp"})
+  for (const std::string want : {"bench.csv", "bench.json", "report.md", "figures/bench_stable.svg",
+                                 "figures/bench_seasonal.svg", "figures/bench_median_worst.svg",
+                                 "figures/bench_median_worst.gp"})
     EXPECT_NE(std::find(files.begin(), files.end(), want), files.end()) << want;
+  // PNGs only with --png.
+  EXPECT_EQ(std::find(files.begin(), files.end(), "figures/bench_stable.png"), files.end());
 
   const auto json = nlohmann::json::parse(read(a / "bench.json"));
   EXPECT_EQ(json["days"], 9);

@@ -460,23 +460,31 @@ TEST(Report, FiguresAndSelfContainedHtml) {
   auto second = write_report(r, s, {a.string(), true});
   ASSERT_TRUE(second) << second.error().message;
   EXPECT_EQ(*first, *second);
-  // Byte-identical outputs for identical inputs (gnuplot's PNG and SVG included).
+  // Byte-identical outputs for identical inputs (gnuplot's SVG included).
   for (const auto& file : *second) EXPECT_EQ(before[file], slurp(file)) << file;
+  // With --png, a PNG beside each SVG, and the SVGs as without it (the script resets between).
+  const auto b = temp_dir("b");
+  auto with_png = write_report(r, s, {b.string(), true, true});
+  ASSERT_TRUE(with_png) << with_png.error().message;
+  EXPECT_EQ(with_png->size(), first->size() + 5);
 
   const std::string html = slurp(a / "report.html");
   for (const char* name : {"E1_past_fixed", "E2_past_chng", "E3_prob_prediction", "E4_policy_chng",
                            "E5_comp_policy"}) {
-    const std::string png = slurp(a / "figures" / (std::string(name) + ".png"));
+    EXPECT_FALSE(fs::exists(a / "figures" / (std::string(name) + ".png"))) << name;
+    const std::string png = slurp(b / "figures" / (std::string(name) + ".png"));
     ASSERT_GE(png.size(), 8u) << name;
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
     const std::string svg = slurp(a / "figures" / (std::string(name) + ".svg"));
+    EXPECT_TRUE(svg == slurp(b / "figures" / (std::string(name) + ".svg"))) << name;
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
     EXPECT_NE(svg.find("</svg>"), std::string::npos) << name;
     EXPECT_NE(svg.find("(a) out scenario"), std::string::npos) << name;
     EXPECT_TRUE(fs::exists(a / "figures" / (std::string(name) + ".dat")));
     EXPECT_TRUE(fs::exists(a / "figures" / (std::string(name) + ".gp")));
-    // The HTML carries this very PNG.
-    EXPECT_NE(html.find("data:image/png;base64," + base64(png) + "\""), std::string::npos) << name;
+    // The HTML carries this very SVG.
+    EXPECT_NE(html.find("data:image/svg+xml;base64," + base64(svg) + "\""), std::string::npos)
+        << name;
   }
   // Self-contained: every src= is a data: URI, nothing linked in.
   for (std::size_t at = html.find("src="); at != std::string::npos;
@@ -487,8 +495,9 @@ TEST(Report, FiguresAndSelfContainedHtml) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_NE(html.find("<table>"), std::string::npos);
   const std::string md = slurp(a / "report.md");
-  EXPECT_NE(md.find("![E3_prob_prediction](figures/E3_prob_prediction.png)"), std::string::npos);
+  EXPECT_NE(md.find("![E3_prob_prediction](figures/E3_prob_prediction.svg)"), std::string::npos);
   fs::remove_all(a);
+  fs::remove_all(b);
 }
 
 // One gnuplot process draws every figure (run_gnuplot_batch): each PNG and SVG must have the
@@ -498,7 +507,7 @@ TEST(Report, BatchedFiguresAreThoseOfOneGnuplotEach) {
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not on PATH";
   const auto r = synthetic();
   const auto a = temp_dir("batch");
-  auto written = write_report(r, summarize(r), {a.string(), true});
+  auto written = write_report(r, summarize(r), {a.string(), true, true});
   ASSERT_TRUE(written) << written.error().message;
   const fs::path figures = fs::absolute(a / "figures");
   for (std::size_t e = 0; e < r.experiments.size(); ++e) {
@@ -509,7 +518,7 @@ TEST(Report, BatchedFiguresAreThoseOfOneGnuplotEach) {
         fmt::format("cd '{}' && gnuplot -e \"set loadpath '{}'\" '{}' 2>&1", alone.string(),
                     figures.string(), (figures / (name + ".gp")).string());
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    for (const char* ext : {".png", ".svg"}) {
+    for (const std::string& ext : image_extensions(true)) {
       const std::string own = slurp(alone / (name + ext));
       ASSERT_FALSE(own.empty()) << name << ext;
       EXPECT_TRUE(own == slurp(figures / (name + ext))) << name << ext;
@@ -566,7 +575,7 @@ TEST(Report, BatchNamesTheFigureGnuplotFailedOn) {
   std::ofstream(dir / "bad.gp") << "plot no_such_function(x)\n";
   std::vector<std::map<std::string, std::string>> images;
   std::vector<std::string> written;
-  const auto status = run_gnuplot_batch(dir, {"good", "bad"}, &images, &written);
+  const auto status = run_gnuplot_batch(dir, {"good", "bad"}, true, &images, &written);
   ASSERT_FALSE(status);
   EXPECT_NE(status.error().message.find("figure bad: gnuplot failed"), std::string::npos)
       << status.error().message;

@@ -136,7 +136,8 @@ TEST(Cli, BadInputIsOneLineAndStatusTwo) {
         "simulate --plan /nonexistent.csv", "simulate --params /nonexistent.parm",
         "simulate --trace-file /nonexistent.csv", "simulate --scenario noon", "simulate --day 99",
         "run --policy go --traces 5-2", "run --policy learned --memory 0",
-        "run --policy learned --regressor forest"}) {
+        "run --policy learned --regressor forest", "reproduce --png --no-figures --out /tmp",
+        "bench --png --no-figures --out /tmp", "sweep merge /tmp --png --no-figures"}) {
     const auto out = run(args);
     EXPECT_EQ(out.status, 2) << args;
     const auto err = last_stderr();

@@ -122,7 +122,7 @@ def main():
         figures = sorted(os.listdir(os.path.join(one, "figures")))
         check(figures == sorted(os.listdir(os.path.join(three, "figures"))), "the figures differ")
         want = [f"{n}.{e}" for n in ["line_WPNAV_SPEED", "line_policy", "line_proc_time_s"]
-                for e in ["dat", "gp", "png", "svg"]]
+                for e in ["dat", "gp", "svg"]]
         check(figures == want, f"figures: {figures}")
         for name in ["sweep.csv", "sweep.json"] + [os.path.join("figures", f) for f in figures]:
             check(read(os.path.join(one, name)) == read(os.path.join(three, name)), f"{name} differs")

@@ -465,8 +465,11 @@ TEST(SweepFigures, MarginalMeansOfTheFigureMetric) {
       fmt::format("1 {:.6f} {:.6f} {:.6f}\n", std::accumulate(at.begin(), at.end(), 0.0) / 4,
                   *std::min_element(at.begin(), at.end()), *std::max_element(at.begin(), at.end()));
   EXPECT_NE(figures[2].dat.find(line), std::string::npos) << figures[2].dat;
-  EXPECT_NE(figures[0].script.find("heatmap_policy_proc_time_s.png"), std::string::npos);
+  EXPECT_EQ(figures[0].script.find("heatmap_policy_proc_time_s.png"), std::string::npos);
   EXPECT_NE(figures[0].script.find("heatmap_policy_proc_time_s.svg"), std::string::npos);
+  const auto with_png = sweep_figures(*grid, values, true);
+  EXPECT_NE(with_png[0].script.find("heatmap_policy_proc_time_s.png"), std::string::npos);
+  EXPECT_NE(with_png[0].script.find("heatmap_policy_proc_time_s.svg"), std::string::npos);
 }
 
 TEST(SweepRun, AShardCutShortOrOfAnotherGridDoesNotCount) {
