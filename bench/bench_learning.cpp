@@ -61,12 +61,19 @@ Matrix grid() {
   return q;
 }
 
+// Each fit is followed by one prediction at a point off the data (POI 0), so that the tree is
+// built as scikit-learn's fit builds it: on the memory's data our tree answers the data's own
+// points from a table of their means and builds itself only when asked elsewhere
+// (src/learning/decision_tree.cpp).
+constexpr std::array<double, 2> kOffTheData{0, 8};
+
 void fit_raw(benchmark::State& state, const char* name) {
   const TrainingSet t = memory_rows(static_cast<int>(state.range(0)));
   auto r = std::move(*make_regressor(name));
   for (auto _ : state) {
     auto ok = r->fit(t.features, t.targets);
     benchmark::DoNotOptimize(ok);
+    benchmark::DoNotOptimize(r->predict_row(kOffTheData));
   }
 }
 
@@ -76,6 +83,7 @@ void fit_aggregated(benchmark::State& state, const char* name) {
   for (auto _ : state) {
     auto ok = r->fit(t.features, t.targets, &t.weights);
     benchmark::DoNotOptimize(ok);
+    benchmark::DoNotOptimize(r->predict_row(kOffTheData));
   }
   state.counters["rows"] = static_cast<double>(t.rows());
 }
