@@ -84,6 +84,29 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
   nodes_.reserve(static_cast<std::size_t>(options_.n_estimators) *
                  (2 * static_cast<std::size_t>(psi_) - 1));
   roots_.reserve(static_cast<std::size_t>(options_.n_estimators));
+  if (d == 1 && psi_ == n) {
+    grow_one_feature_trees(rng, max_depth);
+  } else {
+    grow_trees(rng, max_depth);
+  }
+
+  std::vector<double> scores(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    scores[static_cast<std::size_t>(i)] =
+        score_of_paths(train_depths_[static_cast<std::size_t>(i)]);
+  offset_ = percentile_linear(std::move(scores), 100.0 * options_.contamination);
+  return Ok{};
+}
+
+// The general growth: each tree on its own subsample, each node scanning and partitioning its
+// rows.
+void IsolationForest::grow_trees(SplitMix64& rng, int max_depth) {
+  const int n = static_cast<int>(train_depths_.size());
+  const int d = features_;
+  const auto at = [&](int row, int f) -> float& {
+    return xf_[static_cast<std::size_t>(row) * static_cast<std::size_t>(d) +
+               static_cast<std::size_t>(f)];
+  };
   for (int t = 0; t < options_.n_estimators; ++t) {
     // Subsample without replacement: a partial Fisher-Yates shuffle.
     std::iota(pool_.begin(), pool_.end(), 0);
@@ -161,13 +184,72 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
       }
     }
   }
+}
 
-  std::vector<double> scores(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i)
-    scores[static_cast<std::size_t>(i)] =
-        score_of_paths(train_depths_[static_cast<std::size_t>(i)]);
-  offset_ = percentile_linear(std::move(scores), 100.0 * options_.contamination);
-  return Ok{};
+// One feature and psi = n (the reset2 detector's H days): every tree's subsample is every row,
+// in an order that changes nothing (a node's rows are those whose values fall in its range),
+// so the rows are sorted by value once per fit and a node is a run [start, end) of that order:
+// its least and largest values are the run's ends, its split a binary search. The random
+// stream is drawn as grow_trees draws it (n for the shuffle, then per node that may split one
+// for the feature, among one, and one for the threshold), so the trees are the same.
+void IsolationForest::grow_one_feature_trees(SplitMix64& rng, int max_depth) {
+  const int n = psi_;
+  const auto un = static_cast<std::size_t>(n);
+  sorted_rows_.resize(un);
+  std::iota(sorted_rows_.begin(), sorted_rows_.end(), 0);
+  std::sort(sorted_rows_.begin(), sorted_rows_.end(), [&](int a, int b) {
+    return xf_[static_cast<std::size_t>(a)] < xf_[static_cast<std::size_t>(b)];
+  });
+  sorted_values_.resize(un);
+  for (std::size_t k = 0; k < un; ++k)
+    sorted_values_[k] = xf_[static_cast<std::size_t>(sorted_rows_[k])];
+  const float* v = sorted_values_.data();
+  for (int t = 0; t < options_.n_estimators; ++t) {
+    for (int k = 0; k < n; ++k) (void)rng.next_unit();  // the shuffle's draws
+    const int root = static_cast<int>(nodes_.size());
+    roots_.push_back(root);
+    stack_.push_back({0, n, 0, -1, false});
+    while (!stack_.empty()) {
+      const Task task = stack_.back();
+      stack_.pop_back();
+      Node node;
+      node.samples = task.end - task.start;
+      node.path_rest = path_rest_[static_cast<std::size_t>(node.samples)];
+      const int id = static_cast<int>(nodes_.size());
+      int split_at = -1;
+      if (node.samples >= 2 && task.depth < max_depth) {
+        (void)rng.next_unit();  // the feature, drawn among the one candidate
+        const float lo = v[task.start];
+        const float hi = v[task.end - 1];
+        if (!(hi <= lo + kFeatureThreshold)) {
+          double threshold = static_cast<double>(lo) +
+                             rng.next_unit() * (static_cast<double>(hi) - static_cast<double>(lo));
+          if (threshold == static_cast<double>(hi)) threshold = lo;
+          // The rows with value <= threshold, as the general partition sends left.
+          split_at = static_cast<int>(
+              std::upper_bound(v + task.start, v + task.end, threshold,
+                               [](double t, float x) { return t < static_cast<double>(x); }) -
+              v);
+          node.feature = 0;
+          node.threshold = threshold;
+        }
+      }
+      nodes_.push_back(node);
+      if (task.parent >= 0) {
+        Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
+        (task.is_left ? parent.left : parent.right) = id;
+      }
+      if (node.feature >= 0) {
+        stack_.push_back({split_at, task.end, task.depth + 1, id, false});
+        stack_.push_back({task.start, split_at, task.depth + 1, id, true});
+      } else {
+        const double path = task.depth + node.path_rest;
+        for (int k = task.start; k < task.end; ++k)
+          train_depths_[static_cast<std::size_t>(sorted_rows_[static_cast<std::size_t>(k)])] +=
+              path;
+      }
+    }
+  }
 }
 
 double IsolationForest::score_sample(std::span<const double> x) const {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/expected.hpp"
+#include "core/splitmix64.hpp"
 #include "learning/regressor.hpp"
 
 namespace staygo::learning {
@@ -56,6 +57,10 @@ class IsolationForest {
   };
   // sklearn's score from a sample's path lengths summed over the trees.
   double score_of_paths(double summed_paths) const;
+  // The trees in general, and when every row is in every subsample (psi = n) and there is one
+  // feature (the same trees, faster).
+  void grow_trees(SplitMix64& rng, int max_depth);
+  void grow_one_feature_trees(SplitMix64& rng, int max_depth);
 
   IsolationForestOptions options_;
   std::vector<Node> nodes_;        // every tree's nodes, children as indexes into this vector
@@ -69,6 +74,8 @@ class IsolationForest {
   std::vector<Task> stack_;
   std::vector<double> train_depths_;  // each training row's path lengths, summed over trees
   std::vector<char> in_subsample_;
+  std::vector<int> sorted_rows_;      // grow_one_feature_trees: the rows by value
+  std::vector<float> sorted_values_;  // and their values
   int psi_ = 0;
   int features_ = 0;
   double offset_ = 0;

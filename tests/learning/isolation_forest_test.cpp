@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <numeric>
+
+#include "core/splitmix64.hpp"
 
 #include "learning/anomaly_detector.hpp"
 #include "learning/isolation_forest.hpp"
@@ -93,6 +96,135 @@ TEST(IsolationForest, DeterministicBySeed) {
   EXPECT_EQ(a.score_sample(std::span(&x, 1)), b.score_sample(std::span(&x, 1)));
   EXPECT_EQ(a.offset(), b.offset());
   EXPECT_NE(a.offset(), c.offset());
+}
+
+// The forest written out plainly, as the class documents it (each tree on a shuffled
+// subsample, each node scanning and partitioning its rows): the reference for the class's
+// one-feature path, which sorts the rows once instead. Returns the scores of `queries` and the
+// offset.
+std::pair<std::vector<double>, double> plain_forest(const std::vector<double>& values,
+                                                    std::uint64_t seed,
+                                                    const std::vector<double>& queries) {
+  struct PlainNode {
+    double threshold = 0;
+    int left = -1, right = -1, samples = 0;
+    bool leaf = true;
+  };
+  const int n = static_cast<int>(values.size());
+  const int psi = std::min(256, n);
+  const int max_depth = static_cast<int>(std::ceil(std::log2(std::max(psi, 2))));
+  std::vector<float> x(values.begin(), values.end());
+  SplitMix64 rng(seed);
+  auto draw = [&](std::size_t bound) {
+    return std::min(bound - 1,
+                    static_cast<std::size_t>(rng.next_unit() * static_cast<double>(bound)));
+  };
+  std::vector<std::vector<PlainNode>> trees;
+  std::vector<double> train(static_cast<std::size_t>(n), 0.0);
+  for (int t = 0; t < 100; ++t) {
+    std::vector<int> pool(static_cast<std::size_t>(n));
+    std::iota(pool.begin(), pool.end(), 0);
+    for (int k = 0; k < psi; ++k)
+      std::swap(pool[static_cast<std::size_t>(k)],
+                pool[static_cast<std::size_t>(k) + draw(static_cast<std::size_t>(n - k))]);
+    std::vector<PlainNode> tree;
+    // Depth first, left child first, as the class builds.
+    struct Todo {
+      int start, end, depth, parent;
+      bool left;
+    };
+    std::vector<Todo> todo{{0, psi, 0, -1, false}};
+    while (!todo.empty()) {
+      const Todo task = todo.back();
+      todo.pop_back();
+      PlainNode node;
+      node.samples = task.end - task.start;
+      const int id = static_cast<int>(tree.size());
+      int middle = -1;
+      if (node.samples >= 2 && task.depth < max_depth) {
+        (void)draw(1);
+        float lo = x[static_cast<std::size_t>(pool[static_cast<std::size_t>(task.start)])], hi = lo;
+        for (int k = task.start; k < task.end; ++k) {
+          lo = std::min(lo, x[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])]);
+          hi = std::max(hi, x[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])]);
+        }
+        if (!(hi <= lo + 1e-7f)) {
+          double threshold = lo + rng.next_unit() * (static_cast<double>(hi) - lo);
+          if (threshold == static_cast<double>(hi)) threshold = lo;
+          middle = static_cast<int>(
+              std::partition(
+                  pool.begin() + task.start, pool.begin() + task.end,
+                  [&](int row) { return x[static_cast<std::size_t>(row)] <= threshold; }) -
+              pool.begin());
+          node.leaf = false;
+          node.threshold = threshold;
+        }
+      }
+      tree.push_back(node);
+      if (task.parent >= 0)
+        (task.left ? tree[static_cast<std::size_t>(task.parent)].left
+                   : tree[static_cast<std::size_t>(task.parent)].right) = id;
+      if (!node.leaf) {
+        todo.push_back({middle, task.end, task.depth + 1, id, false});
+        todo.push_back({task.start, middle, task.depth + 1, id, true});
+      } else {
+        for (int k = task.start; k < task.end; ++k)
+          train[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])] +=
+              task.depth + average_path_length(node.samples);
+      }
+    }
+    trees.push_back(std::move(tree));
+  }
+  const double scale = 100 * average_path_length(psi);
+  // One row: c(1) = 0, and sklearn takes the ratio as 1 (score -0.5).
+  const auto score = [&](double paths) {
+    return -std::pow(2.0, -(scale != 0 ? paths / scale : 1.0));
+  };
+  std::vector<double> train_scores;
+  for (double paths : train) train_scores.push_back(score(paths));
+  std::vector<double> out;
+  for (const double q : queries) {
+    double paths = 0;
+    for (const auto& tree : trees) {
+      int at = 0, depth = 0;
+      while (!tree[static_cast<std::size_t>(at)].leaf) {
+        at = static_cast<float>(q) <= tree[static_cast<std::size_t>(at)].threshold
+                 ? tree[static_cast<std::size_t>(at)].left
+                 : tree[static_cast<std::size_t>(at)].right;
+        ++depth;
+      }
+      paths += depth + average_path_length(tree[static_cast<std::size_t>(at)].samples);
+    }
+    out.push_back(score(paths));
+  }
+  return {out, percentile_linear(train_scores, 1.0)};
+}
+
+// With one feature and every row in every tree (n <= 256, as the reset2 detector's H days) the
+// class grows its trees from one sort of the rows: the scores and the offset must be the plain
+// forest's, to the bit, with ties, constant runs and tiny spreads among the values.
+TEST(IsolationForest, OneFeatureTreesAreThePlainForests) {
+  SplitMix64 data_rng(77);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 1 + trial % 30;
+    std::vector<double> values;
+    for (int i = 0; i < n; ++i) {
+      const double u = data_rng.next_unit();
+      values.push_back(trial % 3 == 0   ? std::floor(u * 4)       // many ties
+                       : trial % 3 == 1 ? 100 + 1e-6 * u          // within float rounding
+                                        : 50 + 400 * u * u * u);  // skewed
+    }
+    std::vector<double> queries = values;
+    for (double q : {-1e3, 0.0, 1.5, 100.0, 120.0, 1e4}) queries.push_back(q);
+    const std::uint64_t seed = 1000 + static_cast<std::uint64_t>(trial);
+    const auto [want, want_offset] = plain_forest(values, seed, queries);
+    IsolationForest forest;
+    ASSERT_TRUE(forest.fit(column(values), seed));
+    EXPECT_EQ(forest.offset(), want_offset) << "trial " << trial;
+    for (std::size_t q = 0; q < queries.size(); ++q)
+      EXPECT_EQ(forest.score_sample(std::span(&queries[q], 1)), want[q])
+          << "trial " << trial << " query " << queries[q];
+  }
 }
 
 TEST(IsolationForest, ConstantDataIsolatesNothing) {
