@@ -72,8 +72,7 @@ class ScriptedPolicy final : public Policy {
 };
 
 // "wait" | "go" | "random" | "oracle" | "oracle-yesterday" (these two need the world) -> the
-// policy; "learned" is built by
-// the caller from its LearnedConfig.
+// policy; "learned" is built by the caller from its LearnedConfig.
 Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
                                                      const world::World& world);
 
