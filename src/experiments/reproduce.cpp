@@ -367,18 +367,18 @@ int shared_world_days(const Worlds& worlds, const Traces& traces) {
 //    is the stable one until its change day), given the same settings.
 // Each run's parent is the more general run (stable world first, then larger H, then fewer resets)
 // sharing the most days with it; that order keeps the forks a forest. The other policies' runs
-// in the changing world fork from their stable runs (E4's from E5's at procT 10).
+// in the changing world fork from their stable runs (E4's from E5's at procT 10) when the policy
+// can be copied (Policy::clone).
 struct Forks {
   std::vector<std::optional<std::size_t>> parent;  // per run
   std::vector<int> day;                            // per run: its first own day
   std::vector<std::vector<std::size_t>> children;  // per run, by fork day
 };
 
-// The policies other than the learned one that a fork copies (CampaignTasks::fork).
-bool copyable(policies::PolicyKind kind) {
-  using policies::PolicyKind;
-  return kind == PolicyKind::wait || kind == PolicyKind::go || kind == PolicyKind::random ||
-         kind == PolicyKind::adaptive;
+// Whether a run's policy can be copied at a fork (CampaignTasks::fork): the policy says.
+bool copyable(const PolicySpec& spec, const world::World& world) {
+  const auto made = make_run_policy(spec, world);
+  return made && (*made)->clone() != nullptr;
 }
 
 Forks plan_forks(const std::vector<Run>& runs, const Worlds& worlds, int world_days) {
@@ -414,9 +414,10 @@ Forks plan_forks(const std::vector<Run>& runs, const Worlds& worlds, int world_d
   };
   for (std::size_t b = 0; b < n; ++b) {
     if (runs[b].policy.kind != policies::PolicyKind::learned) {
-      // wait, go, random and adaptive fly the changing world as the stable one until the worlds
-      // differ: such a run forks from the same policy's stable run (a copy, see fork()).
-      if (!runs[b].changing_world || world_days <= 0 || !copyable(runs[b].policy.kind)) continue;
+      // A copyable policy flies the changing world as the stable one until the worlds differ:
+      // such a run forks from the same policy's stable run (a copy, see fork()).
+      if (!runs[b].changing_world || world_days <= 0 || !copyable(runs[b].policy, *worlds.changing))
+        continue;
       for (std::size_t a = 0; a < n; ++a) {
         if (runs[a].changing_world || runs[a].policy.kind != runs[b].policy.kind ||
             runs[a].scenario != runs[b].scenario || runs[a].proc_s != runs[b].proc_s)
@@ -576,7 +577,7 @@ class CampaignTasks {
         const int fork_day = forks_.day[child];
         fly(day, fork_day - 1);
         day = std::max(day, fork_day);
-        auto forked = fork(*node.policy, runs_[child].policy);
+        auto forked = fork(*node.policy, run.policy, runs_[child].policy);
         if (!forked) {
           fail(forked.error().prefixed(fmt::format("policy {}", runs_[child].policy.label)));
           count_done(child);
@@ -596,27 +597,16 @@ class CampaignTasks {
   }
 
   // A policy's fork for another run: the learned policy's for the child's settings; the others
-  // (plan_forks: the same policy in the other world) as copies, since all they carry from one
-  // mission to the next is in the object (random reseeds every mission).
+  // (plan_forks: the same policy in the other world) are its clone().
   static Expected<std::unique_ptr<policies::Policy>> fork(const policies::Policy& policy,
+                                                          const PolicySpec& parent,
                                                           const PolicySpec& child) {
-    using policies::PolicyKind;
     if (const auto* learned = dynamic_cast<const policies::LearnedPolicy*>(&policy)) {
       auto forked = learned->fork(child.learned);
       if (!forked) return forked.error();
       return std::unique_ptr<policies::Policy>(std::move(*forked));
     }
-    const auto* adaptive = dynamic_cast<const policies::AdaptivePolicy*>(&policy);
-    if (adaptive && child.kind == PolicyKind::adaptive)
-      return std::unique_ptr<policies::Policy>(
-          std::make_unique<policies::AdaptivePolicy>(*adaptive));
-    const auto* random = dynamic_cast<const policies::RandomPolicy*>(&policy);
-    if (random && child.kind == PolicyKind::random)
-      return std::unique_ptr<policies::Policy>(std::make_unique<policies::RandomPolicy>(*random));
-    if (dynamic_cast<const policies::WaitPolicy*>(&policy) && child.kind == PolicyKind::wait)
-      return std::unique_ptr<policies::Policy>(std::make_unique<policies::WaitPolicy>());
-    if (dynamic_cast<const policies::GoPolicy*>(&policy) && child.kind == PolicyKind::go)
-      return std::unique_ptr<policies::Policy>(std::make_unique<policies::GoPolicy>());
+    if (auto copy = policy.clone(); copy && child.kind == parent.kind) return copy;
     return Error{
         fmt::format("fork: the {} policy cannot fork into {}", policy.name(), child.label)};
   }

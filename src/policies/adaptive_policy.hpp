@@ -23,6 +23,7 @@
 // O(1) amortised (a cell column is pooled once per mission and hour, on first use).
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,6 +71,8 @@ class AdaptivePolicy final : public Policy {
   Decision decide(const VisitContext& visit) override;
   void observe(const VisitOutcome& visit) override;
   MissionReport end_mission(const MissionOutcome& outcome) override;
+  // All it has learned is in the object.
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<AdaptivePolicy>(*this); }
 
   const AdaptiveConfig& config() const { return config_; }
   // p̂(poi, hour) as the next decision would see it (the change chain's current belief

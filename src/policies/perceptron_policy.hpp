@@ -17,6 +17,7 @@
 // prediction's sign (stay = +1) differs from t or |y_i| <= theta, then w += eta * t * x for
 // every input of perceptron i. The history then takes the mission's outcomes.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,10 @@ class PerceptronPolicy final : public Policy {
   void begin_mission(const MissionContext& context) override;
   Decision decide(const VisitContext& visit) override;
   MissionReport end_mission(const MissionOutcome& outcome) override;
+  // All it has learned (weights, history, the plan) is in the object.
+  std::unique_ptr<Policy> clone() const override {
+    return std::make_unique<PerceptronPolicy>(*this);
+  }
 
   const PerceptronConfig& config() const { return config_; }
   // The output y_i for a visit of POI `poi` (1-based) with these costs, from the current

@@ -73,6 +73,11 @@ class Policy {
   virtual Decision decide(const VisitContext& visit) = 0;
   virtual void observe(const VisitOutcome& /*visit*/) {}
   virtual MissionReport end_mission(const MissionOutcome& /*outcome*/) { return {}; }
+  // Between two missions: a copy that goes on exactly as this policy would, in any world
+  // (reproduce forks a run into the changing world with it). nullptr, the default, when no copy
+  // can: the policy reads something outside itself (the oracle its world) or forks its own way
+  // (LearnedPolicy::fork).
+  virtual std::unique_ptr<Policy> clone() const { return nullptr; }
 };
 
 // The optimal decision with probability p (eqs. 3-5): go iff the expected gain of going

@@ -18,12 +18,14 @@ class WaitPolicy final : public Policy {
  public:
   std::string name() const override { return "wait"; }
   Decision decide(const VisitContext&) override { return Decision::wait; }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<WaitPolicy>(*this); }
 };
 
 class GoPolicy final : public Policy {
  public:
   std::string name() const override { return "go"; }
   Decision decide(const VisitContext&) override { return Decision::go; }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<GoPolicy>(*this); }
 };
 
 // A fair coin per decision; for campaign stream k and day d the coin is SplitMix64 seeded
@@ -33,6 +35,8 @@ class RandomPolicy final : public Policy {
   std::string name() const override { return "random"; }
   void begin_mission(const MissionContext& context) override;
   Decision decide(const VisitContext&) override;
+  // begin_mission reseeds the coin, so a copy's is the original's.
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<RandomPolicy>(*this); }
   static std::uint64_t seed_for(std::uint64_t stream, int day);
 
  private:
@@ -43,7 +47,7 @@ class RandomPolicy final : public Policy {
 // With `lag_days` 1 (`oracle-yesterday`) it decides with the true p of the day before (day 0:
 // of day 0): everything learning from past missions could know, and nothing of today. A
 // reference for the benchmark: what a change since yesterday costs whoever learns perfectly
-// between missions but not during one.
+// between missions but not during one. No clone(): a copy would still read this world.
 class OraclePolicy final : public Policy {
  public:
   explicit OraclePolicy(const world::World& world, int lag_days = 0)
