@@ -18,14 +18,12 @@ std::unique_ptr<Policy> make_plain(const PolicyEnvironment&) {
   return std::make_unique<P>();
 }
 
-std::unique_ptr<Policy> make_oracle(const PolicyEnvironment& environment) {
-  if (environment.world == nullptr) throw std::logic_error("the oracle needs the world");
-  return std::make_unique<OraclePolicy>(*environment.world);
-}
-
-std::unique_ptr<Policy> make_oracle_yesterday(const PolicyEnvironment& environment) {
-  if (environment.world == nullptr) throw std::logic_error("the oracle needs the world");
-  return std::make_unique<OraclePolicy>(*environment.world, 1);
+// A static policy, built where all of them are (build_static_policy).
+template <PolicyKind Kind>
+std::unique_ptr<Policy> make_static(const PolicyEnvironment& environment) {
+  auto made = build_static_policy(to_string(Kind), environment.world);
+  if (!made) throw std::logic_error(fmt::format("{} is not a static policy", to_string(Kind)));
+  return made;
 }
 
 std::unique_ptr<Policy> make_learned(const PolicyEnvironment& environment) {
@@ -37,10 +35,11 @@ std::unique_ptr<Policy> make_learned(const PolicyEnvironment& environment) {
 }
 
 constexpr RegisteredPolicy kPolicies[] = {
-    {"wait", "always stay (paper's Wait)", true, make_plain<WaitPolicy>},
-    {"go", "always go (paper's Go)", true, make_plain<GoPolicy>},
-    {"random", "a fair coin per POI (paper's Random)", true, make_plain<RandomPolicy>},
-    {"oracle", "the optimal decision with the true p (the yardstick)", false, make_oracle},
+    {"wait", "always stay (paper's Wait)", true, make_static<PolicyKind::wait>},
+    {"go", "always go (paper's Go)", true, make_static<PolicyKind::go>},
+    {"random", "a fair coin per POI (paper's Random)", true, make_static<PolicyKind::random>},
+    {"oracle", "the optimal decision with the true p (the yardstick)", false,
+     make_static<PolicyKind::oracle>},
     {"learned", "the paper's learned policy: tree, H = 12, reset1", true, make_learned},
     {"perceptron", "P25's perceptron predictor: D = 75 m, H = 8", true,
      make_plain<PerceptronPolicy>},
@@ -49,7 +48,7 @@ constexpr RegisteredPolicy kPolicies[] = {
     {"oracle-yesterday",
      "the optimal decision with the true p of the day before (a reference: perfect learning "
      "from past missions, none during one)",
-     false, make_oracle_yesterday},
+     false, make_static<PolicyKind::oracle_yesterday>},
 };
 
 }  // namespace

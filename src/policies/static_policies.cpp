@@ -3,11 +3,38 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "policies/registry.hpp"
 #include "world/world.hpp"
 
 namespace staygo::policies {
+
+namespace {
+
+template <class P>
+std::unique_ptr<Policy> make_plain(const world::World* /*world*/) {
+  return std::make_unique<P>();
+}
+
+template <int LagDays>
+std::unique_ptr<Policy> make_oracle(const world::World* world) {
+  if (world == nullptr) throw std::logic_error("the oracle needs the world");
+  return std::make_unique<OraclePolicy>(*world, LagDays);
+}
+
+struct StaticPolicy {
+  std::string_view name;
+  std::unique_ptr<Policy> (*make)(const world::World* world);
+};
+
+constexpr StaticPolicy kStaticPolicies[] = {
+    {"wait", make_plain<WaitPolicy>},     {"go", make_plain<GoPolicy>},
+    {"random", make_plain<RandomPolicy>}, {"oracle", make_oracle<0>},
+    {"oracle-yesterday", make_oracle<1>},
+};
+
+}  // namespace
 
 std::string_view to_string(Decision decision) { return decision == Decision::go ? "go" : "wait"; }
 
@@ -45,14 +72,15 @@ Decision ScriptedPolicy::decide(const VisitContext&) {
   return d;
 }
 
+std::unique_ptr<Policy> build_static_policy(std::string_view name, const world::World* world) {
+  for (const auto& p : kStaticPolicies)
+    if (p.name == name) return p.make(world);
+  return nullptr;
+}
+
 Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
                                                      const world::World& world) {
-  if (name == "wait") return std::unique_ptr<Policy>(std::make_unique<WaitPolicy>());
-  if (name == "go") return std::unique_ptr<Policy>(std::make_unique<GoPolicy>());
-  if (name == "random") return std::unique_ptr<Policy>(std::make_unique<RandomPolicy>());
-  if (name == "oracle") return std::unique_ptr<Policy>(std::make_unique<OraclePolicy>(world));
-  if (name == "oracle-yesterday")
-    return std::unique_ptr<Policy>(std::make_unique<OraclePolicy>(world, 1));
+  if (auto made = build_static_policy(name, &world)) return made;
   return Error{fmt::format("unknown policy '{}' ({})", name, policy_names())};
 }
 

@@ -75,8 +75,13 @@ class ScriptedPolicy final : public Policy {
   std::size_t next_ = 0;
 };
 
-// "wait" | "go" | "random" | "oracle" | "oracle-yesterday" (these two need the world) -> the
-// policy; "learned" is built by the caller from its LearnedConfig.
+// "wait" | "go" | "random" | "oracle" | "oracle-yesterday" -> the policy, nullptr for any other
+// name: the one place each is built (make_static_policy and the registry call it). The oracles
+// read `world` (std::logic_error if null), the others need none.
+std::unique_ptr<Policy> build_static_policy(std::string_view name, const world::World* world);
+
+// build_static_policy, or an error naming the policies; "learned", "perceptron" and "adaptive"
+// are built by the caller from their settings (make_policy in registry.hpp).
 Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
                                                      const world::World& world);
 
