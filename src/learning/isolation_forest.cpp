@@ -98,6 +98,22 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
   return Ok{};
 }
 
+// Appends a grown node, links it to its parent, and queues its children (split: rows
+// [start, split_at) go left); returns the path length of its rows if it is a leaf, else -1.
+double IsolationForest::place(const Node& node, const Task& task, int split_at) {
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back(node);
+  if (task.parent >= 0) {
+    Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
+    (task.is_left ? parent.left : parent.right) = id;
+  }
+  if (node.feature < 0) return task.depth + node.path_rest;
+  // Right pushed first, so the left child is grown first.
+  stack_.push_back({split_at, task.end, task.depth + 1, id, false});
+  stack_.push_back({task.start, split_at, task.depth + 1, id, true});
+  return -1;
+}
+
 // The general growth: each tree on its own subsample, each node scanning and partitioning its
 // rows.
 void IsolationForest::grow_trees(SplitMix64& rng, int max_depth) {
@@ -123,7 +139,6 @@ void IsolationForest::grow_trees(SplitMix64& rng, int max_depth) {
       Node node;
       node.samples = task.end - task.start;
       node.path_rest = path_rest_[static_cast<std::size_t>(node.samples)];
-      const int id = static_cast<int>(nodes_.size());
       int split_at = -1;
       if (node.samples >= 2 && task.depth < max_depth) {
         candidates_.resize(static_cast<std::size_t>(d));
@@ -153,16 +168,7 @@ void IsolationForest::grow_trees(SplitMix64& rng, int max_depth) {
           break;
         }
       }
-      nodes_.push_back(node);
-      if (task.parent >= 0) {
-        Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
-        (task.is_left ? parent.left : parent.right) = id;
-      }
-      if (node.feature >= 0) {
-        stack_.push_back({split_at, task.end, task.depth + 1, id, false});
-        stack_.push_back({task.start, split_at, task.depth + 1, id, true});
-      } else {
-        const double path = task.depth + node.path_rest;
+      if (const double path = place(node, task, split_at); path >= 0) {
         for (int k = task.start; k < task.end; ++k)
           train_depths_[static_cast<std::size_t>(pool_[static_cast<std::size_t>(k)])] += path;
       }
@@ -215,7 +221,6 @@ void IsolationForest::grow_one_feature_trees(SplitMix64& rng, int max_depth) {
       Node node;
       node.samples = task.end - task.start;
       node.path_rest = path_rest_[static_cast<std::size_t>(node.samples)];
-      const int id = static_cast<int>(nodes_.size());
       int split_at = -1;
       if (node.samples >= 2 && task.depth < max_depth) {
         (void)rng.next_unit();  // the feature, drawn among the one candidate
@@ -234,16 +239,7 @@ void IsolationForest::grow_one_feature_trees(SplitMix64& rng, int max_depth) {
           node.threshold = threshold;
         }
       }
-      nodes_.push_back(node);
-      if (task.parent >= 0) {
-        Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
-        (task.is_left ? parent.left : parent.right) = id;
-      }
-      if (node.feature >= 0) {
-        stack_.push_back({split_at, task.end, task.depth + 1, id, false});
-        stack_.push_back({task.start, split_at, task.depth + 1, id, true});
-      } else {
-        const double path = task.depth + node.path_rest;
+      if (const double path = place(node, task, split_at); path >= 0) {
         for (int k = task.start; k < task.end; ++k)
           train_depths_[static_cast<std::size_t>(sorted_rows_[static_cast<std::size_t>(k)])] +=
               path;

@@ -61,6 +61,7 @@ class IsolationForest {
   // feature (the same trees, faster).
   void grow_trees(SplitMix64& rng, int max_depth);
   void grow_one_feature_trees(SplitMix64& rng, int max_depth);
+  double place(const Node& node, const Task& task, int split_at);
 
   IsolationForestOptions options_;
   std::vector<Node> nodes_;        // every tree's nodes, children as indexes into this vector
