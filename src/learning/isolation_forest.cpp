@@ -20,6 +20,13 @@ std::size_t draw_index(SplitMix64& rng, std::size_t bound) {
   return std::min(bound - 1,
                   static_cast<std::size_t>(rng.next_unit() * static_cast<double>(bound)));
 }
+
+// A uniform threshold in [lo, hi), as sklearn draws it (hi itself, by rounding, becomes lo).
+double draw_threshold(SplitMix64& rng, float lo, float hi) {
+  const double threshold = static_cast<double>(lo) +
+                           rng.next_unit() * (static_cast<double>(hi) - static_cast<double>(lo));
+  return threshold == static_cast<double>(hi) ? lo : threshold;
+}
 }  // namespace
 
 double average_path_length(double n) {
@@ -73,13 +80,11 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
     for (int f = 0; f < d; ++f) at(i, f) = static_cast<float>(samples(i, f));
 
   SplitMix64 rng(seed);
-  pool_.resize(static_cast<std::size_t>(n));
   // Each training row's summed path length over the trees, in tree order (as score_sample
   // sums it). A row of a tree's subsample ends in the leaf that holds it when the tree is
   // grown (the build and score_sample send a row the same way: float(x) <= threshold), so its
   // path is added there; only rows outside the subsample (n > max_samples) walk the tree.
   train_depths_.assign(static_cast<std::size_t>(n), 0.0);
-  in_subsample_.resize(static_cast<std::size_t>(n));
   // A tree of psi rows has at most 2 psi - 1 nodes.
   nodes_.reserve(static_cast<std::size_t>(options_.n_estimators) *
                  (2 * static_cast<std::size_t>(psi_) - 1));
@@ -98,20 +103,36 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
   return Ok{};
 }
 
-// Appends a grown node, links it to its parent, and queues its children (split: rows
-// [start, split_at) go left); returns the path length of its rows if it is a leaf, else -1.
-double IsolationForest::place(const Node& node, const Task& task, int split_at) {
-  const int id = static_cast<int>(nodes_.size());
-  nodes_.push_back(node);
-  if (task.parent >= 0) {
-    Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
-    (task.is_left ? parent.left : parent.right) = id;
+// One tree over the positions [0, rows), depth first with the left child first: split(task,
+// node) is called for a node that may split and returns where its rows part (setting
+// node.feature and node.threshold), or -1 for a leaf; row(k) is the training row at position k,
+// whose path is added where its leaf is grown.
+template <class Split, class Row>
+void IsolationForest::grow_tree(int rows, int max_depth, Split split, Row row) {
+  roots_.push_back(static_cast<int>(nodes_.size()));
+  stack_.push_back({0, rows, 0, -1, false});
+  while (!stack_.empty()) {
+    const Task task = stack_.back();
+    stack_.pop_back();
+    Node node;
+    node.samples = task.end - task.start;
+    node.path_rest = path_rest_[static_cast<std::size_t>(node.samples)];
+    const int split_at = node.samples >= 2 && task.depth < max_depth ? split(task, node) : -1;
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back(node);
+    if (task.parent >= 0) {
+      Node& parent = nodes_[static_cast<std::size_t>(task.parent)];
+      (task.is_left ? parent.left : parent.right) = id;
+    }
+    if (node.feature >= 0) {
+      stack_.push_back({split_at, task.end, task.depth + 1, id, false});
+      stack_.push_back({task.start, split_at, task.depth + 1, id, true});
+    } else {
+      const double path = task.depth + node.path_rest;
+      for (int k = task.start; k < task.end; ++k)
+        train_depths_[static_cast<std::size_t>(row(k))] += path;
+    }
   }
-  if (node.feature < 0) return task.depth + node.path_rest;
-  // Right pushed first, so the left child is grown first.
-  stack_.push_back({split_at, task.end, task.depth + 1, id, false});
-  stack_.push_back({task.start, split_at, task.depth + 1, id, true});
-  return -1;
 }
 
 // The general growth: each tree on its own subsample, each node scanning and partitioning its
@@ -123,6 +144,34 @@ void IsolationForest::grow_trees(SplitMix64& rng, int max_depth) {
     return xf_[static_cast<std::size_t>(row) * static_cast<std::size_t>(d) +
                static_cast<std::size_t>(f)];
   };
+  const auto split = [&](const Task& task, Node& node) {
+    candidates_.resize(static_cast<std::size_t>(d));
+    std::iota(candidates_.begin(), candidates_.end(), 0);
+    while (!candidates_.empty()) {
+      const std::size_t pick = draw_index(rng, candidates_.size());
+      const int f = candidates_[pick];
+      float lo = at(pool_[static_cast<std::size_t>(task.start)], f);
+      float hi = lo;
+      for (int k = task.start; k < task.end; ++k) {
+        lo = std::min(lo, at(pool_[static_cast<std::size_t>(k)], f));
+        hi = std::max(hi, at(pool_[static_cast<std::size_t>(k)], f));
+      }
+      if (hi <= lo + kFeatureThreshold) {  // constant in this node: try another feature
+        candidates_.erase(candidates_.begin() + static_cast<std::ptrdiff_t>(pick));
+        continue;
+      }
+      const double threshold = draw_threshold(rng, lo, hi);
+      auto* middle = std::partition(pool_.data() + task.start, pool_.data() + task.end,
+                                    [&](int row) { return at(row, f) <= threshold; });
+      node.feature = f;
+      node.threshold = threshold;
+      return static_cast<int>(middle - pool_.data());
+    }
+    return -1;
+  };
+  const auto pooled = [&](int k) { return pool_[static_cast<std::size_t>(k)]; };
+  pool_.resize(static_cast<std::size_t>(n));
+  in_subsample_.resize(static_cast<std::size_t>(n));
   for (int t = 0; t < options_.n_estimators; ++t) {
     // Subsample without replacement: a partial Fisher-Yates shuffle.
     std::iota(pool_.begin(), pool_.end(), 0);
@@ -131,48 +180,7 @@ void IsolationForest::grow_trees(SplitMix64& rng, int max_depth) {
       std::swap(pool_[static_cast<std::size_t>(k)], pool_[j]);
     }
     const int root = static_cast<int>(nodes_.size());
-    roots_.push_back(root);
-    stack_.push_back({0, psi_, 0, -1, false});
-    while (!stack_.empty()) {
-      const Task task = stack_.back();
-      stack_.pop_back();
-      Node node;
-      node.samples = task.end - task.start;
-      node.path_rest = path_rest_[static_cast<std::size_t>(node.samples)];
-      int split_at = -1;
-      if (node.samples >= 2 && task.depth < max_depth) {
-        candidates_.resize(static_cast<std::size_t>(d));
-        std::iota(candidates_.begin(), candidates_.end(), 0);
-        while (!candidates_.empty()) {
-          const std::size_t pick = draw_index(rng, candidates_.size());
-          const int f = candidates_[pick];
-          float lo = at(pool_[static_cast<std::size_t>(task.start)], f);
-          float hi = lo;
-          for (int k = task.start; k < task.end; ++k) {
-            lo = std::min(lo, at(pool_[static_cast<std::size_t>(k)], f));
-            hi = std::max(hi, at(pool_[static_cast<std::size_t>(k)], f));
-          }
-          if (hi <= lo + kFeatureThreshold) {  // constant in this node: try another feature
-            candidates_.erase(candidates_.begin() + static_cast<std::ptrdiff_t>(pick));
-            continue;
-          }
-          double threshold = static_cast<double>(lo) +
-                             rng.next_unit() * (static_cast<double>(hi) - static_cast<double>(lo));
-          if (threshold == static_cast<double>(hi)) threshold = lo;
-          auto* first = pool_.data() + task.start;
-          auto* middle = std::partition(first, pool_.data() + task.end,
-                                        [&](int row) { return at(row, f) <= threshold; });
-          node.feature = f;
-          node.threshold = threshold;
-          split_at = static_cast<int>(middle - pool_.data());
-          break;
-        }
-      }
-      if (const double path = place(node, task, split_at); path >= 0) {
-        for (int k = task.start; k < task.end; ++k)
-          train_depths_[static_cast<std::size_t>(pool_[static_cast<std::size_t>(k)])] += path;
-      }
-    }
+    grow_tree(psi_, max_depth, split, pooled);
     if (psi_ < n) {
       std::fill(in_subsample_.begin(), in_subsample_.end(), 0);
       for (int k = 0; k < psi_; ++k)
@@ -210,41 +218,24 @@ void IsolationForest::grow_one_feature_trees(SplitMix64& rng, int max_depth) {
   for (std::size_t k = 0; k < un; ++k)
     sorted_values_[k] = xf_[static_cast<std::size_t>(sorted_rows_[k])];
   const float* v = sorted_values_.data();
+  const auto split = [&](const Task& task, Node& node) {
+    (void)rng.next_unit();  // the feature, drawn among the one candidate
+    const float lo = v[task.start];
+    const float hi = v[task.end - 1];
+    if (hi <= lo + kFeatureThreshold) return -1;
+    const double threshold = draw_threshold(rng, lo, hi);
+    node.feature = 0;
+    node.threshold = threshold;
+    // The rows with value <= threshold, as the general partition sends left.
+    return static_cast<int>(
+        std::upper_bound(v + task.start, v + task.end, threshold,
+                         [](double t, float x) { return t < static_cast<double>(x); }) -
+        v);
+  };
+  const auto sorted = [&](int k) { return sorted_rows_[static_cast<std::size_t>(k)]; };
   for (int t = 0; t < options_.n_estimators; ++t) {
     for (int k = 0; k < n; ++k) (void)rng.next_unit();  // the shuffle's draws
-    const int root = static_cast<int>(nodes_.size());
-    roots_.push_back(root);
-    stack_.push_back({0, n, 0, -1, false});
-    while (!stack_.empty()) {
-      const Task task = stack_.back();
-      stack_.pop_back();
-      Node node;
-      node.samples = task.end - task.start;
-      node.path_rest = path_rest_[static_cast<std::size_t>(node.samples)];
-      int split_at = -1;
-      if (node.samples >= 2 && task.depth < max_depth) {
-        (void)rng.next_unit();  // the feature, drawn among the one candidate
-        const float lo = v[task.start];
-        const float hi = v[task.end - 1];
-        if (!(hi <= lo + kFeatureThreshold)) {
-          double threshold = static_cast<double>(lo) +
-                             rng.next_unit() * (static_cast<double>(hi) - static_cast<double>(lo));
-          if (threshold == static_cast<double>(hi)) threshold = lo;
-          // The rows with value <= threshold, as the general partition sends left.
-          split_at = static_cast<int>(
-              std::upper_bound(v + task.start, v + task.end, threshold,
-                               [](double t, float x) { return t < static_cast<double>(x); }) -
-              v);
-          node.feature = 0;
-          node.threshold = threshold;
-        }
-      }
-      if (const double path = place(node, task, split_at); path >= 0) {
-        for (int k = task.start; k < task.end; ++k)
-          train_depths_[static_cast<std::size_t>(sorted_rows_[static_cast<std::size_t>(k)])] +=
-              path;
-      }
-    }
+    grow_tree(n, max_depth, split, sorted);
   }
 }
 

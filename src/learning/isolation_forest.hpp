@@ -61,7 +61,8 @@ class IsolationForest {
   // feature (the same trees, faster).
   void grow_trees(SplitMix64& rng, int max_depth);
   void grow_one_feature_trees(SplitMix64& rng, int max_depth);
-  double place(const Node& node, const Task& task, int split_at);
+  template <class Split, class Row>
+  void grow_tree(int rows, int max_depth, Split split, Row row);
 
   IsolationForestOptions options_;
   std::vector<Node> nodes_;        // every tree's nodes, children as indexes into this vector
