@@ -169,13 +169,17 @@ Status Advisor::Impl::begin(const mission::Plan& p, std::string fp, int day, std
                             double start_clock_s, double proc_s) {
   open = false;
   if (fingerprint && *fingerprint != fp)
-    return Error{fmt::format(
-        "{}: plan '{}' (fingerprint {}) is not the store's plan (fingerprint {}); use another "
-        "store for another plan",
-        where(), p.name, fp, *fingerprint)};
-  if (p.poi_count() == 0) return Error{fmt::format("plan '{}' has no POIs", p.name)};
+    return Error{
+        ErrorCode::invalid_input,
+        fmt::format(
+            "{}: plan '{}' (fingerprint {}) is not the store's plan (fingerprint {}); use another "
+            "store for another plan",
+            where(), p.name, fp, *fingerprint)};
+  if (p.poi_count() == 0)
+    return Error{ErrorCode::invalid_input, fmt::format("plan '{}' has no POIs", p.name)};
   if (!std::isfinite(start_clock_s) || start_clock_s < 0)
-    return Error{fmt::format("start clock {} is not a time of day", start_clock_s)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("start clock {} is not a time of day", start_clock_s)};
   plan = p;
   plan_fingerprint = std::move(fp);
   context = policies::MissionContext{&plan, day, stream, start_clock_s, proc_s};
@@ -206,7 +210,9 @@ Expected<MissionSummary> Advisor::Impl::close(MissionRecord record) {
     if (restored)
       restored = begin(plan, plan_fingerprint, record.day, record.stream, record.start_clock_s,
                        context.proc_s);
-    if (!restored) return Error{id.error().message + "; then " + restored.error().message};
+    if (!restored)
+      return Error{ErrorCode::invalid_input,
+                   id.error().message + "; then " + restored.error().message};
     // The reopened mission has seen these results already (the adaptive policy learns from them).
     for (const auto& visit : record.visits) active().observe(visit);
     return id.error();
@@ -228,7 +234,7 @@ Expected<Advisor> Advisor::open(const std::string& path, const OpenOptions& opti
   auto store = Store::open(path, options);
   if (!store) return store.error();
   // A store with problems (opened read-only) would replay missions it cannot vouch for.
-  if (!store->problems().empty()) return Error{store->problem_summary()};
+  if (!store->problems().empty()) return Error{ErrorCode::invalid_input, store->problem_summary()};
   auto impl = std::make_unique<Impl>(std::move(*store));
   if (auto ok = impl->replay(); !ok) return ok.error();
   impl->adapter = std::make_unique<StorePolicy>(*impl);
@@ -258,7 +264,9 @@ Expected<MissionEstimates> Advisor::begin_mission(const sim::MissionSetup& setup
                                                   double start_clock_s, std::optional<int> day,
                                                   std::uint64_t stream) {
   auto& s = *impl_;
-  if (s.open) return Error{"a mission is already open: end_mission() or abandon_mission() first"};
+  if (s.open)
+    return Error{ErrorCode::invalid_input,
+                 "a mission is already open: end_mission() or abandon_mission() first"};
   const int d = day.value_or(s.last_day + 1);
   if (auto ok = s.begin(setup.plan(), setup.plan().fingerprint(), d, stream, start_clock_s,
                         setup.tasks().proc_s);
@@ -283,12 +291,14 @@ Expected<MissionEstimates> Advisor::begin_mission(const sim::MissionSetup& setup
 
 Expected<Advice> Advisor::decide(int poi, double clock_s) const {
   const auto& s = *impl_;
-  if (!s.open || s.legs.empty()) return Error{"no mission begun: call begin_mission() first"};
+  if (!s.open || s.legs.empty())
+    return Error{ErrorCode::invalid_input, "no mission begun: call begin_mission() first"};
   if (poi < 1 || poi > static_cast<int>(s.plan.poi_count()))
-    return Error{fmt::format("POI {} is not in plan '{}' (POIs 1..{})", poi, s.plan.name,
-                             s.plan.poi_count())};
+    return Error{ErrorCode::invalid_input, fmt::format("POI {} is not in plan '{}' (POIs 1..{})",
+                                                       poi, s.plan.name, s.plan.poi_count())};
   if (!std::isfinite(clock_s) || clock_s < 0)
-    return Error{fmt::format("POI {}: clock {} is not a time of day", poi, clock_s)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("POI {}: clock {} is not a time of day", poi, clock_s)};
   const auto& leg = s.legs[static_cast<std::size_t>(poi - 1)];
   Advice a;
   a.hour = hour_of(clock_s);
@@ -303,17 +313,21 @@ Expected<Advice> Advisor::decide(int poi, double clock_s) const {
 
 Status Advisor::record_visit(int poi, double clock_s, policies::Decision decision, bool event) {
   auto& s = *impl_;
-  if (!s.open) return Error{"no mission begun: call begin_mission() first"};
+  if (!s.open)
+    return Error{ErrorCode::invalid_input, "no mission begun: call begin_mission() first"};
   const int n = static_cast<int>(s.plan.poi_count());
   if (poi < 1 || poi > n)
-    return Error{fmt::format("POI {} is not in plan '{}' (POIs 1..{})", poi, s.plan.name, n)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("POI {} is not in plan '{}' (POIs 1..{})", poi, s.plan.name, n)};
   const int expected = static_cast<int>(s.visits.size()) + 1;
   if (poi != expected)
-    return Error{fmt::format("POI {} recorded out of visiting order: expected POI {}", poi,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("POI {} recorded out of visiting order: expected POI {}", poi,
                              expected > n ? n : expected)};
   const double last_s = s.visits.empty() ? s.context.start_clock_s : s.visits.back().clock_s;
   if (!std::isfinite(clock_s) || clock_s < last_s)
-    return Error{fmt::format("POI {}: clock {} goes backwards (before {})", poi,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("POI {}: clock {} goes backwards (before {})", poi,
                              format_clock(clock_s), format_clock(last_s))};
   policies::VisitOutcome v;
   v.poi = poi;
@@ -332,9 +346,11 @@ Status Advisor::record_visit(int poi, double clock_s, policies::Decision decisio
 
 Expected<MissionSummary> Advisor::end_mission(double end_clock_s) {
   auto& s = *impl_;
-  if (!s.open) return Error{"no mission begun: call begin_mission() first"};
+  if (!s.open)
+    return Error{ErrorCode::invalid_input, "no mission begun: call begin_mission() first"};
   if (s.visits.size() != s.plan.poi_count())
-    return Error{fmt::format("only {} of the plan's {} POIs were recorded", s.visits.size(),
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("only {} of the plan's {} POIs were recorded", s.visits.size(),
                              s.plan.poi_count())};
   MissionRecord record;
   record.end_clock_s = end_clock_s;
@@ -346,7 +362,8 @@ void Advisor::abandon_mission() { impl_->open = false; }
 
 Expected<AbandonedSummary> Advisor::abandon_mission(const Error& why, double end_clock_s) {
   auto& s = *impl_;
-  if (!s.open) return Error{"no mission begun: call begin_mission() first"};
+  if (!s.open)
+    return Error{ErrorCode::invalid_input, "no mission begun: call begin_mission() first"};
   s.open = false;
   AbandonedMission record;
   record.plan_name = s.plan.name;
@@ -383,13 +400,17 @@ Expected<std::vector<AbandonedMission>> Advisor::abandoned_missions() const {
 Expected<MissionSummary> Advisor::record_log(const sim::MissionLog& log, const mission::Plan& plan,
                                              const std::string& source) {
   auto& s = *impl_;
-  if (s.open) return Error{"a mission is already open: end_mission() or abandon_mission() first"};
+  if (s.open)
+    return Error{ErrorCode::invalid_input,
+                 "a mission is already open: end_mission() or abandon_mission() first"};
   const std::string fp = plan.fingerprint();
   if (log.fingerprint != fp)
-    return Error{fmt::format("{}:2: the log's plan fingerprint {} is not plan '{}''s ({})", source,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}:2: the log's plan fingerprint {} is not plan '{}''s ({})", source,
                              log.fingerprint, plan.name, fp)};
   if (log.visits.size() != plan.poi_count())
-    return Error{fmt::format("{}: the log has {} visits but plan '{}' has {} POIs", source,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: the log has {} visits but plan '{}' has {} POIs", source,
                              log.visits.size(), plan.name, plan.poi_count())};
   if (auto ok = s.begin(plan, fp, log.day, 0, log.start_clock_s, 0); !ok) return ok.error();
   s.legs.clear();
@@ -401,7 +422,8 @@ Expected<MissionSummary> Advisor::record_log(const sim::MissionLog& log, const m
   record.visits = log.visits;
   auto closed = s.close(std::move(record));
   s.open = false;
-  if (!closed) return Error{fmt::format("{}: {}", source, closed.error().message)};
+  if (!closed)
+    return Error{ErrorCode::invalid_input, fmt::format("{}: {}", source, closed.error().message)};
   return closed;
 }
 

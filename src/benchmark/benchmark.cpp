@@ -7,10 +7,12 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "benchmark/external.hpp"
@@ -31,12 +33,12 @@ std::optional<Error> check_external_name(const std::string& name,
         return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
       });
   if (!well_formed)
-    return Error{
-        fmt::format("--external: '{}' is not a policy name (letters, digits, _ and -, "
-                    "at most 40)",
-                    quote_value(name))};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("--external: '{}' is not a policy name (letters, digits, _ and -, "
+                             "at most 40)",
+                             quote_value(name))};
   if (name == "oracle" || std::find(taken.begin(), taken.end(), name) != taken.end())
-    return Error{fmt::format("--external: the name '{}' is taken", name)};
+    return Error{ErrorCode::invalid_input, fmt::format("--external: the name '{}' is taken", name)};
   return std::nullopt;
 }
 
@@ -56,12 +58,12 @@ Status fill_external(BenchResult& out, std::size_t policy) {
           const auto it =
               missions->find({out.worlds[w], out.scenarios[s], oracle.trace, oracle.day});
           if (it == missions->end())
-            return Error{
-                fmt::format("{}: no mission for world {}, scenario {}, trace {}, day {} "
-                            "(the benchmark needs traces 0-{} and days 0-{} of every "
-                            "world and scenario it flies)",
-                            file, out.worlds[w], out.scenarios[s], oracle.trace, oracle.day,
-                            out.traces - 1, out.days - 1)};
+            return Error{ErrorCode::invalid_input,
+                         fmt::format("{}: no mission for world {}, scenario {}, trace {}, day {} "
+                                     "(the benchmark needs traces 0-{} and days 0-{} of every "
+                                     "world and scenario it flies)",
+                                     file, out.worlds[w], out.scenarios[s], oracle.trace,
+                                     oracle.day, out.traces - 1, out.days - 1)};
           const ExternalMission& m = it->second;
           sim::DayRow row = oracle;
           row.mission_time_s = m.mission_time_s;
@@ -82,8 +84,9 @@ Status fill_external(BenchResult& out, std::size_t policy) {
 
 Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (request.traces < 1) return Error{"--traces: at least 1 trace"};
-  if (request.days < 2) return Error{"--days: at least 2 days (day 0 is not scored)"};
+  if (request.traces < 1) return Error{ErrorCode::invalid_input, "--traces: at least 1 trace"};
+  if (request.days < 2)
+    return Error{ErrorCode::invalid_input, "--days: at least 2 days (day 0 is not scored)"};
   const auto& setup = request.setup;
   BenchResult out;
   out.traces = request.traces;
@@ -114,8 +117,8 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
     for (const auto& name : request.policies) {
       const auto* p = policies::find_policy(name);
       if (!p)
-        return Error{
-            fmt::format("--policies: unknown policy '{}' ({})", name, policies::policy_names())};
+        return Error{ErrorCode::invalid_input, fmt::format("--policies: unknown policy '{}' ({})",
+                                                           name, policies::policy_names())};
       kinds.push_back(p);
     }
   }
@@ -169,6 +172,7 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   std::atomic<bool> failed{false};
   std::string failure;
   std::mutex failure_mutex;
+  std::exception_ptr broken;
   auto worker = [&] {
     for (std::size_t task = next++; task < total && !failed; task = next++) {
       BenchCell& cell = out.cells[flown_cells[task / trace_count]];
@@ -186,6 +190,11 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
         cell.by_trace[k] =
             sim::run_campaign(*mission_setup, trace, *policy, campaign,
                               oracle.times(oracle_key, *mission_setup, w, trace, campaign));
+      } catch (const std::logic_error&) {
+        // A broken invariant is a bug, not a failed cell: thrown on after the join.
+        std::lock_guard lock(failure_mutex);
+        if (!broken) broken = std::current_exception();
+        failed = true;
       } catch (const std::exception& e) {
         std::lock_guard lock(failure_mutex);
         failure = e.what();
@@ -197,7 +206,8 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   for (int j = 1; j < out.jobs; ++j) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
-  if (failed) return Error{failure};
+  if (broken) std::rethrow_exception(broken);
+  if (failed) return Error{ErrorCode::internal, failure};
   out.missions_flown = 2 * total * static_cast<std::size_t>(request.days);
   for (std::size_t e = 0; e < request.external.size(); ++e) {
     auto filled = fill_external(out, kinds.size() + e);

@@ -46,16 +46,18 @@ Expected<ExternalMissions> read_external_missions(const std::string& csv_file) {
     return std::nullopt;
   };
   const auto header_line = next_line();
-  if (!header_line) return Error{fmt::format("{}: empty file (a header line is needed)", csv_file)};
+  if (!header_line)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: empty file (a header line is needed)", csv_file)};
   const auto header = split_csv(*header_line);
   std::array<std::size_t, kRequired.size()> at{};
   for (std::size_t i = 0; i < kRequired.size(); ++i) {
     const auto c = column_of(header, kRequired[i]);
     if (!c)
-      return Error{
-          fmt::format("{}:{}: no column '{}' (needed: world,scenario,trace,day,"
-                      "mission_time_s)",
-                      csv_file, line_no, kRequired[i])};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: no column '{}' (needed: world,scenario,trace,day,"
+                               "mission_time_s)",
+                               csv_file, line_no, kRequired[i])};
     at[i] = *c;
   }
   const auto penalty_at = column_of(header, "daily_penalty_s");
@@ -67,22 +69,25 @@ Expected<ExternalMissions> read_external_missions(const std::string& csv_file) {
   while (const auto line = next_line()) {
     const auto fields = split_csv(*line);
     if (fields.size() != header.size())
-      return Error{fmt::format("{}:{}: {} fields, the header has {}", csv_file, line_no,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: {} fields, the header has {}", csv_file, line_no,
                                fields.size(), header.size())};
     auto where = [&](std::string_view column) {
       return fmt::format("{}:{}: {}", csv_file, line_no, column);
     };
     const auto world = std::string(trim(fields[at[0]]));
     const auto scenario = std::string(trim(fields[at[1]]));
-    if (world.empty()) return Error{where("world") + ": empty"};
-    if (scenario.empty()) return Error{where("scenario") + ": empty"};
+    if (world.empty()) return Error{ErrorCode::invalid_input, where("world") + ": empty"};
+    if (scenario.empty()) return Error{ErrorCode::invalid_input, where("scenario") + ": empty"};
     const auto trace = parse_int_in(trim(fields[at[2]]), 0, kIntMax);
     if (!trace) return trace.error().prefixed(where("trace"));
     const auto day = parse_int_in(trim(fields[at[3]]), 0, limits::kMaxDays - 1);
     if (!day) return day.error().prefixed(where("day"));
     const auto time = parse_double_in(trim(fields[at[4]]), 0, kMaxMissionTime_s);
     if (!time) return time.error().prefixed(where("mission_time_s"));
-    if (*time <= 0) return Error{where("mission_time_s") + ": a mission takes more than 0 s"};
+    if (*time <= 0)
+      return Error{ErrorCode::invalid_input,
+                   where("mission_time_s") + ": a mission takes more than 0 s"};
     ExternalMission m;
     m.mission_time_s = *time;
     m.line = line_no;
@@ -109,10 +114,10 @@ Expected<ExternalMissions> read_external_missions(const std::string& csv_file) {
     ExternalKey key{world, scenario, static_cast<int>(*trace), static_cast<int>(*day)};
     const auto [it, added] = missions.emplace(key, m);
     if (!added)
-      return Error{
-          fmt::format("{}:{}: world {}, scenario {}, trace {}, day {} is given twice "
-                      "(first on line {})",
-                      csv_file, line_no, world, scenario, *trace, *day, it->second.line)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: world {}, scenario {}, trace {}, day {} is given twice "
+                               "(first on line {})",
+                               csv_file, line_no, world, scenario, *trace, *day, it->second.line)};
   }
   return missions;
 }

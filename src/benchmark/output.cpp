@@ -416,7 +416,9 @@ Expected<std::vector<std::string>> write_bench(const BenchResult& r,
   const fs::path out = options.out_dir.empty() ? fs::path("bench") : fs::path(options.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) return Error{fmt::format("{}: cannot create the folder: {}", out.string(), ec.message())};
+  if (ec)
+    return Error{ErrorCode::io_error,
+                 fmt::format("{}: cannot create the folder: {}", out.string(), ec.message())};
   std::vector<std::string> written;
   if (auto s = write_file(out / "bench.csv", bench_csv(r), &written); !s) return s.error();
   const auto metrics = bench_json(r);
@@ -426,9 +428,12 @@ Expected<std::vector<std::string>> write_bench(const BenchResult& r,
 
   const fs::path dir = out / "figures";
   fs::create_directories(dir, ec);
-  if (ec) return Error{fmt::format("{}: cannot create the folder: {}", dir.string(), ec.message())};
+  if (ec)
+    return Error{ErrorCode::io_error,
+                 fmt::format("{}: cannot create the folder: {}", dir.string(), ec.message())};
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    return Error{"figures: gnuplot is not on PATH (install gnuplot-nox, or use --no-figures)"};
+    return Error{ErrorCode::invalid_input,
+                 "figures: gnuplot is not on PATH (install gnuplot-nox, or use --no-figures)"};
   const auto figures = bench_figures(r, options.png);
   for (const auto& f : figures) {
     if (auto s = write_file(dir / (f.name + ".dat"), f.dat, &written); !s) return s.error();

@@ -39,12 +39,13 @@ Expected<std::vector<double>> parse_list(const std::string& text, const std::str
     const auto v = parse_double(trim(field));
     // Bounds: a leg within the mission radius, a procT under a day.
     if (!v || !(*v > 0) || *v > 1e5)
-      return Error{
-          fmt::format("{}: '{}' is not a number in (0, 100000]", option, quote_value(field))};
-    if (out.size() >= 100) return Error{fmt::format("{}: more than 100 values", option)};
+      return Error{ErrorCode::invalid_input, fmt::format("{}: '{}' is not a number in (0, 100000]",
+                                                         option, quote_value(field))};
+    if (out.size() >= 100)
+      return Error{ErrorCode::invalid_input, fmt::format("{}: more than 100 values", option)};
     out.push_back(*v);
   }
-  if (out.empty()) return Error{fmt::format("{}: empty list", option)};
+  if (out.empty()) return Error{ErrorCode::invalid_input, fmt::format("{}: empty list", option)};
   return out;
 }
 

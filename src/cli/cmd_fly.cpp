@@ -53,7 +53,8 @@ struct EventsSpec {
 };
 
 Expected<EventsSpec> parse_events(const std::string& text) {
-  const auto bad = Error{fmt::format("--events {}: expected trace:K:DAY", quote_value(text))};
+  const auto bad = Error{ErrorCode::invalid_input,
+                         fmt::format("--events {}: expected trace:K:DAY", quote_value(text))};
   if (!text.starts_with("trace:")) return bad;
   const std::string rest = text.substr(6);
   const auto colon = rest.find(':');

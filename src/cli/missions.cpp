@@ -33,14 +33,16 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
   const auto& w = *setup->world;
   auto traces = parse_int_range(o.traces);
   if (!traces || traces->first < 0) {
-    return Error{"--traces: " +
-                 (traces ? std::string("trace indices start at 0") : traces.error().message)};
+    return Error{
+        ErrorCode::invalid_input,
+        "--traces: " + (traces ? std::string("trace indices start at 0") : traces.error().message)};
   }
   auto days =
       o.days.empty() ? Expected<IntRange>(IntRange{0, w.day_count() - 1}) : parse_int_range(o.days);
-  if (!days) return Error{"--days: " + days.error().message};
+  if (!days) return Error{ErrorCode::invalid_input, "--days: " + days.error().message};
   if (days->first < 0 || days->last >= w.day_count()) {
-    return Error{fmt::format("--days {}-{} is outside the world's days 0..{}", days->first,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("--days {}-{} is outside the world's days 0..{}", days->first,
                              days->last, w.day_count() - 1)};
   }
   const auto make = [&](int trace) { return custom ? custom(trace) : make_policy(o.policy, w); };
@@ -49,7 +51,7 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
     if (auto probe = make_policy(o.policy, w); !probe) return probe.error();
   }
   if (custom && !o.db_file.empty())
-    return Error{"--db: a store needs --policy learned or adaptive"};
+    return Error{ErrorCode::invalid_input, "--db: a store needs --policy learned or adaptive"};
   if (ready) {
     if (auto ok = ready(); !ok) return ok.error();
   }
@@ -57,7 +59,8 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
   int first_day = 0;
   if (!o.db_file.empty()) {
     // The campaign continues the store's: its missions are the days already flown.
-    if (traces->size() != 1) return Error{"--db: one store holds one campaign: give one trace"};
+    if (traces->size() != 1)
+      return Error{ErrorCode::invalid_input, "--db: one store holds one campaign: give one trace"};
     auto opened = open_store_advisor(o.db_file, o.policy);
     if (!opened) return opened.error();
     advisor.emplace(std::move(*opened));
@@ -66,7 +69,8 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
     first_day = stored->empty() ? 0 : stored->back().day + 1;
     if (o.days.empty()) days->first = std::max(days->first, first_day);
     if (days->first != first_day) {
-      return Error{fmt::format("--days: {} holds days 0..{}; the campaign continues at day {}",
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("--days: {} holds days 0..{}; the campaign continues at day {}",
                                o.db_file, first_day - 1, first_day)};
     }
   }
@@ -133,11 +137,12 @@ Expected<SimulatedMission> simulate_resolved(const ResolvedSetup& setup, const w
                                              const PolicyFactory& custom) {
   const auto& w = *setup.world;
   if (trace.poi_count() != static_cast<int>(setup.plan.poi_count())) {
-    return Error{fmt::format("the trace has {} POIs, the plan {}", trace.poi_count(),
-                             setup.plan.poi_count())};
+    return Error{ErrorCode::invalid_input, fmt::format("the trace has {} POIs, the plan {}",
+                                                       trace.poi_count(), setup.plan.poi_count())};
   }
   if (o.day < 0 || o.day >= trace.day_count() || o.day >= w.day_count()) {
-    return Error{fmt::format("--day {} is outside the world's days 0..{}", o.day,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("--day {} is outside the world's days 0..{}", o.day,
                              std::min(trace.day_count(), w.day_count()) - 1)};
   }
   auto policy = custom ? custom(o.trace) : make_policy(o.policy, w);

@@ -58,10 +58,12 @@ Status check_store_settings(const PolicyOptions& o, const storage::Settings& sto
       differing += fmt::format(" {} {}", schema.find(name)->info.option, *asked);
   }
   if (differing.empty()) return Ok{};
-  return Error{fmt::format(
-      "the command line asks for{} but the store {} was made with {}; leave those options out "
-      "to use the store's settings, or use another store",
-      differing, db, storage::describe(stored))};
+  return Error{
+      ErrorCode::invalid_input,
+      fmt::format(
+          "the command line asks for{} but the store {} was made with {}; leave those options out "
+          "to use the store's settings, or use another store",
+          differing, db, storage::describe(stored))};
 }
 
 storage::Settings new_store_settings(const PolicyOptions& o) {
@@ -77,7 +79,7 @@ Expected<storage::Advisor> open_store_advisor(const std::string& path,
                                               const PolicyOptions& options) {
   using policies::PolicyKind;
   if (options.policy() != PolicyKind::learned && options.policy() != PolicyKind::adaptive)
-    return Error{"--db needs --policy learned or adaptive"};
+    return Error{ErrorCode::invalid_input, "--db needs --policy learned or adaptive"};
   if (options.policy() == PolicyKind::adaptive) {
     // The rule across two adaptive settings, named by their options before a store is made.
     if (auto ok = policies::check(options.settings.adaptive); !ok)
@@ -88,7 +90,8 @@ Expected<storage::Advisor> open_store_advisor(const std::string& path,
   auto opened = storage::Advisor::open(path, open);
   if (!opened) return opened.error();
   if (opened->settings().policy != options.policy())
-    return Error{fmt::format("--policy {}: {} was created with the {} policy",
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("--policy {}: {} was created with the {} policy",
                              policies::to_string(options.policy()), path,
                              policies::to_string(opened->settings().policy))};
   if (auto same = check_store_settings(options, opened->settings(), path); !same)

@@ -110,11 +110,12 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bo
   }
   if (with_scenario) {
     auto scenario = sim::find_scenario(experiments::paper_setup().scenarios, options.scenario);
-    if (!scenario) return Error{"--scenario: " + scenario.error().message};
+    if (!scenario)
+      return Error{ErrorCode::invalid_input, "--scenario: " + scenario.error().message};
     setup.scenario = *scenario;
     if (!options.start_clock.empty()) {
       auto clock = parse_clock(options.start_clock);
-      if (!clock) return Error{"--start: " + clock.error().message};
+      if (!clock) return Error{ErrorCode::invalid_input, "--start: " + clock.error().message};
       setup.start_clock_s = *clock;
     } else if (setup.world) {
       auto start = sim::scenario_start_clock_s(*scenario, *setup.mission, *setup.world);

@@ -11,7 +11,7 @@ namespace staygo::cli {
 Status check_connect(const std::string& url) {
   if (url == kEmulatorUrl) return Ok{};
   auto endpoint = mavlink::parse_endpoint(url);
-  if (!endpoint) return Error{"--connect " + endpoint.error().message};
+  if (!endpoint) return Error{ErrorCode::invalid_input, "--connect " + endpoint.error().message};
   return Ok{};
 }
 
@@ -29,7 +29,7 @@ Expected<VehicleSession> connect_vehicle(const std::string& url, uint8_t sysid,
     session.connection = std::make_unique<mavlink::Connection>(std::move(emulated), sysid, 190);
   } else {
     auto endpoint = mavlink::parse_endpoint(url);
-    if (!endpoint) return Error{"--connect " + endpoint.error().message};
+    if (!endpoint) return Error{ErrorCode::invalid_input, "--connect " + endpoint.error().message};
     auto link = mavlink::open_link(*endpoint, mavlink::LinkMode::connect);
     if (!link) return link.error();
     session.connection = std::make_unique<mavlink::Connection>(std::move(*link), sysid, 190);

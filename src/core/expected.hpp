@@ -25,6 +25,10 @@ enum class ErrorCode {
   link_lost,        // the link closed or went silent during a mission
   vehicle_refused,  // the autopilot refused a command or mode, or disarmed in flight
   pilot_override,   // someone else (the pilot, another GCS) switched the vehicle's mode
+  no_position,     // the vehicle sent no position (LOCAL_POSITION_NED, GLOBAL_POSITION_INT) in time
+  link_malformed,  // a MAVLink frame staygo cannot decode (unknown id, payload too long)
+  process_failed,  // the POI's processing command could not start, failed or was killed
+  process_timeout,  // the POI's processing gave no result in time
   internal,         // a failure that is a bug in staygo (keep it the last: error_code_named)
 };
 
@@ -52,6 +56,14 @@ constexpr std::string_view to_string(ErrorCode code) {
       return "vehicle_refused";
     case ErrorCode::pilot_override:
       return "pilot_override";
+    case ErrorCode::no_position:
+      return "no_position";
+    case ErrorCode::link_malformed:
+      return "link_malformed";
+    case ErrorCode::process_failed:
+      return "process_failed";
+    case ErrorCode::process_timeout:
+      return "process_timeout";
     case ErrorCode::internal:
       return "internal";
   }
@@ -65,11 +77,9 @@ constexpr std::optional<ErrorCode> error_code_named(std::string_view text) {
   return std::nullopt;
 }
 
+// Every error names its code where it is made: there is no default and no error from text
+// alone, so a vehicle's or a link's failure cannot pass as bad input.
 struct Error {
-  // An error from text alone is bad input, the common case (a file's or an option's value).
-  Error(std::string text)  // NOLINT(google-explicit-constructor): Error{"..."} everywhere
-      : message(std::move(text)) {}
-  Error(const char* text) : message(text) {}  // NOLINT(google-explicit-constructor)
   Error(ErrorCode error_code, std::string text) : code(error_code), message(std::move(text)) {}
 
   // The same failure, its message behind "prefix: " (where it happened), code kept.
@@ -77,9 +87,18 @@ struct Error {
     return Error{code, std::string(prefix) + ": " + message};
   }
 
-  ErrorCode code = ErrorCode::invalid_input;
+  ErrorCode code;
   std::string message;
 };
+
+// For a catch handler that turns exceptions into Errors (SQLite's, a worker's): a
+// std::logic_error (a broken invariant, a staygo bug) is never an ordinary error, so it is
+// thrown on as it was; any other exception returns for the caller to turn into an Error.
+// Call it only while handling `e` (it rethrows the exception being handled).
+inline void rethrow_if_broken(const std::exception& e) {
+  if (dynamic_cast<const std::logic_error*>(&e) != nullptr)
+    throw;  // NOLINT(misc-throw-by-value-catch-by-reference)
+}
 
 template <typename T>
 class [[nodiscard]] Expected {

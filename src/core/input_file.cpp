@@ -21,11 +21,13 @@ Expected<std::string> read_input_file(const std::string& path, const std::string
     return Error{ErrorCode::not_found,
                  fmt::format("{}: cannot open the {} file (no such file)", path, what)};
   if (std::filesystem::is_directory(status))
-    return Error{fmt::format("{}: is a directory, not a {} file", path, what)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: is a directory, not a {} file", path, what)};
   if (std::filesystem::is_regular_file(status)) {
     const auto size = std::filesystem::file_size(path, ec);
     if (!ec && size > static_cast<std::uintmax_t>(limits::kMaxTextFileBytes))
-      return Error{fmt::format("{}: {} bytes is larger than a {} file may be ({} MiB)", path, size,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: {} bytes is larger than a {} file may be ({} MiB)", path, size,
                                what, limits::kMaxTextFileBytes >> 20)};
   }
   std::ifstream file(path, std::ios::binary);
@@ -38,10 +40,12 @@ Expected<std::string> read_input_file(const std::string& path, const std::string
     file.read(buffer, sizeof buffer);
     text.append(buffer, static_cast<std::size_t>(file.gcount()));
     if (static_cast<std::int64_t>(text.size()) > limits::kMaxTextFileBytes)
-      return Error{fmt::format("{}: larger than a {} file may be ({} MiB)", path, what,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: larger than a {} file may be ({} MiB)", path, what,
                                limits::kMaxTextFileBytes >> 20)};
   }
-  if (file.bad()) return Error{fmt::format("{}: cannot read the {} file", path, what)};
+  if (file.bad())
+    return Error{ErrorCode::io_error, fmt::format("{}: cannot read the {} file", path, what)};
   if (text.size() >= 3 && skip_bom(text).size() == text.size() - 3) text.erase(0, 3);
   return text;
 }

@@ -24,7 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 Error failure(const fs::path& path, std::string_view what, int error_number) {
-  return Error{fmt::format("{}: {}: {}", path.string(), what, std::strerror(error_number))};
+  return Error{ErrorCode::io_error,
+               fmt::format("{}: {}: {}", path.string(), what, std::strerror(error_number))};
 }
 
 // This host's name as it goes into a temporary's name: anything but letters, digits, '-', '_'
@@ -157,7 +158,7 @@ Status write_replacing(const fs::path& shown, const fs::path& target, const stru
 }  // namespace
 
 Status write_output_file(const fs::path& path, std::string_view content) {
-  if (path.empty()) return Error{"an output file name is empty"};
+  if (path.empty()) return Error{ErrorCode::invalid_input, "an output file name is empty"};
   fs::path target = path;
   struct stat info {};
   if (::lstat(path.c_str(), &info) == 0 && S_ISLNK(info.st_mode)) {
@@ -177,7 +178,7 @@ Status write_output_file(const fs::path& path, std::string_view content) {
 }
 
 Status move_output_file(const fs::path& staged, const fs::path& path) {
-  if (path.empty()) return Error{"an output file name is empty"};
+  if (path.empty()) return Error{ErrorCode::invalid_input, "an output file name is empty"};
   // The bytes through write_output_file, for what a rename would not replace as it should.
   const auto copy = [&]() -> Status {
     const int in = ::open(staged.c_str(), O_RDONLY | O_CLOEXEC);
@@ -229,7 +230,7 @@ Status move_output_file(const fs::path& staged, const fs::path& path) {
 }
 
 Status probe_output_file(const fs::path& path) {
-  if (path.empty()) return Error{"an output file name is empty"};
+  if (path.empty()) return Error{ErrorCode::invalid_input, "an output file name is empty"};
   std::error_code ec;
   const fs::path target = fs::is_symlink(path, ec) ? fs::weakly_canonical(path, ec) : path;
   struct stat info {};
@@ -274,7 +275,7 @@ Expected<std::size_t> remove_stale_temporaries(const fs::path& path) {
 }
 
 Expected<StreamedOutputFile> StreamedOutputFile::create(const fs::path& path) {
-  if (path.empty()) return Error{"an output file name is empty"};
+  if (path.empty()) return Error{ErrorCode::invalid_input, "an output file name is empty"};
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   for (int attempt = 0; attempt < 100; ++attempt) {
     fs::path temporary = temporary_for(folder, path);
@@ -364,8 +365,9 @@ Status close_standard_output() {
   const bool close_failed = std::fclose(stdout) != 0;
   if (err == 0) err = errno;
   if (!stream_failed && !flush_failed && !had_error && !close_failed) return Ok{};
-  if (err == 0) return Error{"standard output: cannot write"};
-  return Error{fmt::format("standard output: cannot write: {}", std::strerror(err))};
+  if (err == 0) return Error{ErrorCode::io_error, "standard output: cannot write"};
+  return Error{ErrorCode::io_error,
+               fmt::format("standard output: cannot write: {}", std::strerror(err))};
 }
 
 }  // namespace staygo

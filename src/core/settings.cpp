@@ -101,22 +101,27 @@ Expected<double> check_number(const Info& info, const Value& value) {
   } else if (const auto* t = std::get_if<std::string>(&value.data)) {
     const auto parsed = parse_double(*t);  // refuses nan and inf
     if (!parsed)
-      return Error{fmt::format("'{}' is not a finite number (expected {})", *t, info.range_text())};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("'{}' is not a finite number (expected {})", *t, info.range_text())};
     x = *parsed;
   } else {
-    return Error{fmt::format("{} is not a number (expected {})", quoted(value), info.range_text())};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{} is not a number (expected {})", quoted(value), info.range_text())};
   }
   if (!std::isfinite(x))
-    return Error{fmt::format("{} is not a finite number (expected {})", num(x), info.range_text())};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{} is not a finite number (expected {})", num(x), info.range_text())};
   if (x < info.min || x > info.max || (info.min_open && x == info.min) ||
       (info.max_open && x == info.max))
-    return Error{fmt::format("{} is outside {}", num(x), info.range_text())};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{} is outside {}", num(x), info.range_text())};
   return x;
 }
 
 Expected<std::optional<std::int64_t>> check_count(const Info& info, const Value& value) {
   const auto outside = [&](const std::string& shown) {
-    return Error{fmt::format("{} is outside {}", shown, info.range_text())};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{} is outside {}", shown, info.range_text())};
   };
   std::int64_t n = 0;
   if (const auto* i = std::get_if<std::int64_t>(&value.data)) {
@@ -128,12 +133,13 @@ Expected<std::optional<std::int64_t>> check_count(const Info& info, const Value&
     if (!parsed) {
       // Digits that do not fit 64 bits are out of range, not wrapped.
       if (all_digits(s)) return outside(std::string(s));
-      return Error{fmt::format("'{}' is not a whole number (expected {})", *t, info.range_text())};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("'{}' is not a whole number (expected {})", *t, info.range_text())};
     }
     n = static_cast<std::int64_t>(*parsed);
   } else {
-    return Error{
-        fmt::format("{} is not a whole number (expected {})", quoted(value), info.range_text())};
+    return Error{ErrorCode::invalid_input, fmt::format("{} is not a whole number (expected {})",
+                                                       quoted(value), info.range_text())};
   }
   // min and max are whole numbers within 2^53, so the comparison in double is exact enough:
   // compare as integers where they fit.
@@ -150,14 +156,17 @@ Expected<std::size_t> check_choice(const Info& info, const Value& value) {
   const std::string given = t ? *t : to_text(value);
   for (std::size_t i = 0; i < info.choices.size(); ++i)
     if (info.choices[i] == given) return i;
-  return Error{fmt::format("'{}' is not one of {}{}", given, info.range_text(),
+  return Error{ErrorCode::invalid_input,
+               fmt::format("'{}' is not one of {}{}", given, info.range_text(),
                            did_you_mean(given, info.choices))};
 }
 
 Expected<std::string> check_text(const Info& info, const Value& value) {
   (void)info;
   const auto* t = std::get_if<std::string>(&value.data);
-  if (!t) return Error{fmt::format("{} is not text (write it in quotes)", quoted(value))};
+  if (!t)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{} is not text (write it in quotes)", quoted(value))};
   return *t;
 }
 
@@ -184,7 +193,9 @@ Expected<Value::List> check_list(const Info& info, const Value& value) {
       out.push_back(*n ? Value(**n) : Value("inf"));
     }
   }
-  if (out.empty()) return Error{fmt::format("an empty list (expected {})", info.range_text())};
+  if (out.empty())
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("an empty list (expected {})", info.range_text())};
   return out;
 }
 
@@ -194,15 +205,17 @@ Status check_type(const Info& info, const Value& value) {
     case Kind::number:
     case Kind::count:
       if (text && !info.infinite)
-        return Error{fmt::format("'{}' is text, not a {} (write it without quotes; expected {})",
-                                 *text, info.kind == Kind::number ? "number" : "whole number",
-                                 info.range_text())};
+        return Error{
+            ErrorCode::invalid_input,
+            fmt::format("'{}' is text, not a {} (write it without quotes; expected {})", *text,
+                        info.kind == Kind::number ? "number" : "whole number", info.range_text())};
       return Ok{};
     case Kind::numbers:
     case Kind::counts: {
       const auto* list = std::get_if<Value::List>(&value.data);
       if (!list)
-        return Error{fmt::format("{} is not a list (write [a, b, ...]; items {})", quoted(value),
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{} is not a list (write [a, b, ...]; items {})", quoted(value),
                                  info.range_text())};
       Info item = info;
       item.kind = info.kind == Kind::numbers ? Kind::number : Kind::count;

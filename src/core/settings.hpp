@@ -128,8 +128,8 @@ class Schema {
   Status set(S& s, std::string_view name, const Value& value) const {
     const auto* f = find(name);
     if (!f)
-      return Error{"unknown setting '" + std::string(name) + "' in [" + section_ + "]" +
-                   did_you_mean(name, names())};
+      return Error{ErrorCode::invalid_input, "unknown setting '" + std::string(name) + "' in [" +
+                                                 section_ + "]" + did_you_mean(name, names())};
     return f->set(s, value);
   }
   // The current value as text ("12", "inf", "tree"), or nullopt for an unknown name.

@@ -81,18 +81,23 @@ Expected<long long> parse_int_in(std::string_view s, long long lo, long long hi)
   const auto v = parse_int(s);
   if (!v) {
     if (looks_whole(s))
-      return Error{fmt::format("{} is outside {}..{}", quote_value(trim(s)), lo, hi)};
-    return Error{fmt::format("'{}' is not a whole number", quote_value(trim(s)))};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{} is outside {}..{}", quote_value(trim(s)), lo, hi)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("'{}' is not a whole number", quote_value(trim(s)))};
   }
-  if (*v < lo || *v > hi) return Error{fmt::format("{} is outside {}..{}", *v, lo, hi)};
+  if (*v < lo || *v > hi)
+    return Error{ErrorCode::invalid_input, fmt::format("{} is outside {}..{}", *v, lo, hi)};
   return *v;
 }
 
 Expected<double> parse_double_in(std::string_view s, double lo, double hi) {
   const auto v = parse_double(s);
-  if (!v) return Error{fmt::format("'{}' is not a finite number", quote_value(trim(s)))};
+  if (!v)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("'{}' is not a finite number", quote_value(trim(s)))};
   if (!(*v >= lo && *v <= hi))
-    return Error{fmt::format("{:g} is outside [{:g}, {:g}]", *v, lo, hi)};
+    return Error{ErrorCode::invalid_input, fmt::format("{:g} is outside [{:g}, {:g}]", *v, lo, hi)};
   return *v;
 }
 
@@ -161,13 +166,20 @@ Expected<IntRange> parse_int_range(std::string_view text, int lo, int hi) {
   const auto a_text = t.substr(0, dash);
   const auto b_text = dash == std::string_view::npos ? a_text : t.substr(dash + 1);
   if (!looks_whole(a_text) || !looks_whole(b_text))
-    return Error{fmt::format("'{}' is not a range A-B of whole numbers", quote_value(text))};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("'{}' is not a range A-B of whole numbers", quote_value(text))};
   // Checked on the full value (long long, or more digits than that: outside too).
   auto a = parse_int_in(a_text, lo, hi);
-  if (!a) return Error{fmt::format("range '{}': {}", quote_value(text), a.error().message)};
+  if (!a)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("range '{}': {}", quote_value(text), a.error().message)};
   auto b = parse_int_in(b_text, lo, hi);
-  if (!b) return Error{fmt::format("range '{}': {}", quote_value(text), b.error().message)};
-  if (*a > *b) return Error{fmt::format("range '{}' is empty: {} > {}", quote_value(text), *a, *b)};
+  if (!b)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("range '{}': {}", quote_value(text), b.error().message)};
+  if (*a > *b)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("range '{}' is empty: {} > {}", quote_value(text), *a, *b)};
   return IntRange{static_cast<int>(*a), static_cast<int>(*b)};
 }
 
@@ -181,7 +193,8 @@ Expected<double> parse_clock(std::string_view text) {
     if (colon == std::string_view::npos) break;
     start = colon + 1;
   }
-  const auto bad = Error{fmt::format("'{}' is not a clock time HH:MM or HH:MM:SS", text)};
+  const auto bad = Error{ErrorCode::invalid_input,
+                         fmt::format("'{}' is not a clock time HH:MM or HH:MM:SS", text)};
   if (parts.size() < 2 || parts.size() > 3) return bad;
   const auto h = parse_int(parts[0]);
   const auto m = parse_int(parts[1]);

@@ -67,9 +67,9 @@ Expected<GlobalSample> wait_global_position(VehicleLink& link) {
   const double until = link.local_now_s() + 10.0;
   while (!link.last_global()) {
     if (link.local_now_s() > until)
-      return Error{
-          "no GLOBAL_POSITION_INT from the vehicle: an AUTO mission needs its "
-          "position on the Earth"};
+      return Error{ErrorCode::no_position,
+                   "no GLOBAL_POSITION_INT from the vehicle: an AUTO mission needs its "
+                   "position on the Earth"};
     if (auto s = link.pump(20); !s) return s.error();
   }
   return *link.last_global();
@@ -121,10 +121,12 @@ Status validate(const ExecutorOptions& o) {
       {"process_timeout_s", o.process_timeout_s}};
   for (const auto& [name, value] : positive)
     if (!std::isfinite(value) || value <= 0 || value > kMaxTimeoutS)
-      return Error{fmt::format("{} = {} must be in (0, {:g}]", name, value, kMaxTimeoutS)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{} = {} must be in (0, {:g}]", name, value, kMaxTimeoutS)};
   // NAV_WAYPOINT's hold is a whole number of seconds up to 65535 on ArduPilot (AP_Mission).
   if (!std::isfinite(o.auto_hold_s) || o.auto_hold_s < 1 || o.auto_hold_s > 65535)
-    return Error{fmt::format("auto_hold_s = {} must be in [1, 65535]", o.auto_hold_s)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("auto_hold_s = {} must be in [1, 65535]", o.auto_hold_s)};
   return Ok{};
 }
 
@@ -217,7 +219,8 @@ Expected<TakeoffTimes> prepare_and_take_off(
   const double until = link.local_now_s() + 10.0;
   while (!link.last_position()) {
     if (link.local_now_s() > until)
-      return Error{"no LOCAL_POSITION_NED from the vehicle (no EKF origin yet?)"};
+      return Error{ErrorCode::no_position,
+                   "no LOCAL_POSITION_NED from the vehicle (no EKF origin yet?)"};
     if (auto s = link.pump(20); !s) return s.error();
   }
   link.take_samples();
@@ -409,7 +412,7 @@ Expected<double> LinkedVehicle::send_leg(int to) {
   if (!auto_mode()) return link_.send_position_target(leg_.target);
   const auto seq =
       static_cast<uint16_t>(to == 0 ? setup_.plan().poi_count() + 1 : static_cast<std::size_t>(to));
-  Expected<double> sent = Error{"not sent"};
+  Expected<double> sent = Error{ErrorCode::internal, "not sent"};
   if (!in_auto_) {
     if (auto set = set_mission_current(link_, seq); !set) return set.error();
     sent = link_.set_mode(ml::copter_mode::auto_mission);
@@ -535,7 +538,7 @@ sim::ResultSeen LinkedVehicle::await_result(const sim::LegCost* flying) {
     if (*r) return {(*r)->event, clock_of((*r)->at_s), flying && leg_.arrived_s.has_value()};
     arrived();
     if (link_.now_s() > deadline + 5.0) {
-      keep(Error{"timeout: no processing result in time"});
+      keep(Error{ErrorCode::process_timeout, "timeout: no processing result in time"});
       return {};
     }
     if (auto s = in_flight_check(); !s) {

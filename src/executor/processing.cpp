@@ -18,7 +18,8 @@ extern char** environ;
 namespace staygo::executor {
 
 Status ReplayedProcessing::start(int poi, int hour, double, double start_s) {
-  if (due_s_) return Error{"processing: the previous POI's result is still pending"};
+  if (due_s_)
+    return Error{ErrorCode::internal, "processing: the previous POI's result is still pending"};
   event_ = events_.event(poi, hour);
   due_s_ = start_s + proc_s_;
   return Ok{};
@@ -32,7 +33,8 @@ Expected<std::optional<ProcessingResult>> ReplayedProcessing::poll(double now_s)
 }
 
 Status CommandProcessing::start(int poi, int hour, double clock_s, double) {
-  if (pid_ > 0) return Error{"processing: the previous POI's command is still running"};
+  if (pid_ > 0)
+    return Error{ErrorCode::internal, "processing: the previous POI's command is still running"};
   std::vector<std::string> env_strings;
   for (char** e = environ; *e; ++e) {
     const std::string_view s(*e);
@@ -63,7 +65,9 @@ Status CommandProcessing::start(int poi, int hour, double clock_s, double) {
   const int rc = posix_spawn(&pid, "/bin/sh", &actions, &attributes, argv, envp.data());
   posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return Error{fmt::format("--process: cannot start /bin/sh: {}", std::strerror(rc))};
+  if (rc != 0)
+    return Error{ErrorCode::process_failed,
+                 fmt::format("--process: cannot start /bin/sh: {}", std::strerror(rc))};
   pid_ = pid;
   poi_ = poi;
   return Ok{};
@@ -78,13 +82,16 @@ Expected<std::optional<ProcessingResult>> CommandProcessing::poll(double now_s) 
   kill(-pid_, SIGKILL);
   pid_ = -1;
   if (r < 0)
-    return Error{fmt::format("--process: POI {}: waitpid: {}", poi_, std::strerror(errno))};
+    return Error{ErrorCode::process_failed,
+                 fmt::format("--process: POI {}: waitpid: {}", poi_, std::strerror(errno))};
   if (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 1))
     return std::optional<ProcessingResult>{ProcessingResult{WEXITSTATUS(status) == 1, now_s}};
   if (WIFEXITED(status))
-    return Error{fmt::format("--process: POI {}: exit status {} (0 = no event, 1 = event)", poi_,
+    return Error{ErrorCode::process_failed,
+                 fmt::format("--process: POI {}: exit status {} (0 = no event, 1 = event)", poi_,
                              WEXITSTATUS(status))};
-  return Error{fmt::format("--process: POI {}: killed by signal {}", poi_, WTERMSIG(status))};
+  return Error{ErrorCode::process_failed,
+               fmt::format("--process: POI {}: killed by signal {}", poi_, WTERMSIG(status))};
 }
 
 void CommandProcessing::cancel() {

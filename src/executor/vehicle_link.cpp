@@ -36,9 +36,11 @@ Status validate(const LinkOptions& options) {
       {"param_timeout_s", options.param_timeout_s}};
   for (const auto& [name, value] : timeouts)
     if (!std::isfinite(value) || value <= 0 || value > kMaxTimeoutS)
-      return Error{fmt::format("{} = {} must be a time in (0, {:g}] s", name, value, kMaxTimeoutS)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{} = {} must be a time in (0, {:g}] s", name, value, kMaxTimeoutS)};
   if (options.param_retries < 0 || options.param_retries > 100)
-    return Error{fmt::format("param_retries = {} must be in 0..100", options.param_retries)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("param_retries = {} must be in 0..100", options.param_retries)};
   return Ok{};
 }
 

@@ -129,8 +129,10 @@ class SetupReader {
   explicit SetupReader(std::string source) : source_(std::move(source)) {}
 
   Error at(const toml::node* node, const std::string& what) const {
-    if (!node || !node->source().begin) return Error{fmt::format("{}: {}", source_, what)};
-    return Error{fmt::format("{}:{}: {}", source_, node->source().begin.line, what)};
+    if (!node || !node->source().begin)
+      return Error{ErrorCode::invalid_input, fmt::format("{}: {}", source_, what)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}:{}: {}", source_, node->source().begin.line, what)};
   }
 
   // Every key of a section's table through its schema; unknown keys are errors.
@@ -222,9 +224,10 @@ Status set_setting(SetupConfig& setup, std::string_view qualified_name, std::str
                                                        : qualified_name.substr(dot + 1));
   const auto* schema = setup_section(section);
   if (!schema) {
-    return Error{fmt::format("unknown setting '{}': expected section.name, sections {}{}",
-                             qualified_name, fmt::join(section_names(), ", "),
-                             st::did_you_mean(section, section_names()))};
+    return Error{
+        ErrorCode::invalid_input,
+        fmt::format("unknown setting '{}': expected section.name, sections {}{}", qualified_name,
+                    fmt::join(section_names(), ", "), st::did_you_mean(section, section_names()))};
   }
   if (auto ok = schema->set(setup, name, st::Value(std::string(text))); !ok)
     return ok.error().prefixed(std::string(qualified_name));
@@ -248,8 +251,8 @@ Expected<SetupConfig> parse_setup_toml(std::istream& in, const std::string& sour
     root = toml::parse(in, source);
   } catch (const toml::parse_error& e) {
     // toml++ quotes the text it saw, which may hold the line's newline: one printable line.
-    return Error{
-        fmt::format("{}:{}: {}", source, e.source().begin.line, quote_value(e.description(), 120))};
+    return Error{ErrorCode::invalid_input, fmt::format("{}:{}: {}", source, e.source().begin.line,
+                                                       quote_value(e.description(), 120))};
   }
   SetupConfig c;
   c.source = source;

@@ -129,7 +129,8 @@ Status select_experiments(const ReproduceRequest& request,
     if (id != "V1" && id != "V2" &&
         std::none_of(experiments.begin(), experiments.end(),
                      [&](const auto& e) { return e.id == id; })) {
-      return Error{fmt::format("--only: unknown experiment '{}' (E1..E5, V1, V2)", id)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("--only: unknown experiment '{}' (E1..E5, V1, V2)", id)};
     }
   }
   return Ok{};
@@ -607,8 +608,8 @@ class CampaignTasks {
       return std::unique_ptr<policies::Policy>(std::move(*forked));
     }
     if (auto copy = policy.clone(); copy && child.kind == parent.kind) return copy;
-    return Error{
-        fmt::format("fork: the {} policy cannot fork into {}", policy.name(), child.label)};
+    return Error{ErrorCode::invalid_input, fmt::format("fork: the {} policy cannot fork into {}",
+                                                       policy.name(), child.label)};
   }
 
   // The oracle's times for run r on trace k (campaign: its request). In the changing world, the

@@ -21,11 +21,12 @@ using Curve = std::map<double, double>;  // x -> time_s, sorted
 constexpr double kMaxTime_s = 1e6;  // 11.6 days: no flight manoeuvre takes longer
 
 Expected<double> interpolate(const Curve& curve, double x, const std::string& what) {
-  if (curve.empty()) return Error{what + ": the table has no such rows"};
+  if (curve.empty()) return Error{ErrorCode::invalid_input, what + ": the table has no such rows"};
   const double lo = curve.begin()->first;
   const double hi = curve.rbegin()->first;
   if (!(x >= lo && x <= hi))
     return Error{
+        ErrorCode::invalid_input,
         fmt::format("{} = {:g} is outside the table's range [{:g}, {:g}]", what, x, lo, hi)};
   const auto upper = curve.lower_bound(x);
   if (upper->first == x) return upper->second;
@@ -80,12 +81,13 @@ class CalibrationTable final : public FlightModel {
       auto flight = leg(leg_m);
       if (flight && proc_s >= *flight) return flight;
     }
-    if (penalties_.empty()) return Error{table + ": no penalty rows"};
+    if (penalties_.empty()) return Error{ErrorCode::invalid_input, table + ": no penalty rows"};
     // Interpolate by procT on the two measured leg lengths around leg_m, then by leg_m.
     const double lo = penalties_.begin()->first;
     const double hi = penalties_.rbegin()->first;
     if (!(leg_m >= lo && leg_m <= hi)) {
-      return Error{fmt::format("{}: penalty leg_m = {:g} is outside the table's range [{:g}, {:g}]",
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: penalty leg_m = {:g} is outside the table's range [{:g}, {:g}]",
                                table, leg_m, lo, hi)};
     }
     auto upper = penalties_.lower_bound(leg_m);
@@ -103,7 +105,9 @@ class CalibrationTable final : public FlightModel {
     return *low + f * (*high - *low);
   }
   Expected<double> single(const std::optional<double>& value, const char* kind) const {
-    if (!value) return Error{fmt::format("calibration table {}: no {} row", source_, kind)};
+    if (!value)
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("calibration table {}: no {} row", source_, kind)};
     return *value;
   }
   std::string source_;
@@ -126,13 +130,15 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
     if (!header_seen) {
       if (fields.size() != 4 || trim(fields[0]) != "kind" || trim(fields[1]) != "leg_m" ||
           trim(fields[2]) != "proc_s" || trim(fields[3]) != "time_s") {
-        return Error{where + ": expected the header kind,leg_m,proc_s,time_s"};
+        return Error{ErrorCode::invalid_input,
+                     where + ": expected the header kind,leg_m,proc_s,time_s"};
       }
       header_seen = true;
       continue;
     }
     if (fields.size() != 4) {
-      return Error{fmt::format("{}: expected 4 fields, got {}", where, fields.size())};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: expected 4 fields, got {}", where, fields.size())};
     }
     const auto kind = trim(fields[0]);
     // Bounds far above any flight, so a table cannot make a leg or a mission absurd.
@@ -140,22 +146,27 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
                             double max) -> Expected<std::optional<double>> {
       const auto field = trim(fields[i]);
       if (field.empty()) {
-        if (required) return Error{fmt::format("{}: {} is required for {}", where, name, kind)};
+        if (required)
+          return Error{ErrorCode::invalid_input,
+                       fmt::format("{}: {} is required for {}", where, name, kind)};
         return std::optional<double>{};
       }
       const auto v = parse_double(field);
       if (!v || *v < 0.0) {
-        return Error{fmt::format("{}: {} '{}' is not a non-negative number", where, name,
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}: {} '{}' is not a non-negative number", where, name,
                                  quote_value(field))};
       }
       if (*v > max)
-        return Error{fmt::format("{}: {} {:g} is outside [0, {:g}]", where, name, *v, max)};
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}: {} {:g} is outside [0, {:g}]", where, name, *v, max)};
       return std::optional<double>{*v};
     };
     const bool is_leg = kind == "leg";
     const bool is_penalty = kind == "penalty";
     if (!is_leg && !is_penalty && kind != "takeoff" && kind != "land") {
-      return Error{fmt::format("{}: kind '{}' is not takeoff, land, leg or penalty", where,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: kind '{}' is not takeoff, land, leg or penalty", where,
                                quote_value(kind))};
     }
     auto leg = number(1, "leg_m", is_leg || is_penalty, 2.0 * limits::kMaxMissionRadius_m);
@@ -166,7 +177,7 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
     if (!time) return time.error();
     const double t = **time;
     const auto duplicate = [&]() {
-      return Error{fmt::format("{}: duplicate {} row", where, kind)};
+      return Error{ErrorCode::invalid_input, fmt::format("{}: duplicate {} row", where, kind)};
     };
     if (kind == "takeoff") {
       if (table->takeoff_) return duplicate();
@@ -181,7 +192,8 @@ Expected<std::unique_ptr<FlightModel>> parse_calibration_table(std::istream& in,
     }
   }
   if (!header_seen)
-    return Error{source + ": empty file, expected the header kind,leg_m,proc_s,time_s"};
+    return Error{ErrorCode::invalid_input,
+                 source + ": empty file, expected the header kind,leg_m,proc_s,time_s"};
   return std::unique_ptr<FlightModel>(std::move(table));
 }
 

@@ -160,7 +160,8 @@ std::string_view to_string(Profile profile) {
 Expected<Profile> parse_profile(std::string_view text) {
   if (text == "guided") return Profile::guided;
   if (text == "auto") return Profile::auto_mission;
-  return Error{fmt::format("unknown profile '{}' (expected guided or auto)", text)};
+  return Error{ErrorCode::invalid_input,
+               fmt::format("unknown profile '{}' (expected guided or auto)", text)};
 }
 
 std::unique_ptr<FlightModel> make_kinematic_model(const FlightParams& params, Profile profile) {

@@ -163,8 +163,8 @@ double VehicleParam::get(const FlightParams& params) const { return params.*fiel
 
 Status VehicleParam::set(FlightParams& params, double value) const {
   if (!(value >= min && value <= max))
-    return Error{
-        fmt::format("{} = {:g} is out of range [{:g}, {:g}] {}", name, value, min, max, unit)};
+    return Error{ErrorCode::invalid_input, fmt::format("{} = {:g} is out of range [{:g}, {:g}] {}",
+                                                       name, value, min, max, unit)};
   params.*field = value * to_si;
   return Ok{};
 }
@@ -214,6 +214,7 @@ Expected<ParamFileLines> parse_param_file_lines(std::istream& in, const std::str
     const auto sep = text.find_first_of(", \t");
     if (sep == std::string_view::npos) {
       return Error{
+          ErrorCode::invalid_input,
           fmt::format("{}: expected NAME,VALUE or NAME VALUE, got '{}'", where, quote_value(text))};
     }
     const auto name = std::string(trim(text.substr(0, sep)));
@@ -221,7 +222,8 @@ Expected<ParamFileLines> parse_param_file_lines(std::istream& in, const std::str
     if (!rest.empty() && rest.front() == ',') rest = trim(rest.substr(1));
     const auto value = parse_double(rest);
     if (name.empty() || !value) {
-      return Error{fmt::format("{}: {}: '{}' is not a finite number", where,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: {}: '{}' is not a finite number", where,
                                name.empty() ? "parameter name missing" : quote_value(name),
                                quote_value(rest))};
     }
@@ -230,7 +232,8 @@ Expected<ParamFileLines> parse_param_file_lines(std::istream& in, const std::str
       if (name != spec.name) continue;
       known = true;
       if (!(*value >= spec.min && *value <= spec.max)) {
-        return Error{fmt::format("{}: {} = {:g} is out of range [{:g}, {:g}] {}", where, name,
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}: {} = {:g} is out of range [{:g}, {:g}] {}", where, name,
                                  *value, spec.min, spec.max, spec.unit)};
       }
       result.params.*spec.field = *value * spec.to_si;

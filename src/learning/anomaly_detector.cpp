@@ -23,7 +23,8 @@ Expected<ResetMethod> parse_reset_method(std::string_view text) {
   if (text == "none") return ResetMethod::none;
   if (text == "reset1") return ResetMethod::reset1;
   if (text == "reset2") return ResetMethod::reset2;
-  return Error{fmt::format("unknown reset method '{}' (none, reset1 or reset2)", text)};
+  return Error{ErrorCode::invalid_input,
+               fmt::format("unknown reset method '{}' (none, reset1 or reset2)", text)};
 }
 
 AnomalyDetector::AnomalyDetector(ResetMethod method, std::optional<int> history_days)
@@ -54,14 +55,16 @@ bool AnomalyDetector::observe(double daily_penalty_s, std::uint64_t seed) {
 }
 
 Status AnomalyDetector::change_method(ResetMethod method, std::optional<int> history_days) {
-  if (history_days && *history_days < 1) return Error{"detector: H < 1"};
+  if (history_days && *history_days < 1) return Error{ErrorCode::invalid_input, "detector: H < 1"};
   if (method == method_ && history_days == history_days_) return Ok{};
-  if (window_.size() != observed_days_) return Error{"the detector has already reset the memory"};
+  if (window_.size() != observed_days_)
+    return Error{ErrorCode::invalid_input, "the detector has already reset the memory"};
   if (method != ResetMethod::none && history_days &&
       observed_days_ > static_cast<std::size_t>(*history_days))
-    return Error{fmt::format("{} with H = {} would have checked {} days already", to_string(method),
-                             *history_days,
-                             observed_days_ - static_cast<std::size_t>(*history_days))};
+    return Error{
+        ErrorCode::invalid_input,
+        fmt::format("{} with H = {} would have checked {} days already", to_string(method),
+                    *history_days, observed_days_ - static_cast<std::size_t>(*history_days))};
   method_ = method;
   history_days_ = history_days;
   return Ok{};

@@ -33,6 +33,7 @@ Expected<std::vector<Entry>> parse_experience_csv(std::istream& in, const std::s
                         names[2] == "event" && names[3] == "mission";
       if (!three && !four)
         return Error{
+            ErrorCode::invalid_input,
             fmt::format("{}: header must be 'poi,hour,event' (or with ',mission'), got '{}'",
                         where(), quote_value(text))};
       with_mission = four;
@@ -41,37 +42,44 @@ Expected<std::vector<Entry>> parse_experience_csv(std::istream& in, const std::s
     }
     const std::size_t expected = with_mission ? 4 : 3;
     if (fields.size() != expected)
-      return Error{fmt::format("{}: {} fields, expected {}", where(), fields.size(), expected)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: {} fields, expected {}", where(), fields.size(), expected)};
     const auto poi = parse_int(fields[0]);
     if (!poi)
-      return Error{
-          fmt::format("{}: poi '{}' is not a whole number", where(), quote_value(fields[0]))};
+      return Error{ErrorCode::invalid_input, fmt::format("{}: poi '{}' is not a whole number",
+                                                         where(), quote_value(fields[0]))};
     if (*poi < 1 || *poi > limits::kMaxPois)
-      return Error{fmt::format("{}: poi {} is outside 1..{}", where(), *poi, limits::kMaxPois)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: poi {} is outside 1..{}", where(), *poi, limits::kMaxPois)};
     const auto hour = parse_int(fields[1]);
     if (!hour)
-      return Error{
-          fmt::format("{}: hour '{}' is not a whole number", where(), quote_value(fields[1]))};
+      return Error{ErrorCode::invalid_input, fmt::format("{}: hour '{}' is not a whole number",
+                                                         where(), quote_value(fields[1]))};
     if (*hour < 0 || *hour > 23)
-      return Error{fmt::format("{}: hour {} is outside 0-23", where(), *hour)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: hour {} is outside 0-23", where(), *hour)};
     const auto event = parse_int(fields[2]);
     if (!event || (*event != 0 && *event != 1))
-      return Error{fmt::format("{}: event '{}' is not 0 or 1", where(), quote_value(fields[2]))};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: event '{}' is not 0 or 1", where(), quote_value(fields[2]))};
     std::int64_t mission = 0;
     if (with_mission) {
       const auto m = parse_int(fields[3]);
       if (!m || *m < 0)
-        return Error{fmt::format("{}: mission '{}' is not a whole number >= 0", where(),
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}: mission '{}' is not a whole number >= 0", where(),
                                  quote_value(fields[3]))};
       if (!entries.empty() && *m < entries.back().mission)
-        return Error{fmt::format("{}: mission {} comes after mission {} (oldest first)", where(),
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}: mission {} comes after mission {} (oldest first)", where(),
                                  *m, entries.back().mission)};
       mission = *m;
     }
     entries.push_back(Entry{static_cast<int>(*poi), static_cast<int>(*hour), *event == 1, mission});
   }
   if (!header_seen)
-    return Error{fmt::format("{}: empty file (no header 'poi,hour,event')", source)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: empty file (no header 'poi,hour,event')", source)};
   return entries;
 }
 

@@ -87,14 +87,16 @@ void ExperienceMemory::clear() {
 
 Status ExperienceMemory::change_limit(std::optional<int> per_key_limit) {
   if (per_key_limit && *per_key_limit < 1)
-    return Error{fmt::format("memory limit {} < 1", *per_key_limit)};
+    return Error{ErrorCode::invalid_input, fmt::format("memory limit {} < 1", *per_key_limit)};
   if (per_key_limit == limit_) return Ok{};
   if (limit_dropped_)
-    return Error{"the memory's limit has dropped entries another limit might keep"};
+    return Error{ErrorCode::invalid_input,
+                 "the memory's limit has dropped entries another limit might keep"};
   if (per_key_limit) {
     for (const Slot& s : slots_)
       if (s.size() > static_cast<std::size_t>(*per_key_limit))
-        return Error{fmt::format("a key holds {} entries, more than {}", s.size(), *per_key_limit)};
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("a key holds {} entries, more than {}", s.size(), *per_key_limit)};
   }
   limit_ = per_key_limit;
   return Ok{};
@@ -103,12 +105,14 @@ Status ExperienceMemory::change_limit(std::optional<int> per_key_limit) {
 Status ExperienceMemory::load(std::span<const Entry> entries) {
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const Entry& e = entries[k];
-    if (e.poi < 1) return Error{fmt::format("entry {}: poi {} < 1", k + 1, e.poi)};
+    if (e.poi < 1)
+      return Error{ErrorCode::invalid_input, fmt::format("entry {}: poi {} < 1", k + 1, e.poi)};
     if (e.hour < 0 || e.hour > 23)
-      return Error{fmt::format("entry {}: hour {} outside 0-23", k + 1, e.hour)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("entry {}: hour {} outside 0-23", k + 1, e.hour)};
     if (k > 0 && e.mission < entries[k - 1].mission)
-      return Error{fmt::format("entry {}: mission {} before mission {}", k + 1, e.mission,
-                               entries[k - 1].mission)};
+      return Error{ErrorCode::invalid_input, fmt::format("entry {}: mission {} before mission {}",
+                                                         k + 1, e.mission, entries[k - 1].mission)};
   }
   clear();
   for (const Entry& e : entries) push(e.poi, e.hour, e.event, e.mission);

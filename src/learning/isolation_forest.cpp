@@ -61,8 +61,9 @@ Status IsolationForest::fit(const Matrix& samples, std::uint64_t seed) {
   roots_.clear();
   const int n = static_cast<int>(samples.rows());
   const int d = static_cast<int>(samples.cols());
-  if (n < 1 || d < 1) return Error{"isolation forest: no samples"};
-  if (!samples.allFinite()) return Error{"isolation forest: a sample is not a finite number"};
+  if (n < 1 || d < 1) return Error{ErrorCode::invalid_input, "isolation forest: no samples"};
+  if (!samples.allFinite())
+    return Error{ErrorCode::invalid_input, "isolation forest: a sample is not a finite number"};
   features_ = d;
   psi_ = std::min(options_.max_samples, n);
   const int max_depth = static_cast<int>(std::ceil(std::log2(std::max(psi_, 2))));

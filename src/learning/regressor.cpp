@@ -11,24 +11,29 @@ namespace staygo::learning {
 Status Regressor::fit(const Matrix& features, const Vector& targets, const Vector* weights) {
   feature_count_ = 0;
   const Eigen::Index n = features.rows();
-  if (n < 1) return Error{"fit: no samples"};
-  if (features.cols() < 1) return Error{"fit: no features"};
+  if (n < 1) return Error{ErrorCode::invalid_input, "fit: no samples"};
+  if (features.cols() < 1) return Error{ErrorCode::invalid_input, "fit: no features"};
   if (targets.size() != n)
-    return Error{fmt::format("fit: {} targets for {} samples", targets.size(), n)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("fit: {} targets for {} samples", targets.size(), n)};
   if (weights != nullptr && weights->size() != n)
-    return Error{fmt::format("fit: {} weights for {} samples", weights->size(), n)};
-  if (!features.allFinite()) return Error{"fit: a feature is not a finite number"};
-  if (!targets.allFinite()) return Error{"fit: a target is not a finite number"};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("fit: {} weights for {} samples", weights->size(), n)};
+  if (!features.allFinite())
+    return Error{ErrorCode::invalid_input, "fit: a feature is not a finite number"};
+  if (!targets.allFinite())
+    return Error{ErrorCode::invalid_input, "fit: a target is not a finite number"};
   if (weights == nullptr) {
     do_fit(features, targets, Vector::Ones(n));
   } else {
     Eigen::Index positive = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
       const double w = (*weights)[i];
-      if (!std::isfinite(w) || w < 0) return Error{fmt::format("fit: weight {} is {}", i, w)};
+      if (!std::isfinite(w) || w < 0)
+        return Error{ErrorCode::invalid_input, fmt::format("fit: weight {} is {}", i, w)};
       if (w > 0) ++positive;
     }
-    if (positive == 0) return Error{"fit: every weight is 0"};
+    if (positive == 0) return Error{ErrorCode::invalid_input, "fit: every weight is 0"};
     if (positive == n) {
       do_fit(features, targets, *weights);
     } else {
@@ -120,7 +125,8 @@ std::unique_ptr<Regressor> make_regressor(RegressorKind kind) {
 Expected<std::unique_ptr<Regressor>> make_regressor(std::string_view name) {
   for (auto kind : {RegressorKind::linear, RegressorKind::tree, RegressorKind::bayes})
     if (name == to_string(kind)) return make_regressor(kind);
-  return Error{fmt::format("unknown regressor '{}' (linear, tree or bayes)", name)};
+  return Error{ErrorCode::invalid_input,
+               fmt::format("unknown regressor '{}' (linear, tree or bayes)", name)};
 }
 
 }  // namespace staygo::learning

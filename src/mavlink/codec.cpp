@@ -239,11 +239,13 @@ Expected<Message> decode(const Frame& frame) {
     if (id != frame.msgid) continue;
     const MessageInfo& info = *find_message_info(id);
     if (frame.payload.size() > info.max_len)
-      return Error{fmt::format("mavlink: {} payload of {} bytes, at most {} expected", info.name,
+      return Error{ErrorCode::link_malformed,
+                   fmt::format("mavlink: {} payload of {} bytes, at most {} expected", info.name,
                                frame.payload.size(), info.max_len)};
     return fn(frame.payload);
   }
-  return Error{fmt::format("mavlink: unknown message id {}", frame.msgid)};
+  return Error{ErrorCode::link_malformed,
+               fmt::format("mavlink: unknown message id {}", frame.msgid)};
 }
 
 void Parser::feed(std::span<const uint8_t> bytes) {

@@ -21,10 +21,10 @@ namespace staygo::mavlink {
 
 Expected<Endpoint> parse_endpoint(std::string_view url) {
   const auto bad = [&](std::string_view why) {
-    return Error{
-        fmt::format("{}: {} (expected tcp:HOST:PORT, udp:HOST:PORT or "
-                    "serial:/dev/ttyX:BAUD)",
-                    url, why)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: {} (expected tcp:HOST:PORT, udp:HOST:PORT or "
+                             "serial:/dev/ttyX:BAUD)",
+                             url, why)};
   };
   const size_t colon = url.find(':');
   const size_t last = url.rfind(':');
@@ -282,7 +282,7 @@ Expected<speed_t> baud_constant(int baud) {
     case 2000000:
       return B2000000;
     default:
-      return Error{fmt::format("serial: unsupported baud rate {}", baud)};
+      return Error{ErrorCode::invalid_input, fmt::format("serial: unsupported baud rate {}", baud)};
   }
 }
 

@@ -49,15 +49,17 @@ Status check_geo_radius(const std::string& where, LatLon home, LatLon p) {
   GeographicLib::Geodesic::WGS84().Inverse(home.lat_deg, home.lon_deg, p.lat_deg, p.lon_deg,
                                            distance_m);
   if (!(distance_m <= limits::kMaxMissionRadius_m))
-    return Error{fmt::format(
-        "{}: ({:g}, {:g}) is {:.0f} km from home, beyond the mission "
-        "radius of {:g} km",
-        where, p.lat_deg, p.lon_deg, distance_m / 1000.0, limits::kMaxMissionRadius_m / 1000.0)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: ({:g}, {:g}) is {:.0f} km from home, beyond the mission "
+                             "radius of {:g} km",
+                             where, p.lat_deg, p.lon_deg, distance_m / 1000.0,
+                             limits::kMaxMissionRadius_m / 1000.0)};
   return Ok{};
 }
 
 Error too_many_pois(const std::string& where) {
   return Error{
+      ErrorCode::invalid_input,
       fmt::format("{}: more than {} POIs (the most a plan may have)", where, limits::kMaxPois)};
 }
 
@@ -79,7 +81,7 @@ Plan project(const std::string& source, LatLon home, const std::vector<LatLon>& 
 // ---- QGroundControl .plan -------------------------------------------------------------------
 
 Error field_error(const std::string& source, const std::string& field, const std::string& what) {
-  return Error{fmt::format("{}: {}: {}", source, field, what)};
+  return Error{ErrorCode::invalid_input, fmt::format("{}: {}: {}", source, field, what)};
 }
 
 Status collect_items(const json& items, const std::string& path, const std::string& source,
@@ -186,7 +188,8 @@ Expected<Plan> parse_qgc_plan(std::istream& in, const std::string& source) {
   const std::string text_read = read_all(in);
   const std::string_view text = skip_bom(text_read);
   if (const auto at = too_deep_at(text, limits::kMaxJsonDepth))
-    return Error{fmt::format("{}:{}: JSON nested deeper than {} levels", source,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}:{}: JSON nested deeper than {} levels", source,
                              line_of_byte(text, *at), limits::kMaxJsonDepth)};
   json root;
   try {
@@ -195,14 +198,16 @@ Expected<Plan> parse_qgc_plan(std::istream& in, const std::string& source) {
     // e.byte is 1-based and points just past the offending character. Our words, not the
     // library's.
     const std::size_t byte = e.byte == 0 ? 0 : e.byte - 1;
-    return Error{
-        fmt::format("{}:{}: invalid JSON at byte {}", source, line_of_byte(text, byte), byte + 1)};
+    return Error{ErrorCode::invalid_input, fmt::format("{}:{}: invalid JSON at byte {}", source,
+                                                       line_of_byte(text, byte), byte + 1)};
   } catch (const json::out_of_range&) {
-    return Error{fmt::format("{}: invalid JSON: a number too large for a double", source)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: invalid JSON: a number too large for a double", source)};
   } catch (const json::exception&) {
-    return Error{fmt::format("{}: invalid JSON", source)};
+    return Error{ErrorCode::invalid_input, fmt::format("{}: invalid JSON", source)};
   }
-  if (!root.is_object()) return Error{fmt::format("{}: expected a JSON object", source)};
+  if (!root.is_object())
+    return Error{ErrorCode::invalid_input, fmt::format("{}: expected a JSON object", source)};
   const auto file_type = root.find("fileType");
   if (file_type == root.end() || !file_type->is_string() || *file_type != "Plan")
     return field_error(source, "fileType", "expected \"Plan\" (a QGroundControl plan file)");
@@ -229,7 +234,8 @@ Expected<Plan> parse_qgc_plan(std::istream& in, const std::string& source) {
 Expected<Plan> parse_qgc_wpl(std::istream& in, const std::string& source) {
   std::string line;
   if (!std::getline(in, line) || trim(skip_bom(line)) != "QGC WPL 110")
-    return Error{fmt::format("{}:1: expected the header 'QGC WPL 110'", source)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}:1: expected the header 'QGC WPL 110'", source)};
   std::optional<LatLon> home;
   std::vector<LatLon> pois;
   long long expected_index = 0;
@@ -240,10 +246,10 @@ Expected<Plan> parse_qgc_wpl(std::istream& in, const std::string& source) {
     std::vector<std::string> fields{std::istream_iterator<std::string>(fields_in),
                                     std::istream_iterator<std::string>()};
     if (fields.size() != 12)
-      return Error{
-          fmt::format("{}:{}: expected 12 fields (INDEX CURRENT FRAME COMMAND P1..P4 LAT "
-                      "LON ALT AUTOCONTINUE), got {}",
-                      source, line_no, fields.size())};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: expected 12 fields (INDEX CURRENT FRAME COMMAND P1..P4 LAT "
+                               "LON ALT AUTOCONTINUE), got {}",
+                               source, line_no, fields.size())};
     static constexpr const char* kNames[12] = {"INDEX", "CURRENT", "FRAME", "COMMAND",
                                                "P1",    "P2",      "P3",    "P4",
                                                "LAT",   "LON",     "ALT",   "AUTOCONTINUE"};
@@ -251,23 +257,27 @@ Expected<Plan> parse_qgc_wpl(std::istream& in, const std::string& source) {
     for (int f = 0; f < 12; ++f) {
       const auto v = parse_double(fields[static_cast<std::size_t>(f)]);
       if (!v)
-        return Error{fmt::format("{}:{}: {} is not a finite number: '{}'", source, line_no,
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}:{}: {} is not a finite number: '{}'", source, line_no,
                                  kNames[f], quote_value(fields[static_cast<std::size_t>(f)]))};
       values[f] = *v;
     }
     const auto index = parse_int(fields[0]);
     if (!index || *index != expected_index)
-      return Error{fmt::format("{}:{}: INDEX {} out of sequence (expected {})", source, line_no,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: INDEX {} out of sequence (expected {})", source, line_no,
                                quote_value(fields[0]), expected_index)};
     ++expected_index;
     const auto frame = parse_int(fields[2]);
     const auto command = parse_int(fields[3]);
     if (!frame || !command)
-      return Error{fmt::format("{}:{}: FRAME and COMMAND must be whole numbers", source, line_no)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: FRAME and COMMAND must be whole numbers", source, line_no)};
     const LatLon p{values[8], values[9]};
     if (!home) {  // item 0 is home, whatever its command
       if (!valid_lat_lon(p.lat_deg, p.lon_deg))
-        return Error{fmt::format("{}:{}: home ({:g}, {:g}) is not a latitude/longitude", source,
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}:{}: home ({:g}, {:g}) is not a latitude/longitude", source,
                                  line_no, p.lat_deg, p.lon_deg)};
       home = p;
       continue;
@@ -277,10 +287,12 @@ Expected<Plan> parse_qgc_wpl(std::istream& in, const std::string& source) {
     static constexpr int kGlobalFrames[] = {0, 3, 5, 6, 10, 11};
     if (std::find(std::begin(kGlobalFrames), std::end(kGlobalFrames), *frame) ==
         std::end(kGlobalFrames))
-      return Error{fmt::format("{}:{}: FRAME {} is not a global (latitude/longitude) frame", source,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: FRAME {} is not a global (latitude/longitude) frame", source,
                                line_no, *frame)};
     if (!valid_lat_lon(p.lat_deg, p.lon_deg))
-      return Error{fmt::format("{}:{}: ({:g}, {:g}) is not a latitude/longitude", source, line_no,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: ({:g}, {:g}) is not a latitude/longitude", source, line_no,
                                p.lat_deg, p.lon_deg)};
     if (auto s = check_geo_radius(fmt::format("{}:{}", source, line_no), *home, p); !s)
       return s.error();
@@ -288,9 +300,12 @@ Expected<Plan> parse_qgc_wpl(std::istream& in, const std::string& source) {
       return too_many_pois(fmt::format("{}:{}", source, line_no));
     pois.push_back(p);
   }
-  if (!home) return Error{fmt::format("{}: no items: item 0 (home) is missing", source)};
+  if (!home)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: no items: item 0 (home) is missing", source)};
   if (pois.empty())
-    return Error{fmt::format("{}: no NAV_WAYPOINT (command 16) items after home: no POIs", source)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: no NAV_WAYPOINT (command 16) items after home: no POIs", source)};
   return project(source, *home, pois);
 }
 
@@ -304,32 +319,35 @@ Expected<Plan> parse_plan_csv(std::istream& in, const std::string& source) {
     const auto fields = split_csv(t);
     if (!header_seen) {
       if (fields.size() != 2 || fields[0] != "x_m" || fields[1] != "y_m")
-        return Error{fmt::format("{}:{}: expected the header 'x_m,y_m'", source, line_no)};
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}:{}: expected the header 'x_m,y_m'", source, line_no)};
       header_seen = true;
       continue;
     }
     if (fields.size() != 2)
-      return Error{
-          fmt::format("{}:{}: expected 2 fields x_m,y_m, got {}", source, line_no, fields.size())};
+      return Error{ErrorCode::invalid_input, fmt::format("{}:{}: expected 2 fields x_m,y_m, got {}",
+                                                         source, line_no, fields.size())};
     const auto x = parse_double(fields[0]);
     if (!x)
-      return Error{fmt::format("{}:{}: x_m is not a finite number: '{}'", source, line_no,
-                               quote_value(fields[0]))};
+      return Error{ErrorCode::invalid_input, fmt::format("{}:{}: x_m is not a finite number: '{}'",
+                                                         source, line_no, quote_value(fields[0]))};
     const auto y = parse_double(fields[1]);
     if (!y)
-      return Error{fmt::format("{}:{}: y_m is not a finite number: '{}'", source, line_no,
-                               quote_value(fields[1]))};
+      return Error{ErrorCode::invalid_input, fmt::format("{}:{}: y_m is not a finite number: '{}'",
+                                                         source, line_no, quote_value(fields[1]))};
     const Point p{*x, *y};
     if (points.empty()) {
       // Home: anywhere a local frame makes sense (a CSV plan is in local metres).
       if (std::abs(p.x_m) > limits::kMaxMissionRadius_m ||
           std::abs(p.y_m) > limits::kMaxMissionRadius_m)
         return Error{
+            ErrorCode::invalid_input,
             fmt::format("{}:{}: home ({:g}, {:g}) m is more than {:g} km from the "
                         "origin",
                         source, line_no, p.x_m, p.y_m, limits::kMaxMissionRadius_m / 1000.0)};
     } else if (!(distance_m(points.front(), p) <= limits::kMaxMissionRadius_m)) {
       return Error{
+          ErrorCode::invalid_input,
           fmt::format("{}:{}: POI ({:g}, {:g}) m is {:.0f} km from home, beyond the "
                       "mission radius of {:g} km",
                       source, line_no, p.x_m, p.y_m, distance_m(points.front(), p) / 1000.0,
@@ -339,9 +357,12 @@ Expected<Plan> parse_plan_csv(std::istream& in, const std::string& source) {
     }
     points.push_back(p);
   }
-  if (!header_seen) return Error{fmt::format("{}: empty: expected the header 'x_m,y_m'", source)};
+  if (!header_seen)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: empty: expected the header 'x_m,y_m'", source)};
   if (points.size() < 2)
-    return Error{fmt::format("{}: needs home (first row) and at least one POI, got {} row(s)",
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: needs home (first row) and at least one POI, got {} row(s)",
                              source, points.size())};
   Plan plan;
   plan.name = plan_name(source);

@@ -48,7 +48,8 @@ Expected<std::unique_ptr<LearnedPolicy>> LearnedPolicy::fork(
   same_but_memory.memory = config_.memory;
   same_but_memory.reset = config_.reset;
   if (!(same_but_memory == config_))
-    return Error{"fork: only the memory H and the reset method may differ"};
+    return Error{ErrorCode::invalid_input,
+                 "fork: only the memory H and the reset method may differ"};
   auto made = make(settings);
   if (!made) return made.error();
   LearnedPolicy& child = **made;

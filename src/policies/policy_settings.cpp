@@ -197,7 +197,8 @@ const st::Schema<AdaptiveConfig>& adaptive_settings() {
 Status check(const AdaptiveConfig& config) {
   if (auto ok = adaptive_settings().validate(config); !ok) return ok;
   if (!(config.low_prior_mean < config.high_prior_mean))
-    return Error{fmt::format("low_prior_mean {} is not below high_prior_mean {}",
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("low_prior_mean {} is not below high_prior_mean {}",
                              config.low_prior_mean, config.high_prior_mean)};
   return Ok{};
 }

@@ -81,7 +81,8 @@ std::unique_ptr<Policy> build_static_policy(std::string_view name, const world::
 Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,
                                                      const world::World& world) {
   if (auto made = build_static_policy(name, &world)) return made;
-  return Error{fmt::format("unknown policy '{}' ({})", name, policy_names())};
+  return Error{ErrorCode::invalid_input,
+               fmt::format("unknown policy '{}' ({})", name, policy_names())};
 }
 
 }  // namespace staygo::policies

@@ -233,7 +233,7 @@ class ResolvedCache {
     const auto key = key_of(options, true);
     auto it = entries_.find(key);
     if (it != entries_.end()) return it->second;
-    Expected<cli::ResolvedSetup> resolved = Error{""};
+    Expected<cli::ResolvedSetup> resolved = Error{ErrorCode::invalid_input, ""};
     {
       py::gil_scoped_release release;
       resolved = cli::resolve(o.setup);
@@ -249,7 +249,7 @@ class ResolvedCache {
   // call: a file is cheap to read and may change).
   std::shared_ptr<const world::Trace> trace_of(Entry& entry, const cli::SimulateOptions& o) {
     if (o.trace_file.empty()) return entry.traces.trace(*entry.setup->world, o.trace);
-    Expected<world::Trace> trace = Error{""};
+    Expected<world::Trace> trace = Error{ErrorCode::invalid_input, ""};
     {
       py::gil_scoped_release release;
       trace = cli::load_or_generate_trace(o.trace_file, *entry.setup->world, o.trace);
@@ -371,7 +371,7 @@ py::dict simulate(const py::dict& options, const py::object& policy) {
   const auto factory = policy_factory(policy);
   const auto trace = call->trace ? call->trace : resolved_cache().trace_of(*call->entry, o);
   const auto& setup = call->entry->setup;
-  Expected<cli::SimulatedMission> flown = Error{""};
+  Expected<cli::SimulatedMission> flown = Error{ErrorCode::invalid_input, ""};
   {
     py::gil_scoped_release release;
     flown = cli::simulate_resolved(*setup, *trace, o, factory);
@@ -393,7 +393,7 @@ py::dict run(const py::dict& options, const py::object& policy) {
   o.add_to(app);
   apply_options(app, options, "run");
   const auto factory = policy_factory(policy);
-  Expected<cli::CampaignRows> ran = Error{""};
+  Expected<cli::CampaignRows> ran = Error{ErrorCode::invalid_input, ""};
   {
     py::gil_scoped_release release;
     ran = cli::run_campaigns(o, {}, factory);
@@ -537,7 +537,7 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
   request.changing_override = changing_world;
   request.params_file = params;
   request.calibration_file = calibration;
-  Expected<experiments::Reproduction> result = Error{""};
+  Expected<experiments::Reproduction> result = Error{ErrorCode::invalid_input, ""};
   nlohmann::json summary;
   Expected<std::vector<std::string>> written = std::vector<std::string>{};
   {
@@ -577,7 +577,7 @@ py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>
   request.traces = traces;
   request.days = days;
   request.jobs = jobs > 0 ? jobs : default_jobs();
-  Expected<benchmark::BenchResult> result = Error{""};
+  Expected<benchmark::BenchResult> result = Error{ErrorCode::invalid_input, ""};
   nlohmann::json metrics;
   Expected<std::vector<std::string>> written = std::vector<std::string>{};
   {
@@ -618,7 +618,7 @@ std::unique_ptr<PyAdvisor> advisor_open(const std::string& path, const py::dict&
   o.add_to(app, policies::PolicyKind::learned);
   apply_options(app, options, "Advisor.open");
   auto out = std::make_unique<PyAdvisor>();
-  Expected<storage::Advisor> opened = Error{""};
+  Expected<storage::Advisor> opened = Error{ErrorCode::invalid_input, ""};
   {
     py::gil_scoped_release release;
     opened = cli::open_store_advisor(path, o);
@@ -884,7 +884,7 @@ PYBIND11_MODULE(_staygo, m) {
       .def(
           "end_mission",
           [](PyAdvisor& a, double end_clock_s) {
-            Expected<storage::MissionSummary> s = Error{""};
+            Expected<storage::MissionSummary> s = Error{ErrorCode::invalid_input, ""};
             {
               py::gil_scoped_release release;
               s = a.get().end_mission(end_clock_s);

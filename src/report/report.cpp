@@ -105,13 +105,14 @@ Status GnuplotSession::add(const std::string& name) {
     std::error_code ec;
     fs::create_directories(staging_, ec);
     if (ec) {
-      failure_ =
-          Error{fmt::format("{}: cannot create the folder: {}", staging_.string(), ec.message())};
+      failure_ = Error{ErrorCode::io_error, fmt::format("{}: cannot create the folder: {}",
+                                                        staging_.string(), ec.message())};
       return *failure_;
     }
     int pair[2];
     if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) {
-      failure_ = Error{fmt::format("figure {}: cannot start gnuplot", name)};
+      failure_ =
+          Error{ErrorCode::invalid_input, fmt::format("figure {}: cannot start gnuplot", name)};
       return *failure_;
     }
     posix_spawn_file_actions_t actions;
@@ -130,6 +131,7 @@ Status GnuplotSession::add(const std::string& name) {
     if (spawned != 0) {
       ::close(pair[0]);
       failure_ = Error{
+          ErrorCode::invalid_input,
           spawned == ENOENT
               ? fmt::format("figure {}: gnuplot is not on PATH (install gnuplot-nox, or skip the "
                             "figures and the report)",
@@ -183,9 +185,11 @@ Status GnuplotSession::finish(std::vector<std::map<std::string, std::string>>* i
     const std::string output = output_of_figure(log, &failed);
     const std::string first =
         output.substr(0, output.find_first_of('\n', output.find_first_not_of('\n')));
-    return Error{fmt::format(
-        "figure {}: gnuplot failed (status {}){}", names_[std::min(failed, names_.size() - 1)],
-        WIFEXITED(status) ? WEXITSTATUS(status) : status, first.empty() ? "" : ": " + first)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("figure {}: gnuplot failed (status {}){}",
+                             names_[std::min(failed, names_.size() - 1)],
+                             WIFEXITED(status) ? WEXITSTATUS(status) : status,
+                             first.empty() ? "" : ": " + first)};
   }
   // Every image is checked, then moved (synced and renamed, not copied) under its name, all
   // at once: their syncs overlap.
@@ -197,7 +201,8 @@ Status GnuplotSession::finish(std::vector<std::map<std::string, std::string>>* i
       const auto image = read_file(staged);
       paths.push_back(dir_ / (names_[i] + ext));
       if (!image || !image_complete(*image, ext))
-        return Error{fmt::format("{}: gnuplot could not write it (is the disk full?)",
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}: gnuplot could not write it (is the disk full?)",
                                  paths.back().string())};
       (*images)[i][ext] = *image;
       moved.push_back(std::async(std::launch::async, [staged, path = paths.back()] {
@@ -259,8 +264,8 @@ void FigureDrawer::draw(const Reproduction& partial, std::size_t experiment) {
     std::error_code ec;
     fs::create_directories(figures_, ec);
     if (ec) {
-      failure_ =
-          Error{fmt::format("{}: cannot create the folder: {}", figures_.string(), ec.message())};
+      failure_ = Error{ErrorCode::io_error, fmt::format("{}: cannot create the folder: {}",
+                                                        figures_.string(), ec.message())};
       return;
     }
   }
@@ -317,9 +322,10 @@ Status ReportWriter::make_out_folder() {
   if (!out_folder_) {
     std::error_code ec;
     fs::create_directories(out_, ec);
-    out_folder_ = ec ? Status(Error{fmt::format("{}: cannot create the folder: {}", out_.string(),
-                                                ec.message())})
-                     : Status(Ok{});
+    out_folder_ =
+        ec ? Status(Error{ErrorCode::io_error, fmt::format("{}: cannot create the folder: {}",
+                                                           out_.string(), ec.message())})
+           : Status(Ok{});
   }
   return *out_folder_;
 }

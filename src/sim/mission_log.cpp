@@ -38,7 +38,7 @@ Expected<MissionLog> parse_mission_log(std::istream& in, const std::string& sour
   std::string line;
   int line_no = 0;
   auto fail = [&](const std::string& what) {
-    return Error{fmt::format("{}:{}: {}", source, line_no, what)};
+    return Error{ErrorCode::invalid_input, fmt::format("{}:{}: {}", source, line_no, what)};
   };
   if (!std::getline(in, line)) {
     line_no = 1;

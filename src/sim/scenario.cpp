@@ -17,7 +17,7 @@ Expected<Scenario> find_scenario(const std::vector<Scenario>& scenarios, const s
     if (s.name == name) return s;
     known += (known.empty() ? "" : ", ") + s.name;
   }
-  return Error{fmt::format("unknown scenario '{}' ({})", name, known)};
+  return Error{ErrorCode::invalid_input, fmt::format("unknown scenario '{}' ({})", name, known)};
 }
 
 double expected_oracle_time_s(const MissionSetup& setup, const world::World& world, int day,
@@ -42,20 +42,22 @@ Expected<double> scenario_start_clock_s(const Scenario& scenario, const MissionS
                                         const world::World& world) {
   if (scenario.kind == Scenario::Kind::fixed_start) return scenario.clock_s;
   if (!std::isfinite(expected_oracle_time_s(setup, world, 0, scenario.clock_s)))
-    return Error{fmt::format(
-        "scenario '{}': the oracle's expected mission time is not a finite number (a task or "
-        "flight time is not finite)",
-        scenario.name)};
+    return Error{
+        ErrorCode::invalid_input,
+        fmt::format(
+            "scenario '{}': the oracle's expected mission time is not a finite number (a task or "
+            "flight time is not finite)",
+            scenario.name)};
   const double boundary = std::floor(scenario.clock_s);
   // Scan down second by second: T* jumps where a visit crosses an hour, so t + T*(t)/2 is not
   // monotone and bisection could miss the latest solution. A day bounds the scan.
   for (double t = boundary; t > boundary - 86400.0; t -= 1.0) {
     if (t + expected_oracle_time_s(setup, world, 0, t) / 2.0 <= scenario.clock_s) return t;
   }
-  return Error{
-      fmt::format("scenario '{}': no start time within a day of {} puts half of the "
-                  "mission before the boundary",
-                  scenario.name, format_clock(scenario.clock_s, 0))};
+  return Error{ErrorCode::invalid_input,
+               fmt::format("scenario '{}': no start time within a day of {} puts half of the "
+                           "mission before the boundary",
+                           scenario.name, format_clock(scenario.clock_s, 0))};
 }
 
 }  // namespace staygo::sim

@@ -115,7 +115,10 @@ std::string where(const MissionRecord& m) {
 
 }  // namespace
 
+// Called from a catch handler only: a std::logic_error (a broken invariant) is thrown on as it
+// was; everything else becomes an Error.
 Error Store::failure(const std::exception& e, const std::string& doing) const {
+  rethrow_if_broken(e);
   if (is_busy(e))
     return Error{
         ErrorCode::store_locked,
@@ -511,7 +514,8 @@ Expected<RepairReport> Store::repair(const std::string& path, int busy_timeout_m
       if (problems->empty()) break;
       for (const auto& p : *problems)
         if (!p.mission)
-          return Error{fmt::format("{}: cannot repair: {}; nothing changed", path, p.message())};
+          return Error{ErrorCode::invalid_input,
+                       fmt::format("{}: cannot repair: {}; nothing changed", path, p.message())};
       struct Bad {
         std::int64_t id;
         bool abandoned;
@@ -596,7 +600,8 @@ Status Store::check_new_mission(const MissionRecord& mission) const {
 // The checks that need the store; called inside the writing transaction by insert_mission.
 Status Store::check_locked(const MissionRecord& m) const {
   const auto bad = [&](const std::string& what) {
-    return Error{fmt::format("{}: {}: {}; nothing recorded", path_, where(m), what)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: {}: {}; nothing recorded", path_, where(m), what)};
   };
   if (read_only_) return bad("the store was opened read-only");
   if (auto problem = values_problem(m)) return bad(*problem);
@@ -678,7 +683,8 @@ Expected<std::vector<AbandonedMission>> Store::abandoned_missions() const {
 // Inside the writing transaction of insert_abandoned.
 Status Store::check_abandoned_locked(const AbandonedMission& m) const {
   const auto bad = [&](const std::string& what) {
-    return Error{fmt::format("{}: abandoned mission of day {} starting {}: {}; nothing recorded",
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: abandoned mission of day {} starting {}: {}; nothing recorded",
                              path_, m.day, format_clock(m.start_clock_s, 0), what)};
   };
   if (read_only_) return bad("the store was opened read-only");

@@ -207,7 +207,7 @@ class GridReader {
     return fmt::format("{}:{}", source_, node->source().begin.line);
   }
   Error at(const toml::node* node, const std::string& what) const {
-    return Error{fmt::format("{}: {}", where(node), what)};
+    return Error{ErrorCode::invalid_input, fmt::format("{}: {}", where(node), what)};
   }
 
   Status read_sweep(Grid& grid, const toml::table& table, SweepSettings& s,
@@ -389,7 +389,7 @@ Status check_files(Grid& grid, const GridReader& reader,
     const auto at = where.find(qualified);
     const std::string prefix =
         at != where.end() ? at->second : fmt::format("{}: {}", grid.source, qualified);
-    return Error{fmt::format("{}: {}", prefix, e.message)};
+    return Error{ErrorCode::invalid_input, fmt::format("{}: {}", prefix, e.message)};
   };
   for (const auto& name : scenarios)
     if (auto s = sim::find_scenario(grid.base.setup.scenarios, name); !s)
@@ -485,8 +485,8 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    return Error{
-        fmt::format("{}:{}: {}", source, e.source().begin.line, quote_value(e.description(), 120))};
+    return Error{ErrorCode::invalid_input, fmt::format("{}:{}: {}", source, e.source().begin.line,
+                                                       quote_value(e.description(), 120))};
   }
   Grid grid;
   grid.source = source;
@@ -531,7 +531,8 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
     const auto& info = sweep_settings().find("figure_metric")->info;
     for (const auto& item : *list) {
       auto value = experiments::setting_value(item);
-      auto i = value ? st::check_choice(info, *value) : Expected<std::size_t>(Error{"not text"});
+      auto i = value ? st::check_choice(info, *value)
+                     : Expected<std::size_t>(Error{ErrorCode::invalid_input, "not text"});
       if (!i) return reader.at(&item, fmt::format("sweep.metrics: {}", i.error().message));
       const auto m = metric_choices()[*i].second;
       if (std::find(grid.metrics.begin(), grid.metrics.end(), m) != grid.metrics.end())

@@ -51,7 +51,8 @@ Expected<int> whole(std::string_view text, std::string_view what) {
   const auto* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (text.empty() || ec != std::errc() || ptr != end)
-    return Error{fmt::format("{} '{}' is not a whole number", what, text)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{} '{}' is not a whole number", what, text)};
   return value;
 }
 
@@ -60,13 +61,16 @@ Expected<int> whole(std::string_view text, std::string_view what) {
 Expected<ShardId> parse_shard(std::string_view text) {
   const auto slash = text.find('/');
   if (slash == std::string_view::npos)
-    return Error{fmt::format("'{}': write I/N (shard I of N, 0 <= I < N) or auto", text)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("'{}': write I/N (shard I of N, 0 <= I < N) or auto", text)};
   auto i = whole(text.substr(0, slash), "I");
   if (!i) return i.error();
   auto n = whole(text.substr(slash + 1), "N");
   if (!n) return n.error();
-  if (*n < 1 || *n > 100000) return Error{fmt::format("N = {} is outside 1..100000", *n)};
-  if (*i < 0 || *i >= *n) return Error{fmt::format("I = {} is outside 0..{}", *i, *n - 1)};
+  if (*n < 1 || *n > 100000)
+    return Error{ErrorCode::invalid_input, fmt::format("N = {} is outside 1..100000", *n)};
+  if (*i < 0 || *i >= *n)
+    return Error{ErrorCode::invalid_input, fmt::format("I = {} is outside 0..{}", *i, *n - 1)};
   return ShardId{*i, *n};
 }
 
@@ -84,7 +88,9 @@ Expected<ShardId> shard_from_environment(const std::function<const char*(const c
   auto max = read("SLURM_ARRAY_TASK_MAX");
   for (const auto* e : {&id, &count, &min, &max})
     if (!*e) return e->error();
-  if (!*id) return Error{"auto: SLURM_ARRAY_TASK_ID is not set (not a Slurm array task)"};
+  if (!*id)
+    return Error{ErrorCode::invalid_input,
+                 "auto: SLURM_ARRAY_TASK_ID is not set (not a Slurm array task)"};
   const int first = min->value_or(0);
   int n = 0;
   if (*count) {
@@ -92,10 +98,12 @@ Expected<ShardId> shard_from_environment(const std::function<const char*(const c
   } else if (*max) {
     n = **max - first + 1;
   } else {
-    return Error{"auto: neither SLURM_ARRAY_TASK_COUNT nor SLURM_ARRAY_TASK_MAX is set"};
+    return Error{ErrorCode::invalid_input,
+                 "auto: neither SLURM_ARRAY_TASK_COUNT nor SLURM_ARRAY_TASK_MAX is set"};
   }
   if (*max && *count && **max - first + 1 != **count)
-    return Error{fmt::format("auto: the array {}-{} has {} tasks: give it a step of 1", first,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("auto: the array {}-{} has {} tasks: give it a step of 1", first,
                              **max, **count)};
   return parse_shard(fmt::format("{}/{}", **id - first, n));
 }
@@ -519,10 +527,10 @@ Expected<ShardRun> run_shard(const Grid& grid, const fs::path& dir, ShardId shar
     std::ifstream in(grid_copy, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (text != grid.text)
-      return Error{
-          fmt::format("{}: holds the results of another grid ({} differs from {}); use "
-                      "another --out",
-                      dir.string(), grid_copy.string(), grid.source)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}: holds the results of another grid ({} differs from {}); use "
+                               "another --out",
+                               dir.string(), grid_copy.string(), grid.source)};
   } else if (auto ok = write_output_file(grid_copy, grid.text); !ok) {
     return Error{ErrorCode::io_error, ok.error().message};
   }

@@ -74,41 +74,50 @@ Expected<Trace> parse_trace_csv(std::istream& in, const std::string& source) {
       if (fields.size() != 4 || fields[0] != "day" || fields[1] != "poi" || fields[2] != "hour" ||
           fields[3] != "event")
         return Error{
+            ErrorCode::invalid_input,
             fmt::format("{}:{}: expected the header 'day,poi,hour,event'", source, line_no)};
       header_seen = true;
       continue;
     }
     if (fields.size() != 4)
-      return Error{fmt::format("{}:{}: expected 4 fields day,poi,hour,event, got {}", source,
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: expected 4 fields day,poi,hour,event, got {}", source,
                                line_no, fields.size())};
     long long v[4];
     for (int f = 0; f < 4; ++f) {
       const auto x = parse_int(fields[static_cast<std::size_t>(f)]);
       if (!x)
-        return Error{fmt::format("{}:{}: {} is not a whole number: '{}'", source, line_no,
+        return Error{ErrorCode::invalid_input,
+                     fmt::format("{}:{}: {} is not a whole number: '{}'", source, line_no,
                                  kNames[f], quote_value(fields[static_cast<std::size_t>(f)]))};
       v[f] = *x;
     }
     if (v[0] < 0 || v[0] >= kMaxDays)
-      return Error{
-          fmt::format("{}:{}: day {} is outside 0..{}", source, line_no, v[0], kMaxDays - 1)};
+      return Error{ErrorCode::invalid_input, fmt::format("{}:{}: day {} is outside 0..{}", source,
+                                                         line_no, v[0], kMaxDays - 1)};
     if (v[1] < 1 || v[1] > kMaxPois)
-      return Error{fmt::format("{}:{}: poi {} is outside 1..{}", source, line_no, v[1], kMaxPois)};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: poi {} is outside 1..{}", source, line_no, v[1], kMaxPois)};
     if (v[2] < 0 || v[2] > 23)
-      return Error{fmt::format("{}:{}: hour {} is outside 0..23", source, line_no, v[2])};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: hour {} is outside 0..23", source, line_no, v[2])};
     if (v[3] != 0 && v[3] != 1)
-      return Error{fmt::format("{}:{}: event {} is not 0 or 1", source, line_no, v[3])};
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: event {} is not 0 or 1", source, line_no, v[3])};
     rows.push_back({static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
                     v[3] == 1, line_no});
     max_day = std::max(max_day, rows.back().day);
     max_poi = std::max(max_poi, rows.back().poi);
   }
   if (!header_seen)
-    return Error{fmt::format("{}: empty: expected the header 'day,poi,hour,event'", source)};
-  if (rows.empty()) return Error{fmt::format("{}: no rows after the header", source)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: empty: expected the header 'day,poi,hour,event'", source)};
+  if (rows.empty())
+    return Error{ErrorCode::invalid_input, fmt::format("{}: no rows after the header", source)};
   const long long cells = (max_day + 1LL) * max_poi * 24;
   if (cells > kMaxCells)
     return Error{
+        ErrorCode::invalid_input,
         fmt::format("{}: a grid of {} days x {} POIs is too large", source, max_day + 1, max_poi)};
   Trace trace(max_day + 1, max_poi);
   // The line that gave each cell, 0 while none has: duplicates and gaps are both errors.
@@ -122,7 +131,8 @@ Expected<Trace> parse_trace_csv(std::istream& in, const std::string& source) {
   for (const auto& r : rows) {
     auto& g = given[cell(r.day, r.poi, r.hour)];
     if (g != 0)
-      return Error{fmt::format("{}:{}: day {}, poi {}, hour {} is given twice (first on line {})",
+      return Error{ErrorCode::invalid_input,
+                   fmt::format("{}:{}: day {}, poi {}, hour {} is given twice (first on line {})",
                                source, r.line, r.day, r.poi, r.hour, g)};
     g = r.line;
     trace.set_event(r.day, r.poi, r.hour, r.event);
@@ -132,10 +142,12 @@ Expected<Trace> parse_trace_csv(std::istream& in, const std::string& source) {
       for (int hour = 0; hour < 24; ++hour)
         if (given[cell(day, poi, hour)] == 0)
           // The line named is where the row belongs in the written order.
-          return Error{fmt::format(
-              "{}:{}: missing the row for day {}, poi {}, hour {} (the trace spans days 0..{}, "
-              "POIs 1..{})",
-              source, cell(day, poi, hour) + 2, day, poi, hour, max_day, max_poi)};
+          return Error{
+              ErrorCode::invalid_input,
+              fmt::format(
+                  "{}:{}: missing the row for day {}, poi {}, hour {} (the trace spans days 0..{}, "
+                  "POIs 1..{})",
+                  source, cell(day, poi, hour) + 2, day, poi, hour, max_day, max_poi)};
   return trace;
 }
 

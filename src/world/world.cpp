@@ -82,12 +82,13 @@ Expected<std::pair<std::string, double>> parse_parameter_assignment(std::string_
   const auto eq = text.find('=');
   const auto name = trim(text.substr(0, eq == std::string_view::npos ? 0 : eq));
   if (eq == std::string_view::npos || name.empty())
-    return Error{fmt::format("'{}' is not NAME=VALUE (e.g. high=0.7)", quote_value(text))};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("'{}' is not NAME=VALUE (e.g. high=0.7)", quote_value(text))};
   const auto value_text = trim(text.substr(eq + 1));
   const auto value = parse_double(value_text);
   if (!value || !(*value >= 0.0 && *value <= 1.0))
-    return Error{
-        fmt::format("{}: '{}' is not a probability in [0, 1]", name, quote_value(value_text))};
+    return Error{ErrorCode::invalid_input, fmt::format("{}: '{}' is not a probability in [0, 1]",
+                                                       name, quote_value(value_text))};
   return std::pair<std::string, double>{std::string(name), *value};
 }
 

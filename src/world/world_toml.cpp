@@ -29,7 +29,8 @@ class Reader {
 
   Error error(const toml::source_region& where, const std::string& key,
               const std::string& what) const {
-    return Error{fmt::format("{}:{}: {}: {}", source_, where.begin.line, key, what)};
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}:{}: {}: {}", source_, where.begin.line, key, what)};
   }
 
   // Only the listed keys; a misspelt key would otherwise be ignored silently.
@@ -414,7 +415,8 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    return Error{fmt::format("{}:{}: invalid TOML: {}", source, e.source().begin.line,
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}:{}: invalid TOML: {}", source, e.source().begin.line,
                              quote_value(e.description(), 120))};
   }
   Reader r(source, plan);
@@ -433,7 +435,9 @@ Expected<World> parse_world_toml(std::istream& in, const std::string& source,
   }
 
   const auto* days_node = root.get("days");
-  if (!days_node) return Error{fmt::format("{}: days: missing (the number of days)", source)};
+  if (!days_node)
+    return Error{ErrorCode::invalid_input,
+                 fmt::format("{}: days: missing (the number of days)", source)};
   if (!days_node->is_integer() || days_node->as_integer()->get() < 1 ||
       days_node->as_integer()->get() > limits::kMaxDays)
     return r.error(days_node->source(), "days",

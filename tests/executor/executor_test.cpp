@@ -47,7 +47,7 @@ mission::Plan small_plan() {
 }
 
 struct Flown {
-  Expected<sim::MissionResult> result = Error{"not flown"};
+  Expected<sim::MissionResult> result = Error{ErrorCode::invalid_input, "not flown"};
   std::vector<std::string> errors;
 };
 
@@ -290,7 +290,7 @@ std::vector<std::pair<double, Decision>> next_estimates(const std::string& path,
 }
 
 struct RecordedFly {
-  Expected<RecordedFlight> flown = Error{"not flown"};
+  Expected<RecordedFlight> flown = Error{ErrorCode::invalid_input, "not flown"};
   std::vector<std::string> lines;  // the log
 };
 
@@ -477,6 +477,70 @@ TEST(AutoExecutor, APilotsModeChangeIsRespected) {
     results_seen.insert(abandoned_results(db));
   }
   EXPECT_GT(results_seen.size(), 2u) << "the moments hardly differ in what was flown";
+}
+
+// Processing that never answers (a hung on-board job): the executor's own timeout ends it.
+class SilentProcessing final : public Processing {
+ public:
+  Status start(int, int, double, double) override {
+    ++started;
+    return Ok{};
+  }
+  Expected<std::optional<ProcessingResult>> poll(double) override {
+    return std::optional<ProcessingResult>{};
+  }
+  int started = 0;
+};
+
+// Issue 25.7: a vehicle's and a processing job's failures carry their own codes into the
+// store's abandoned mission (once they were all invalid_input, as if the user had erred).
+TEST(Executor, VehicleFailuresAreRecordedWithTheirOwnCodes) {
+  const auto model = flight::make_kinematic_model({}, flight::Profile::guided);
+  const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
+  storage::testing::fixtures::TempDir dir;
+  const auto taught = dir.file("taught.db");
+  make_taught_store(taught, setup);
+  const auto abandoned_code = [](const std::string& db) -> std::string {
+    auto store = storage::Store::open(db);
+    if (!store) return store.error().message;
+    auto abandoned = store->abandoned_missions();
+    if (!abandoned || abandoned->size() != 1) return "not one abandoned mission";
+    EXPECT_TRUE(store->problems().empty()) << store->problem_summary();
+    return std::string(to_string(abandoned->front().code));
+  };
+  {
+    // The processing of POI 1 never answers: process_timeout after process_timeout_s.
+    SimulatedVehicle vehicle;
+    const auto db = dir.file("timeout.db");
+    std::filesystem::copy_file(taught, db);
+    SilentProcessing processing;
+    ExecutorOptions options;
+    options.process_timeout_s = 20;
+    auto flown = fly_with_store(vehicle, setup, db, processing, {}, options);
+    ASSERT_FALSE(flown.flown.has_value());
+    EXPECT_EQ(flown.flown.error().code, ErrorCode::process_timeout) << flown.flown.error().message;
+    EXPECT_EQ(processing.started, 1);
+    EXPECT_EQ(abandoned_code(db), "process_timeout");
+    ASSERT_FALSE(flown.lines.empty());
+    EXPECT_NE(flown.lines.back().find("process_timeout: recorded in the store"), std::string::npos)
+        << flown.lines.back();
+  }
+  {
+    // No LOCAL_POSITION_NED ever arrives (no EKF origin): no_position, nothing flown.
+    SimulatedVehicle vehicle;
+    vehicle.drop([](const mavlink::Message& m) {
+      return std::holds_alternative<mavlink::LocalPositionNed>(m);
+    });
+    const auto db = dir.file("nopos.db");
+    std::filesystem::copy_file(taught, db);
+    const sim::FixedEvents events({false, false, false, false});
+    ReplayedProcessing processing(events, 10.0);
+    auto flown = fly_with_store(vehicle, setup, db, processing, {}, {});
+    ASSERT_FALSE(flown.flown.has_value());
+    EXPECT_EQ(flown.flown.error().code, ErrorCode::no_position) << flown.flown.error().message;
+    EXPECT_FALSE(vehicle.armed());
+    EXPECT_EQ(abandoned_code(db), "no_position");
+  }
 }
 
 // The mission on the vehicle read back as the plan (fly --mode auto without --plan).

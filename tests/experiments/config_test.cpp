@@ -16,7 +16,8 @@ namespace {
 Expected<SetupConfig> paper_with(const std::string& from, const std::string& to) {
   std::string text = paper_setup_toml();
   const auto at = text.find(from);
-  if (at == std::string::npos) return Error{"test: '" + from + "' is not in paper.toml"};
+  if (at == std::string::npos)
+    return Error{ErrorCode::invalid_input, "test: '" + from + "' is not in paper.toml"};
   text.replace(at, from.size(), to);
   std::istringstream in(text);
   return parse_setup_toml(in, "my.toml");

@@ -88,7 +88,7 @@ TEST(AbandonedMissions, RoundTripApartFromTheMissions) {
   ASSERT_TRUE(id2) << id2.error().message;
   EXPECT_EQ(*id1, 1);
   EXPECT_EQ(*id2, 2);
-  store = Error{"closed"};
+  store = Error{ErrorCode::invalid_input, "closed"};
 
   OpenOptions read_only;
   read_only.mode = OpenMode::read_only;

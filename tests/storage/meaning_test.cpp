@@ -127,7 +127,7 @@ TEST(StoreMeaning, ACraftedStoreIsReportedRefusedAndRepaired) {
                           [](const Problem& p) { return p.mission == 5; }),
             1);
   const auto problem_count = store->problems().size();
-  store = Error{"closed"};
+  store = Error{ErrorCode::invalid_input, "closed"};
 
   // Refused for writing, by the store and by every writing command.
   auto writable = Store::open(path);
@@ -306,7 +306,7 @@ TEST(StoreMeaning, AStoreMadeBySchema2MigratesWithItsChecksums) {
   EXPECT_TRUE(old_store->problems().empty());
   const auto old_missions = *old_store->missions();
   const auto old_experience = experience_of(v2);
-  old_store = Error{"closed"};
+  old_store = Error{ErrorCode::invalid_input, "closed"};
 
   // The same campaign flown afresh by this build (a store that was always schema 3).
   const auto fresh = dir.file("fresh.db");
@@ -341,7 +341,7 @@ TEST(StoreMeaning, AStoreMadeBySchema2MigratesWithItsChecksums) {
       }
     }
   }
-  migrated = Error{"closed"};
+  migrated = Error{ErrorCode::invalid_input, "closed"};
   const auto experience = experience_of(v2);
   ASSERT_EQ(experience.size(), old_experience.size());
   for (std::size_t i = 0; i < experience.size(); ++i) {

@@ -348,7 +348,7 @@ TEST(Store, MigratesAVersion5AdaptiveStoreKeepingItsSettings) {
   EXPECT_EQ(store->settings().adaptive.change_hazard_visit, 0.003);
   EXPECT_EQ(store->settings().adaptive.change_hazard_mission, 0.004);  // as created in v5
   EXPECT_EQ(store->settings().adaptive.change_prior_count, 1e15);
-  store = Error{"closed"};
+  store = Error{ErrorCode::invalid_input, "closed"};
   {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
     raw.exec("UPDATE settings SET change_prior_count = 30");
@@ -396,7 +396,7 @@ TEST(Store, MigratesAVersion7AdaptiveStoreWithoutLocalChanges) {
   EXPECT_EQ(store->settings().adaptive.local_change_hazard, 0);
   EXPECT_EQ(store->settings().adaptive.local_change_persistence,
             policies::AdaptiveConfig{}.local_change_persistence);
-  store = Error{"closed"};
+  store = Error{ErrorCode::invalid_input, "closed"};
   {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
     raw.exec("UPDATE settings SET local_change_hazard = 0.001");
