@@ -35,6 +35,12 @@ add_test(NAME readme_commands
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(readme_commands PROPERTIES TIMEOUT 900 LABELS no_sanitizer)
 
+# Every output staygo computes, held to its recorded SHA-256 (tests/scripts/output_digests.txt):
+# a refactoring changes none; a change of results on purpose updates the list in its commit.
+add_test(NAME output_digests
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/output_digests.sh $<TARGET_FILE:staygo>)
+set_tests_properties(output_digests PROPERTIES TIMEOUT 600 LABELS no_sanitizer)
+
 # scripts/sitl/fly-sitl.sh (the real-autopilot check, not run in CI) against the emulator.
 add_test(NAME sitl_script_against_the_emulator
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sitl_script_test.sh $<TARGET_FILE:staygo>)
