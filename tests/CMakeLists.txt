@@ -41,6 +41,13 @@ add_test(NAME output_digests
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/output_digests.sh $<TARGET_FILE:staygo>)
 set_tests_properties(output_digests PROPERTIES TIMEOUT 600 LABELS no_sanitizer)
 
+# The layout rules (README "Architecture"): namespace staygo::<folder>, CLI11 only in src/cli, no
+# src/cli in src/python, threads only in src/core; known exceptions listed in the script.
+add_test(NAME structure
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/structure_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(structure PROPERTIES TIMEOUT 60)
+
 # scripts/sitl/fly-sitl.sh (the real-autopilot check, not run in CI) against the emulator.
 add_test(NAME sitl_script_against_the_emulator
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sitl_script_test.sh $<TARGET_FILE:staygo>)

@@ -15,7 +15,7 @@
 #include "sim/mission_log.hpp"
 #include "sim/mission_setup.hpp"
 
-namespace staygo::storage {
+namespace staygo::advisor {
 
 namespace {
 
@@ -26,9 +26,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 struct Advisor::Impl {
-  explicit Impl(Store s) : store(std::move(s)) {}
+  explicit Impl(storage::Store s) : store(std::move(s)) {}
 
-  Store store;
+  storage::Store store;
   // Exactly one of the two is made by replay(): the simulator's own policy objects.
   std::unique_ptr<policies::LearnedPolicy> learned;
   std::unique_ptr<policies::AdaptivePolicy> adaptive;
@@ -63,7 +63,7 @@ struct Advisor::Impl {
   Status replay();
   Status begin(const mission::Plan& p, std::string fp, int day, std::uint64_t stream,
                double start_clock_s, double proc_s);
-  Expected<MissionSummary> close(MissionRecord record);
+  Expected<MissionSummary> close(storage::MissionRecord record);
   std::string where() const { return store.path(); }
 };
 
@@ -94,7 +94,7 @@ class StorePolicy final : public policies::Policy {
 
   policies::MissionReport end_mission(const policies::MissionOutcome& outcome) override {
     if (impl_->open && impl_->adapter_status) {
-      MissionRecord record;
+      storage::MissionRecord record;
       record.end_clock_s = outcome.start_clock_s + outcome.mission_time_s;
       record.visits.assign(outcome.visits.begin(), outcome.visits.end());
       auto closed = impl_->close(std::move(record));
@@ -190,7 +190,7 @@ Status Advisor::Impl::begin(const mission::Plan& p, std::string fp, int day, std
   return Ok{};
 }
 
-Expected<MissionSummary> Advisor::Impl::close(MissionRecord record) {
+Expected<MissionSummary> Advisor::Impl::close(storage::MissionRecord record) {
   record.plan_name = plan.name;
   record.fingerprint = plan_fingerprint;
   record.day = context.day;
@@ -230,8 +230,8 @@ Advisor::Advisor(Advisor&&) noexcept = default;
 Advisor& Advisor::operator=(Advisor&&) noexcept = default;
 Advisor::~Advisor() = default;
 
-Expected<Advisor> Advisor::open(const std::string& path, const OpenOptions& options) {
-  auto store = Store::open(path, options);
+Expected<Advisor> Advisor::open(const std::string& path, const storage::OpenOptions& options) {
+  auto store = storage::Store::open(path, options);
   if (!store) return store.error();
   // A store with problems (opened read-only) would replay missions it cannot vouch for.
   if (!store->problems().empty()) return Error{ErrorCode::invalid_input, store->problem_summary()};
@@ -241,7 +241,7 @@ Expected<Advisor> Advisor::open(const std::string& path, const OpenOptions& opti
   return Advisor(std::move(impl));
 }
 
-const Settings& Advisor::settings() const { return impl_->store.settings(); }
+const storage::Settings& Advisor::settings() const { return impl_->store.settings(); }
 const std::string& Advisor::path() const { return impl_->store.path(); }
 std::int64_t Advisor::mission_count() const { return impl_->missions; }
 const std::vector<std::string>& Advisor::warnings() const { return impl_->warnings; }
@@ -258,7 +258,9 @@ std::vector<learning::Entry> Advisor::experience() const {
   }
   return entries;
 }
-Expected<std::vector<MissionRecord>> Advisor::missions() const { return impl_->store.missions(); }
+Expected<std::vector<storage::MissionRecord>> Advisor::missions() const {
+  return impl_->store.missions();
+}
 
 Expected<MissionEstimates> Advisor::begin_mission(const sim::MissionSetup& setup,
                                                   double start_clock_s, std::optional<int> day,
@@ -352,7 +354,7 @@ Expected<MissionSummary> Advisor::end_mission(double end_clock_s) {
     return Error{ErrorCode::invalid_input,
                  fmt::format("only {} of the plan's {} POIs were recorded", s.visits.size(),
                              s.plan.poi_count())};
-  MissionRecord record;
+  storage::MissionRecord record;
   record.end_clock_s = end_clock_s;
   record.visits = s.visits;
   return s.close(std::move(record));
@@ -365,7 +367,7 @@ Expected<AbandonedSummary> Advisor::abandon_mission(const Error& why, double end
   if (!s.open)
     return Error{ErrorCode::invalid_input, "no mission begun: call begin_mission() first"};
   s.open = false;
-  AbandonedMission record;
+  storage::AbandonedMission record;
   record.plan_name = s.plan.name;
   record.fingerprint = s.plan_fingerprint;
   record.day = s.context.day;
@@ -393,7 +395,7 @@ Expected<AbandonedSummary> Advisor::abandon_mission(const Error& why, double end
   return AbandonedSummary{*id, record.day, record.visits.size(), record.code};
 }
 
-Expected<std::vector<AbandonedMission>> Advisor::abandoned_missions() const {
+Expected<std::vector<storage::AbandonedMission>> Advisor::abandoned_missions() const {
   return impl_->store.abandoned_missions();
 }
 
@@ -417,7 +419,7 @@ Expected<MissionSummary> Advisor::record_log(const sim::MissionLog& log, const m
   // The policy sees the log's results as it would have in flight (the adaptive policy learns
   // from them).
   for (const auto& visit : log.visits) s.active().observe(visit);
-  MissionRecord record;
+  storage::MissionRecord record;
   record.end_clock_s = log.end_clock_s;
   record.visits = log.visits;
   auto closed = s.close(std::move(record));
@@ -430,4 +432,4 @@ Expected<MissionSummary> Advisor::record_log(const sim::MissionLog& log, const m
 policies::Policy& Advisor::policy() { return *impl_->adapter; }
 Status Advisor::policy_status() const { return impl_->adapter_status; }
 
-}  // namespace staygo::storage
+}  // namespace staygo::advisor

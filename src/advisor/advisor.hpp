@@ -6,7 +6,7 @@
 // stored mission through it (begin_mission, end_mission), so the memory, the estimator and the
 // reset detector are the simulator's code, not a second implementation.
 //
-//   auto advisor = storage::Advisor::open("exp.db");          // or OpenOptions{...}
+//   auto advisor = advisor::Advisor::open("exp.db");          // or storage::OpenOptions{...}
 //   auto estimates = advisor->begin_mission(setup, start_clock_s);
 //   for each POI:  auto advice = advisor->decide(poi, clock_s);   // stay or go
 //                  advisor->record_visit(poi, clock_s, decision, event);
@@ -39,7 +39,7 @@ namespace staygo::learning {
 struct Entry;
 }
 
-namespace staygo::storage {
+namespace staygo::advisor {
 
 // p̂ and the decision for one POI at one hour of the mission's context.
 struct Estimate {
@@ -85,20 +85,20 @@ struct AbandonedSummary {
 class Advisor {
  public:
   // Opens (or creates) the store and replays its missions. Errors name the file.
-  static Expected<Advisor> open(const std::string& path, const OpenOptions& options = {});
+  static Expected<Advisor> open(const std::string& path, const storage::OpenOptions& options = {});
 
   Advisor(Advisor&&) noexcept;
   Advisor& operator=(Advisor&&) noexcept;
   ~Advisor();
 
-  const Settings& settings() const;
+  const storage::Settings& settings() const;
   const std::string& path() const;
   std::int64_t mission_count() const;
   // Replay notes, e.g. a stored reset flag the detector no longer agrees with.
   const std::vector<std::string>& warnings() const;
   // The experience memory as it stands, oldest first.
   std::vector<learning::Entry> experience() const;
-  Expected<std::vector<MissionRecord>> missions() const;
+  Expected<std::vector<storage::MissionRecord>> missions() const;
 
   // Fits the estimator for the mission (the setup's plan, start clock) and returns p̂ and the
   // decision for every POI and context hour. day: default the day after the last stored
@@ -125,7 +125,7 @@ class Advisor {
   // begun (the adaptive policy has already seen its results in flight). A failed write is the
   // error; the mission is closed either way.
   Expected<AbandonedSummary> abandon_mission(const Error& why, double end_clock_s);
-  Expected<std::vector<AbandonedMission>> abandoned_missions() const;
+  Expected<std::vector<storage::AbandonedMission>> abandoned_missions() const;
 
   // A whole mission log (staygo record): checked against the plan and the store, then closed
   // as end_mission does. `source` names the log in errors.
@@ -146,4 +146,4 @@ class Advisor {
   std::unique_ptr<Impl> impl_;  // stable address: policy() refers to it across moves
 };
 
-}  // namespace staygo::storage
+}  // namespace staygo::advisor

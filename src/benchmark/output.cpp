@@ -115,7 +115,7 @@ std::string panels_script(const std::string& name, const std::vector<std::string
                         k ? ", \\\n     " : "", colours[k], quoted(series_titles[k]));
   }
   body += "\nunset multiplot\n";
-  return experiments::figure_images_script(
+  return report::figure_images_script(
       fmt::format("# {}\n# Written by staygo bench; restyle and run `gnuplot {}.gp` in this "
                   "folder.\n",
                   name, name),
@@ -134,9 +134,9 @@ std::pair<double, double> range_from_zero(const std::vector<double>& values) {
   return {lo, hi};
 }
 
-using experiments::write_file;
+using report::write_file;
 
-using experiments::run_gnuplot;
+using report::run_gnuplot;
 
 // Policies of one world ranked by their mean per-mission RI over every scenario.
 struct Ranked {

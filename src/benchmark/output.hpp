@@ -34,7 +34,7 @@ std::string bench_report(const BenchResult& result, const nlohmann::json& metric
 struct BenchOutputOptions {
   std::string out_dir = "bench";
   bool figures = true;  // off: bench.csv and bench.json only
-  bool png = false;     // on: each figure also as a PNG (experiments::image_extensions)
+  bool png = false;     // on: each figure also as a PNG (report::image_extensions)
   std::string command;  // for the report
   int jobs = 1;         // gnuplot processes at once
 };

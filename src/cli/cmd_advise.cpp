@@ -60,7 +60,7 @@ int run_advise(const AdviseOptions& o) {
         !ok)
       return input_error("--policy: " + ok.error().message);
   }
-  auto advisor = storage::Advisor::open(exists ? o.db : ":memory:", open);
+  auto advisor = advisor::Advisor::open(exists ? o.db : ":memory:", open);
   if (!advisor) return store_error(advisor.error());
   if (!o.policy.empty() && advisor->settings().policy != open.settings_for_new.policy)
     return input_error(fmt::format("--policy {}: {} was created with the {} policy", o.policy, o.db,

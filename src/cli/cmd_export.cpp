@@ -22,7 +22,7 @@ struct ExportOptions {
 int run_export(const ExportOptions& o) {
   storage::OpenOptions options;
   options.mode = storage::OpenMode::read_only;
-  auto advisor = storage::Advisor::open(o.db, options);
+  auto advisor = advisor::Advisor::open(o.db, options);
   if (!advisor) return store_error(advisor.error());
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   const auto entries = advisor->experience();

@@ -91,7 +91,7 @@ int parse_processing(const FlyOptions& o, const world::World& w, ProcessingSpec&
 // The decider: the store's advisor with --db (its mission begun for this day), else a fresh
 // policy (learned: no experience).
 struct Deciders {
-  std::optional<storage::Advisor> advisor;
+  std::optional<advisor::Advisor> advisor;
   std::unique_ptr<policies::Policy> own;
   int day = 0;
   std::uint64_t stream = 0;

@@ -37,7 +37,7 @@ int run_record(const RecordOptions& o) {
         fmt::format("{}:2: the log was flown on plan '{}' (fingerprint {}), not on --plan {} ({})",
                     o.log, log->plan_name, log->fingerprint, o.plan, plan->fingerprint()));
   }
-  auto advisor = storage::Advisor::open(o.db);
+  auto advisor = advisor::Advisor::open(o.db);
   if (!advisor) return store_error(advisor.error());
   for (const auto& w : advisor->warnings()) fmt::print(stderr, "staygo: warning: {}\n", w);
   auto summary = advisor->record_log(*log, *plan, o.log);

@@ -95,14 +95,14 @@ int run_reproduce(const ReproduceOptions& o) {
     request.on_progress = [&](const experiments::Progress& p) { bar.update(p); };
   // Each experiment's figure is drawn and its CSV written as soon as its runs are flown, beside
   // the others.
-  experiments::ReportWriter writer({o.out_dir, !o.no_figures, o.png});
+  report::ReportWriter writer({o.out_dir, !o.no_figures, o.png});
   request.on_experiment_flown = [&](const experiments::Reproduction& partial, std::size_t e) {
     writer.experiment_flown(partial, e);
   };
   auto result = experiments::reproduce(request);
   bar.finish();
   if (!result) return input_error(result.error().message);
-  const auto summary = experiments::summarize(*result);
+  const auto summary = report::summarize(*result);
   auto written = writer.finish(*result, summary);
   if (!written) {
     fmt::print(stderr, "staygo: {}\n", written.error().message);

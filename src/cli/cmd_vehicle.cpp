@@ -13,8 +13,8 @@
 #include "cli/command.hpp"
 #include "cli/option_checks.hpp"
 #include "core/text.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "flight/params.hpp"
-#include "flight/vehicle_params.hpp"
 #include "mavlink/transport.hpp"
 #include "vehicle/emulator.hpp"
 

@@ -55,7 +55,7 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
   if (ready) {
     if (auto ok = ready(); !ok) return ok.error();
   }
-  std::optional<storage::Advisor> advisor;
+  std::optional<advisor::Advisor> advisor;
   int first_day = 0;
   if (!o.db_file.empty()) {
     // The campaign continues the store's: its missions are the days already flown.

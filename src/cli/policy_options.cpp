@@ -75,7 +75,7 @@ storage::Settings new_store_settings(const PolicyOptions& o) {
   return settings;
 }
 
-Expected<storage::Advisor> open_store_advisor(const std::string& path,
+Expected<advisor::Advisor> open_store_advisor(const std::string& path,
                                               const PolicyOptions& options) {
   using policies::PolicyKind;
   if (options.policy() != PolicyKind::learned && options.policy() != PolicyKind::adaptive)
@@ -87,7 +87,7 @@ Expected<storage::Advisor> open_store_advisor(const std::string& path,
   }
   storage::OpenOptions open;
   open.settings_for_new = new_store_settings(options);
-  auto opened = storage::Advisor::open(path, open);
+  auto opened = advisor::Advisor::open(path, open);
   if (!opened) return opened.error();
   if (opened->settings().policy != options.policy())
     return Error{ErrorCode::invalid_input,

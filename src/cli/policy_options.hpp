@@ -45,7 +45,7 @@ storage::Settings new_store_settings(const PolicyOptions& options);
 
 // Opens (or creates) a store for --policy learned or adaptive; an existing store keeps the policy
 // it was created with, and a different --policy is refused.
-Expected<storage::Advisor> open_store_advisor(const std::string& path,
+Expected<advisor::Advisor> open_store_advisor(const std::string& path,
                                               const PolicyOptions& options);
 Expected<std::unique_ptr<policies::Policy>> make_policy(const PolicyOptions& options,
                                                         const world::World& world);

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "flight/vehicle_params.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "vehicle/emulated_link.hpp"
 
 namespace staygo::cli {

@@ -25,7 +25,7 @@ namespace {
 
 // The mission ends without being stored whole: with an advisor it is recorded as an abandoned
 // mission (its code, reason and results so far; not learned from), and the line says so.
-Expected<RecordedFlight> failed(storage::Advisor* advisor, const Logger& log, const Error& error,
+Expected<RecordedFlight> failed(advisor::Advisor* advisor, const Logger& log, const Error& error,
                                 const std::string& what, double stopped_clock_s) {
   const std::string prefix = what.empty() ? std::string() : what + ": ";
   if (!advisor) {

@@ -22,26 +22,26 @@ namespace staygo::executor {
 // fly_and_record. A failure cannot travel through policies::Policy, so it is kept: status().
 class AdvisorPolicy final : public policies::Policy {
  public:
-  explicit AdvisorPolicy(storage::Advisor& advisor) : advisor_(advisor) {}
+  explicit AdvisorPolicy(advisor::Advisor& advisor) : advisor_(advisor) {}
   std::string name() const override { return advisor_.policy().name(); }
   policies::Decision decide(const policies::VisitContext& visit) override;
   void observe(const policies::VisitOutcome& visit) override;
   const Status& status() const { return status_; }
 
  private:
-  storage::Advisor& advisor_;
+  advisor::Advisor& advisor_;
   Status status_ = Ok{};
 };
 
 struct RecordedFlight {
   sim::MissionResult result;
-  std::optional<storage::MissionSummary> summary;  // with an advisor: the stored mission
+  std::optional<advisor::MissionSummary> summary;  // with an advisor: the stored mission
 };
 
 // Who decides: the advisor, its mission already begun (Advisor::begin_mission) for this
 // request's setup, day and stream; or, without one, `own` (told end_mission after landing).
 struct Decider {
-  storage::Advisor* advisor = nullptr;
+  advisor::Advisor* advisor = nullptr;
   policies::Policy* own = nullptr;
 };
 

@@ -12,9 +12,9 @@
 
 #include "core/expected.hpp"
 #include "executor/vehicle_link.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
-#include "flight/vehicle_params.hpp"
 
 namespace staygo::executor {
 

@@ -10,8 +10,8 @@
 
 #include "core/input_file.hpp"
 #include "core/text.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "flight/flight_model.hpp"
-#include "flight/vehicle_params.hpp"
 
 namespace staygo::flight {
 namespace {

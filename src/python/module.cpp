@@ -544,8 +544,8 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
     py::gil_scoped_release release;
     result = experiments::reproduce(request);
     if (result) {
-      summary = experiments::summarize(*result);
-      if (!out.empty()) written = experiments::write_report(*result, summary, {out, figures, png});
+      summary = report::summarize(*result);
+      if (!out.empty()) written = report::write_report(*result, summary, {out, figures, png});
     }
   }
   if (!result) raise_error(result.error());
@@ -603,10 +603,10 @@ py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>
 // ---- the onboard advisor ---------------------------------------------------------------------
 
 struct PyAdvisor {
-  std::optional<storage::Advisor> advisor;
+  std::optional<advisor::Advisor> advisor;
   std::optional<cli::ResolvedSetup> setup;  // of the mission begun
 
-  storage::Advisor& get() {
+  advisor::Advisor& get() {
     if (!advisor) throw py::value_error("the advisor is closed");
     return *advisor;
   }
@@ -618,7 +618,7 @@ std::unique_ptr<PyAdvisor> advisor_open(const std::string& path, const py::dict&
   o.add_to(app, policies::PolicyKind::learned);
   apply_options(app, options, "Advisor.open");
   auto out = std::make_unique<PyAdvisor>();
-  Expected<storage::Advisor> opened = Error{ErrorCode::invalid_input, ""};
+  Expected<advisor::Advisor> opened = Error{ErrorCode::invalid_input, ""};
   {
     py::gil_scoped_release release;
     opened = cli::open_store_advisor(path, o);
@@ -655,7 +655,7 @@ py::dict advisor_begin(PyAdvisor& a, const py::object& start, const std::optiona
                                            "p"_a = doubles(p), "decision"_a = decision));
 }
 
-py::dict advice_dict(const storage::Advice& a) {
+py::dict advice_dict(const advisor::Advice& a) {
   return py::dict("decision"_a = std::string(policies::to_string(a.decision)), "hour"_a = a.hour,
                   "p"_a = a.p, "gain_s"_a = a.gain_s, "penalty_s"_a = a.penalty_s,
                   "expected_gain_s"_a = a.expected_gain_s);
@@ -884,7 +884,7 @@ PYBIND11_MODULE(_staygo, m) {
       .def(
           "end_mission",
           [](PyAdvisor& a, double end_clock_s) {
-            Expected<storage::MissionSummary> s = Error{ErrorCode::invalid_input, ""};
+            Expected<advisor::MissionSummary> s = Error{ErrorCode::invalid_input, ""};
             {
               py::gil_scoped_release release;
               s = a.get().end_mission(end_clock_s);

@@ -20,7 +20,7 @@
 #include "core/output_file.hpp"
 #include "report/report_rows.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 
 // Declared in report.hpp: the benchmark's output uses it too. Every output goes through core's
 // write_output_file: a failure names the file, and nothing half-written is left under its name.
@@ -253,7 +253,7 @@ bool FigureDrawer::drawn(std::size_t experiment) {
   return figures_by_experiment_.count(experiment) > 0;
 }
 
-void FigureDrawer::draw(const Reproduction& partial, std::size_t experiment) {
+void FigureDrawer::draw(const experiments::Reproduction& partial, std::size_t experiment) {
   // The figure's text is formed outside the lock (it reads only this experiment's runs).
   const FigureData f = figure_data(partial, experiment);
   const std::string dat = figure_dat(f);
@@ -330,7 +330,8 @@ Status ReportWriter::make_out_folder() {
   return *out_folder_;
 }
 
-void ReportWriter::start_csv(const Reproduction& r, std::size_t experiment, bool format_here) {
+void ReportWriter::start_csv(const experiments::Reproduction& r, std::size_t experiment,
+                             bool format_here) {
   auto csv = std::make_unique<Csv>();
   csv->path = out_ / (r.experiments.at(experiment).id + ".csv");
   if (make_out_folder()) {
@@ -349,14 +350,15 @@ void ReportWriter::start_csv(const Reproduction& r, std::size_t experiment, bool
   csv_.try_emplace(experiment, std::move(csv));
 }
 
-void ReportWriter::experiment_flown(const Reproduction& partial, std::size_t experiment) {
+void ReportWriter::experiment_flown(const experiments::Reproduction& partial,
+                                    std::size_t experiment) {
   // The figure first: gnuplot draws it while the CSV is formed.
   if (drawer_) drawer_->draw(partial, experiment);
   start_csv(partial, experiment, true);
 }
 
-Expected<std::vector<std::string>> ReportWriter::finish(const Reproduction& reproduction,
-                                                        const nlohmann::json& summary) {
+Expected<std::vector<std::string>> ReportWriter::finish(
+    const experiments::Reproduction& reproduction, const nlohmann::json& summary) {
   if (auto made = make_out_folder(); !made) return made.error();
   // The figures not drawn yet go to gnuplot first; it draws beside the CSV formatting (both
   // are pure functions of the reproduction, so the files do not depend on their timing).
@@ -407,11 +409,11 @@ Expected<std::vector<std::string>> ReportWriter::finish(const Reproduction& repr
   return written;
 }
 
-Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
+Expected<std::vector<std::string>> write_report(const experiments::Reproduction& reproduction,
                                                 const nlohmann::json& summary,
                                                 const ReportOptions& options) {
   ReportWriter writer(options);
   return writer.finish(reproduction, summary);
 }
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

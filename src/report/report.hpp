@@ -14,7 +14,7 @@
 #include "core/expected.hpp"
 #include "experiments/reproduce.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 
 class FigureDrawer;
 
@@ -88,7 +88,7 @@ class FigureDrawer {
  public:
   FigureDrawer(const std::string& out_dir, bool png);
   // `partial` must hold every run experiment e shows (the others may still be flying).
-  void draw(const Reproduction& partial, std::size_t experiment);
+  void draw(const experiments::Reproduction& partial, std::size_t experiment);
   bool drawn(std::size_t experiment);
   // Waits for gnuplot: each figure's name, its files (.dat, .gp; then its images) and images.
   struct Figure {
@@ -123,16 +123,16 @@ class ReportWriter {
   ReportWriter& operator=(const ReportWriter&) = delete;
   // Safe to call from any thread, once per experiment, in any order; `partial` must hold
   // every run experiment e shows.
-  void experiment_flown(const Reproduction& partial, std::size_t experiment);
+  void experiment_flown(const experiments::Reproduction& partial, std::size_t experiment);
   // The experiments not handed over yet, summary.json, and (with figures) report.md and, once
   // gnuplot has drawn, report.html. Files written, in write_report's order; the first failure
   // in that order is the error.
-  Expected<std::vector<std::string>> finish(const Reproduction& reproduction,
+  Expected<std::vector<std::string>> finish(const experiments::Reproduction& reproduction,
                                             const nlohmann::json& summary);
 
  private:
   struct Csv;
-  void start_csv(const Reproduction& r, std::size_t experiment, bool format_here);
+  void start_csv(const experiments::Reproduction& r, std::size_t experiment, bool format_here);
   Status make_out_folder();
 
   ReportOptions options_;
@@ -144,8 +144,8 @@ class ReportWriter {
 };
 
 // Files written, in order, for the caller to list: a ReportWriter given nothing before finish().
-Expected<std::vector<std::string>> write_report(const Reproduction& reproduction,
+Expected<std::vector<std::string>> write_report(const experiments::Reproduction& reproduction,
                                                 const nlohmann::json& summary,
                                                 const ReportOptions& options);
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

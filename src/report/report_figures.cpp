@@ -10,7 +10,7 @@
 #include "report/report_rows.hpp"
 #include "report/summary.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 
 namespace {
 
@@ -26,20 +26,22 @@ bool split_memory_label(const std::string& label, std::string* memory, std::stri
   return !memory->empty();
 }
 
-std::string regressor_of(const SetupConfig& s) {
+std::string regressor_of(const experiments::SetupConfig& s) {
   return std::string(learning::to_string(s.learning.regressor));
 }
-std::string memory_of(const SetupConfig& s) { return policies::memory_text(s.learning.memory); }
-std::string reset_of(const SetupConfig& s) {
+std::string memory_of(const experiments::SetupConfig& s) {
+  return policies::memory_text(s.learning.memory);
+}
+std::string reset_of(const experiments::SetupConfig& s) {
   return std::string(learning::to_string(s.learning.reset));
 }
 
-std::string chosen_label(const SetupConfig& s) {
+std::string chosen_label(const experiments::SetupConfig& s) {
   return fmt::format("{}-H{}{}", regressor_of(s), memory_of(s),
                      reset_of(s) == "none" ? "" : "-" + reset_of(s));
 }
 
-std::string series_title(const std::string& label, const SetupConfig& s) {
+std::string series_title(const std::string& label, const experiments::SetupConfig& s) {
   if (label == "learned") {
     return fmt::format("learned (H = {}{}, {})", memory_of(s) == "inf" ? "∞" : memory_of(s),
                        reset_of(s) == "none" ? "" : " " + reset_of(s), regressor_of(s));
@@ -62,7 +64,8 @@ std::string series_title(const std::string& label, const SetupConfig& s) {
 
 // One colour per configuration, the same in every figure; the chosen learned configuration is
 // red wherever it appears (E1/E2 as H = 12 reset1, E3 as the tree, E4/E5 as "learned").
-std::string series_colour(const std::string& label, const SetupConfig& s, std::size_t index) {
+std::string series_colour(const std::string& label, const experiments::SetupConfig& s,
+                          std::size_t index) {
   if (label == "learned" || label == chosen_label(s) || label == regressor_of(s)) return "#d62728";
   static const std::vector<std::pair<std::string, std::string>> fixed = {
       {"wait", "#00008b"},     {"go", "#228b22"},   {"random", "#b8860b"}, {"oracle", "#000000"},
@@ -98,7 +101,7 @@ std::string panels_text(const std::vector<std::string>& scenarios) {
 }
 
 // The oracle's mean mission time per day, over the traces of a run.
-std::vector<double> mean_oracle_by_day(const Run& run) {
+std::vector<double> mean_oracle_by_day(const experiments::Run& run) {
   std::vector<double> mean;
   for (const auto& trace : run.by_trace) {
     if (mean.size() < trace.size()) mean.resize(trace.size(), 0.0);
@@ -119,7 +122,7 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
-FigureData figure_data(const Reproduction& r, std::size_t experiment) {
+FigureData figure_data(const experiments::Reproduction& r, std::size_t experiment) {
   const auto& def = r.experiments.at(experiment);
   const auto& cells = r.cells.at(experiment);
   const bool versus_proc = def.id == "E5" || def.proc_times_s.size() > 1;
@@ -132,7 +135,8 @@ FigureData figure_data(const Reproduction& r, std::size_t experiment) {
     const auto& label = def.policies[i].label;
     f.series.push_back({label, series_title(label, r.setup), series_colour(label, r.setup, i)});
   }
-  auto cell_run = [&](const std::string& policy, const std::string& sc, double proc) -> const Run* {
+  auto cell_run = [&](const std::string& policy, const std::string& sc,
+                      double proc) -> const experiments::Run* {
     for (const auto& c : cells) {
       if (c.policy == policy && c.scenario == sc && (proc < 0 || c.proc_s == proc))
         return &r.runs[c.run];
@@ -151,9 +155,9 @@ FigureData figure_data(const Reproduction& r, std::size_t experiment) {
       auto& panel = f.y.emplace_back();
       for (double proc : f.x) {
         auto& point = panel.emplace_back();
-        const Run* any = nullptr;
+        const experiments::Run* any = nullptr;
         for (const auto& p : def.policies) {
-          const Run* run = cell_run(p.label, sc, proc);
+          const experiments::Run* run = cell_run(p.label, sc, proc);
           if (run && !any) any = run;
           point.push_back(run ? mean_over_days(mean_time_by_day(*run), first, last) / 60.0 : kNaN);
         }
@@ -179,7 +183,7 @@ FigureData figure_data(const Reproduction& r, std::size_t experiment) {
   for (const auto& sc : f.scenarios) {
     auto& panel = by_series.emplace_back();
     for (const auto& s : f.series) {
-      const Run* run = cell_run(s.label, sc, proc);
+      const experiments::Run* run = cell_run(s.label, sc, proc);
       panel.push_back(run ? mean_ri_by_day(*run) : std::vector<double>{});
       days = std::max(days, panel.back().size());
     }
@@ -321,4 +325,4 @@ std::vector<std::string> image_extensions(bool png) {
   return {".svg"};
 }
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

@@ -11,7 +11,7 @@
 #include "core/text.hpp"
 #include "report/summary.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 
 bool agrees(double ours, double paper, double absolute_tolerance) {
   if (!std::isfinite(ours)) return false;
@@ -375,4 +375,4 @@ std::vector<PaperComparison> compare_with_paper(const nlohmann::json& summary) {
           adaptation_row(summary)};
 }
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

@@ -10,7 +10,7 @@
 
 #include "experiments/reproduce.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 
 // A number agrees with the paper's when within this factor of it, or this close in absolute
 // terms (small RIs are dominated by a few decisions, so a factor alone would be too strict).
@@ -35,7 +35,7 @@ std::string verdict_rule();
 std::vector<PaperComparison> compare_with_paper(const nlohmann::json& summary);
 
 // The tidy CSV of one experiment (index into reproduction.experiments).
-std::string experiment_csv(const Reproduction& r, std::size_t experiment);
+std::string experiment_csv(const experiments::Reproduction& r, std::size_t experiment);
 
 // One curve of a figure.
 struct Series {
@@ -57,7 +57,7 @@ struct FigureData {
   int change_day = -1;                              // a dashed line there, if >= 0
 };
 
-FigureData figure_data(const Reproduction& r, std::size_t experiment);
+FigureData figure_data(const experiments::Reproduction& r, std::size_t experiment);
 // The .dat text: one gnuplot data block per scenario (blocks separated by two blank lines).
 std::string figure_dat(const FigureData& f);
 // The .gp script, reading `<name>.dat` and writing `<name>.svg` (and `<name>.png` before it when
@@ -65,16 +65,16 @@ std::string figure_dat(const FigureData& f);
 std::string figure_script(const FigureData& f, bool png);
 
 // The reproduction command a reader can run again.
-std::string reproduction_command(const Reproduction& r, const std::string& out_dir);
+std::string reproduction_command(const experiments::Reproduction& r, const std::string& out_dir);
 
 // report.md; figures are linked as figures/<name>.svg when `with_figures`.
-std::string report_markdown(const Reproduction& r, const nlohmann::json& summary,
+std::string report_markdown(const experiments::Reproduction& r, const nlohmann::json& summary,
                             const std::string& out_dir, bool with_figures);
 // report.html, self-contained: `svg_base64` maps a figure name to its SVG in base64.
-std::string report_html(const Reproduction& r, const nlohmann::json& summary,
+std::string report_html(const experiments::Reproduction& r, const nlohmann::json& summary,
                         const std::string& out_dir,
                         const std::map<std::string, std::string>& svg_base64);
 
 std::string base64(const std::string& bytes);
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

@@ -9,9 +9,9 @@
 #include "core/text.hpp"
 #include "report/report_rows.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 
-std::string experiment_csv(const Reproduction& r, std::size_t experiment) {
+std::string experiment_csv(const experiments::Reproduction& r, std::size_t experiment) {
   const auto& def = r.experiments.at(experiment);
   std::string out =
       "experiment,config,world,scenario,proc_time_s,trace,day,start_clock_s,mission_time_s,"
@@ -21,7 +21,7 @@ std::string experiment_csv(const Reproduction& r, std::size_t experiment) {
     for (const auto& trace : r.runs.at(c.run).by_trace) rows += trace.size();
   out.reserve(out.size() + rows * 128);  // a row is about 100 bytes
   for (const auto& c : r.cells.at(experiment)) {
-    const Run& run = r.runs.at(c.run);
+    const experiments::Run& run = r.runs.at(c.run);
     const char* world = run.changing_world ? "changing" : "stable";
     // The cell's columns once, then each row's (with fmt::format per row the CSVs were 15 % of
     // the reproduction's instructions, callgrind).
@@ -62,7 +62,7 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
-std::string reproduction_command(const Reproduction& r, const std::string& out_dir) {
+std::string reproduction_command(const experiments::Reproduction& r, const std::string& out_dir) {
   std::string cmd = "staygo reproduce --out " + out_dir;
   if (r.experiments.size() < 5) {
     std::vector<std::string> ids;
@@ -90,7 +90,7 @@ struct Block {
   std::string figure;                          // figure name
 };
 
-std::vector<Block> document(const Reproduction& r, const nlohmann::json& s,
+std::vector<Block> document(const experiments::Reproduction& r, const nlohmann::json& s,
                             const std::string& out_dir, bool with_figures) {
   std::vector<Block> doc;
   auto heading = [&](int level, std::string text) {
@@ -430,15 +430,15 @@ std::string render_html(const std::vector<Block>& doc,
 
 }  // namespace
 
-std::string report_markdown(const Reproduction& r, const nlohmann::json& summary,
+std::string report_markdown(const experiments::Reproduction& r, const nlohmann::json& summary,
                             const std::string& out_dir, bool with_figures) {
   return render_markdown(document(r, summary, out_dir, with_figures));
 }
 
-std::string report_html(const Reproduction& r, const nlohmann::json& summary,
+std::string report_html(const experiments::Reproduction& r, const nlohmann::json& summary,
                         const std::string& out_dir,
                         const std::map<std::string, std::string>& svg_base64) {
   return render_html(document(r, summary, out_dir, true), svg_base64);
 }
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

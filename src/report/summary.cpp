@@ -7,9 +7,9 @@
 #include <tuple>
 #include <utility>
 
-namespace staygo::experiments {
+namespace staygo::report {
 
-std::vector<double> mean_ri_by_day(const Run& run) {
+std::vector<double> mean_ri_by_day(const experiments::Run& run) {
   std::vector<double> mean;
   for (const auto& trace : run.by_trace) {
     if (mean.empty()) mean.assign(trace.size(), 0.0);
@@ -19,7 +19,7 @@ std::vector<double> mean_ri_by_day(const Run& run) {
   return mean;
 }
 
-std::vector<double> mean_time_by_day(const Run& run) {
+std::vector<double> mean_time_by_day(const experiments::Run& run) {
   std::vector<double> mean;
   for (const auto& trace : run.by_trace) {
     if (mean.empty()) mean.assign(trace.size(), 0.0);
@@ -53,7 +53,7 @@ std::pair<double, double> mean_and_se(const std::vector<double>& v) {
 }
 }  // namespace
 
-Convergence convergence(const Run& run, int last_day) {
+Convergence convergence(const experiments::Run& run, int last_day) {
   Convergence c;
   c.plateau_first_day = (last_day + 1) / 2;
   std::vector<double> per_trace;
@@ -79,8 +79,9 @@ Convergence convergence(const Run& run, int last_day) {
   return c;
 }
 
-const Run* find_run(const Reproduction& r, const std::string& id, const std::string& policy,
-                    const std::string& scenario, double proc_s) {
+const experiments::Run* find_run(const experiments::Reproduction& r, const std::string& id,
+                                 const std::string& policy, const std::string& scenario,
+                                 double proc_s) {
   for (std::size_t e = 0; e < r.experiments.size(); ++e) {
     if (r.experiments[e].id != id) continue;
     for (const auto& c : r.cells[e]) {
@@ -96,9 +97,10 @@ namespace {
 
 // A run the summary needs; a custom setup that lacks it (experiments.memories without
 // learning.memory, say) is told so instead of reading a null pointer.
-const Run& need(const Reproduction& r, const std::string& id, const std::string& policy,
-                const std::string& scenario, double proc_s = -1) {
-  const Run* run = find_run(r, id, policy, scenario, proc_s);
+const experiments::Run& need(const experiments::Reproduction& r, const std::string& id,
+                             const std::string& policy, const std::string& scenario,
+                             double proc_s = -1) {
+  const experiments::Run* run = find_run(r, id, policy, scenario, proc_s);
   if (!run) {
     throw std::runtime_error(fmt::format(
         "summary: {} has no run of '{}' in scenario {}{} (check experiments.memories and "
@@ -108,7 +110,7 @@ const Run& need(const Reproduction& r, const std::string& id, const std::string&
   return *run;
 }
 
-bool has(const Reproduction& r, const std::string& id) {
+bool has(const experiments::Reproduction& r, const std::string& id) {
   return std::any_of(r.experiments.begin(), r.experiments.end(),
                      [&](const auto& e) { return e.id == id; });
 }
@@ -147,7 +149,7 @@ namespace {
 
 // What every part of the summary reads.
 struct SummaryContext {
-  explicit SummaryContext(const Reproduction& reproduction)
+  explicit SummaryContext(const experiments::Reproduction& reproduction)
       : r(reproduction),
         setup(reproduction.setup),
         last_stable(reproduction.stable_days - 1),  // 30 in the paper setup
@@ -162,8 +164,8 @@ struct SummaryContext {
                        reset.empty() ? "" : "-" + reset);
   }
 
-  const Reproduction& r;
-  const SetupConfig& setup;
+  const experiments::Reproduction& r;
+  const experiments::SetupConfig& setup;
   int last_stable;
   const std::vector<std::string>& scenarios;
   std::string chosen_h;
@@ -173,8 +175,8 @@ struct SummaryContext {
 
 // E1: RI by memory size, convergence, the resets' false positive rate.
 void summarize_memories(const SummaryContext& c, nlohmann::json& s) {
-  const Reproduction& r = c.r;
-  const SetupConfig& setup = c.setup;
+  const experiments::Reproduction& r = c.r;
+  const experiments::SetupConfig& setup = c.setup;
   const int last_stable = c.last_stable;
   const auto& scenarios = c.scenarios;
   auto& by_memory = s["ri_tree_by_memory"];
@@ -190,7 +192,7 @@ void summarize_memories(const SummaryContext& c, nlohmann::json& s) {
     after12[memory_label(m)] = round_to(late / static_cast<double>(scenarios.size()), 4);
   }
   for (const auto& sc : scenarios) {
-    const Run& run = need(r, "E1", c.label(c.chosen_h, ""), sc);
+    const experiments::Run& run = need(r, "E1", c.label(c.chosen_h, ""), sc);
     // The noise-robust rule (convergence()), and the plain threshold rule beside it: the
     // first day after which the mean RI stays below convergence_ri_percent.
     const auto c = convergence(run, last_stable);
@@ -210,7 +212,7 @@ void summarize_memories(const SummaryContext& c, nlohmann::json& s) {
   for (const std::string reset : {"reset1", "reset2"}) {
     int resets = 0, days = 0;
     for (const auto& sc : scenarios) {
-      const Run* run = &need(r, "E1", c.label(c.chosen_h, reset), sc);
+      const experiments::Run* run = &need(r, "E1", c.label(c.chosen_h, reset), sc);
       for (const auto& trace : run->by_trace) {
         for (const auto& row : trace) {
           if (row.day < 1 || row.day > last_stable) continue;
@@ -227,7 +229,7 @@ void summarize_memories(const SummaryContext& c, nlohmann::json& s) {
 
 // E3: RI by probability estimator.
 void summarize_regressors(const SummaryContext& c, nlohmann::json& s) {
-  const Reproduction& r = c.r;
+  const experiments::Reproduction& r = c.r;
   const int last_stable = c.last_stable;
   const auto& scenarios = c.scenarios;
   for (const std::string reg : {"tree", "bayes", "linear"}) {
@@ -241,14 +243,14 @@ void summarize_regressors(const SummaryContext& c, nlohmann::json& s) {
 
 // E5: RI by policy and the learned policy's time gain against each static one.
 void summarize_policies(const SummaryContext& c, nlohmann::json& s) {
-  const Reproduction& r = c.r;
-  const SetupConfig& setup = c.setup;
+  const experiments::Reproduction& r = c.r;
+  const experiments::SetupConfig& setup = c.setup;
   const int last_stable = c.last_stable;
   const auto& scenarios = c.scenarios;
   for (const auto& sc : scenarios) {
     // The paper's four, and the adaptive policy beyond the paper where the run has it.
     for (const std::string p : {"wait", "go", "random", "learned", "adaptive"}) {
-      const Run* run = find_run(r, "E5", p, sc, c.proc);
+      const experiments::Run* run = find_run(r, "E5", p, sc, c.proc);
       if (run)
         s["policy_ri"][sc][p] = round_to(mean_over_days(mean_ri_by_day(*run), 12, last_stable), 4);
     }
@@ -279,7 +281,7 @@ void summarize_policies(const SummaryContext& c, nlohmann::json& s) {
 
 // E2: RI after the change, by memory.
 void summarize_adaptation(const SummaryContext& c, nlohmann::json& s) {
-  const Reproduction& r = c.r;
+  const experiments::Reproduction& r = c.r;
   const int first = std::max(0, r.change_day);
   const int last = r.changing_days - 1;
   for (std::size_t e = 0; e < r.experiments.size(); ++e) {
@@ -293,12 +295,13 @@ void summarize_adaptation(const SummaryContext& c, nlohmann::json& s) {
 
 // E4: RI by policy before and after the change.
 void summarize_changing_world(const SummaryContext& c, nlohmann::json& s) {
-  const Reproduction& r = c.r;
+  const experiments::Reproduction& r = c.r;
   const auto& scenarios = c.scenarios;
   const int last = r.changing_days - 1;
   for (const auto& sc : scenarios) {
     for (const std::string p : {"wait", "go", "random", "learned", "adaptive"}) {
-      const Run* run = p == "adaptive" ? find_run(r, "E4", p, sc) : &need(r, "E4", p, sc);
+      const experiments::Run* run =
+          p == "adaptive" ? find_run(r, "E4", p, sc) : &need(r, "E4", p, sc);
       if (run == nullptr) continue;
       const auto ri = mean_ri_by_day(*run);
       s["policy_ri_changing"][sc][p] = {
@@ -317,8 +320,8 @@ void summarize_changing_world(const SummaryContext& c, nlohmann::json& s) {
 
 // The setup the numbers come from, the seeds, and the run's size and wall time.
 void summarize_configuration(const SummaryContext& c, nlohmann::json& s) {
-  const Reproduction& r = c.r;
-  const SetupConfig& setup = c.setup;
+  const experiments::Reproduction& r = c.r;
+  const experiments::SetupConfig& setup = c.setup;
   s["paper"] = paper_values();
   auto& config = s["configuration"];
   config["source"] = setup.source;
@@ -353,7 +356,7 @@ void summarize_configuration(const SummaryContext& c, nlohmann::json& s) {
 
 }  // namespace
 
-nlohmann::json summarize(const Reproduction& r) {
+nlohmann::json summarize(const experiments::Reproduction& r) {
   const SummaryContext c(r);
   nlohmann::json s;
   if (has(r, "E1")) summarize_memories(c, s);
@@ -365,4 +368,4 @@ nlohmann::json summarize(const Reproduction& r) {
   return s;
 }
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

@@ -7,12 +7,12 @@
 
 #include "experiments/reproduce.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 
 // RI (%) of each day averaged over the traces.
-std::vector<double> mean_ri_by_day(const Run& run);
+std::vector<double> mean_ri_by_day(const experiments::Run& run);
 // Mission time (s) of each day averaged over the traces.
-std::vector<double> mean_time_by_day(const Run& run);
+std::vector<double> mean_time_by_day(const experiments::Run& run);
 // Average of a per-day series over days first..last (inclusive).
 double mean_over_days(const std::vector<double>& by_day, int first, int last);
 
@@ -29,14 +29,15 @@ struct Convergence {
   double plateau_se = 0;  // its standard error
   int plateau_first_day = 0;
 };
-Convergence convergence(const Run& run, int last_day);
+Convergence convergence(const experiments::Run& run, int last_day);
 inline constexpr double kConvergenceZ = 3.0;
 
 // The run of experiment `id` for (policy label, scenario, procT); nullptr if not reproduced.
-const Run* find_run(const Reproduction& r, const std::string& id, const std::string& policy,
-                    const std::string& scenario, double proc_s = -1);
+const experiments::Run* find_run(const experiments::Reproduction& r, const std::string& id,
+                                 const std::string& policy, const std::string& scenario,
+                                 double proc_s = -1);
 
 // summary.json: the paper-setup §7 results, ours and the paper's, plus configuration and timing.
-nlohmann::json summarize(const Reproduction& r);
+nlohmann::json summarize(const experiments::Reproduction& r);
 
-}  // namespace staygo::experiments
+}  // namespace staygo::report

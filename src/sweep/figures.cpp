@@ -41,7 +41,7 @@ std::string tics(const Axis& axis) {
 
 // The script of the figure's images, as run_gnuplot expects (report.hpp).
 std::string images_script(const std::string& name, const std::string& body, bool png) {
-  return experiments::figure_images_script(
+  return report::figure_images_script(
       fmt::format("# {}\n# Written by staygo sweep merge; restyle and run `gnuplot {}.gp` in "
                   "this folder.\n",
                   name, name),

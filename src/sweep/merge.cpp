@@ -114,7 +114,7 @@ Status write_figures(const fs::path& dir, const Grid& grid,
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < figures.size(); i = next++)
-      status[i] = experiments::run_gnuplot(dir, figures[i].name, png, &images[i], &files[i]);
+      status[i] = report::run_gnuplot(dir, figures[i].name, png, &images[i], &files[i]);
   };
   std::vector<std::thread> threads;
   for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(worker);

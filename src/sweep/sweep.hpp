@@ -174,7 +174,7 @@ std::vector<SweepFigure> sweep_figures(const Grid& grid,
 
 struct MergeOptions {
   bool figures = true;  // off: sweep.csv and sweep.json only (no gnuplot)
-  bool png = false;     // on: each figure also as a PNG (experiments::image_extensions)
+  bool png = false;     // on: each figure also as a PNG (report::image_extensions)
   int jobs = 1;         // gnuplot processes at once
 };
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "flight/vehicle_params.hpp"
+#include "flight/ardupilot_params.hpp"
 
 namespace staygo::mavlink {
 

@@ -25,10 +25,10 @@
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
-namespace staygo::storage {
+namespace staygo::advisor {
 namespace {
 
-using testing::fixtures::TempDir;
+using storage::testing::fixtures::TempDir;
 
 struct PaperSetup {
   mission::Plan plan = mission::paper_plan();
@@ -552,4 +552,4 @@ TEST(AdvisorApi, RefusesBadVisitsAndKeepsTheMissionOpen) {
 }
 
 }  // namespace
-}  // namespace staygo::storage
+}  // namespace staygo::advisor

@@ -24,13 +24,13 @@
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
-namespace staygo::storage {
+namespace staygo::advisor {
 namespace {
 
-using testing::fixtures::file_bytes;
-using testing::fixtures::Run;
-using testing::fixtures::staygo;
-using testing::fixtures::TempDir;
+using storage::testing::fixtures::file_bytes;
+using storage::testing::fixtures::Run;
+using storage::testing::fixtures::staygo;
+using storage::testing::fixtures::TempDir;
 
 // Mission logs of the paper plan, flown by Random (so there are goes and waits) on trace 1.
 class CliTest : public ::testing::Test {
@@ -291,4 +291,4 @@ TEST_F(CliTest, AdaptiveOptionsReachThePolicyAndTheStore) {
 }
 
 }  // namespace
-}  // namespace staygo::storage
+}  // namespace staygo::advisor

@@ -19,9 +19,9 @@
 
 #include "../core/read_only_folder.hpp"
 #include "fake_vehicle.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
-#include "flight/vehicle_params.hpp"
 #include "storage/store.hpp"
 
 namespace {

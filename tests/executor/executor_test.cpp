@@ -21,9 +21,9 @@
 #include "executor/recorded_flight.hpp"
 #include "executor/vehicle_params.hpp"
 #include "fake_vehicle.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/timings.hpp"
-#include "flight/vehicle_params.hpp"
 #include "policies/static_policies.hpp"
 #include "sim/simulator.hpp"
 #include "storage/store.hpp"
@@ -263,7 +263,7 @@ INSTANTIATE_TEST_SUITE_P(
 // learned policy to wait at POIs 1 and 3 and go at 2 and 4: the decisions ScriptedPolicy({wait,
 // go}) makes in the mode-change tests, now the store's advisor's own.
 void make_taught_store(const std::string& path, const sim::MissionSetup& setup) {
-  auto advisor = storage::Advisor::open(path);
+  auto advisor = advisor::Advisor::open(path);
   ASSERT_TRUE(advisor) << advisor.error().message;
   ASSERT_TRUE(advisor->begin_mission(setup, 8 * 3600.0, 0));
   for (int poi = 1; poi <= 4; ++poi)
@@ -275,7 +275,7 @@ void make_taught_store(const std::string& path, const sim::MissionSetup& setup) 
 std::vector<std::pair<double, Decision>> next_estimates(const std::string& path,
                                                         const sim::MissionSetup& setup) {
   std::vector<std::pair<double, Decision>> out;
-  auto advisor = storage::Advisor::open(path);
+  auto advisor = advisor::Advisor::open(path);
   if (!advisor) {
     ADD_FAILURE() << advisor.error().message;
     return out;
@@ -300,7 +300,7 @@ RecordedFly fly_with_store(SimulatedVehicle& vehicle, const sim::MissionSetup& s
                            LinkOptions link_options = {}, ExecutorOptions options = {}) {
   RecordedFly out;
   const Logger log = [&](const std::string& line) { out.lines.push_back(line); };
-  auto advisor = storage::Advisor::open(db);
+  auto advisor = advisor::Advisor::open(db);
   if (!advisor) {
     out.flown = advisor.error();
     return out;

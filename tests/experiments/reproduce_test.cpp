@@ -45,7 +45,7 @@ TEST(Reproduce, ResultsDoNotDependOnTheNumberOfThreads) {
       }
     }
   }
-  auto s1 = summarize(*one), s2 = summarize(*two);
+  auto s1 = report::summarize(*one), s2 = report::summarize(*two);
   s1.erase("wall_time_s");
   s2.erase("wall_time_s");
   EXPECT_EQ(s1.dump(), s2.dump());
@@ -55,25 +55,25 @@ TEST(Reproduce, SharedRunsAreComputedOnce) {
   auto r = reproduce(small_request(2));
   ASSERT_TRUE(r);
   // E3's tree and E1's H = 12 reset1 tree are one run; E5's learned at procT 10 is it too.
-  const experiments::Run* e1 = find_run(*r, "E1", "tree-H12-reset1", "out");
-  EXPECT_EQ(find_run(*r, "E3", "tree", "out"), e1);
-  EXPECT_EQ(find_run(*r, "E5", "learned", "out", 10.0), e1);
-  EXPECT_EQ(find_run(*r, "E4", "learned", "in-out"),
-            find_run(*r, "E2", "tree-H12-reset1", "in-out"));
+  const experiments::Run* e1 = report::find_run(*r, "E1", "tree-H12-reset1", "out");
+  EXPECT_EQ(report::find_run(*r, "E3", "tree", "out"), e1);
+  EXPECT_EQ(report::find_run(*r, "E5", "learned", "out", 10.0), e1);
+  EXPECT_EQ(report::find_run(*r, "E4", "learned", "in-out"),
+            report::find_run(*r, "E2", "tree-H12-reset1", "in-out"));
   // E1 7 + E2 7 + E3 2 new + E4 4 new (wait, go, random, adaptive) + E5 (6 procT x 5 policies
   // - 1 shared) per scenario.
   EXPECT_EQ(r->runs.size(), 3u * (7 + 7 + 2 + 4 + 29));
   // The adaptive policy flies E4 and E5 only, one run per scenario and procT.
-  EXPECT_NE(find_run(*r, "E4", "adaptive", "out"), nullptr);
-  EXPECT_NE(find_run(*r, "E5", "adaptive", "in-out", 10.0), nullptr);
-  EXPECT_EQ(find_run(*r, "E1", "adaptive", "out"), nullptr);
-  EXPECT_EQ(find_run(*r, "E3", "adaptive", "out"), nullptr);
+  EXPECT_NE(report::find_run(*r, "E4", "adaptive", "out"), nullptr);
+  EXPECT_NE(report::find_run(*r, "E5", "adaptive", "in-out", 10.0), nullptr);
+  EXPECT_EQ(report::find_run(*r, "E1", "adaptive", "out"), nullptr);
+  EXPECT_EQ(report::find_run(*r, "E3", "adaptive", "out"), nullptr);
 }
 
 TEST(Reproduce, RunsEqualAnIndependentCampaign) {
   auto r = reproduce(small_request(1));
   ASSERT_TRUE(r);
-  const experiments::Run* run = find_run(*r, "E2", "tree-H8", "out-in");
+  const experiments::Run* run = report::find_run(*r, "E2", "tree-H8", "out-in");
   ASSERT_NE(run, nullptr);
   // The same campaign flown directly from the modules.
   auto model = make_flight_model(paper_setup());
@@ -180,7 +180,7 @@ TEST(Reproduce, EveryRunOfTheOtherPoliciesEqualsItsCampaignFlownAlone) {
 TEST(Reproduce, TheAdaptiveRunOfE4EqualsAnIndependentCampaign) {
   auto r = reproduce(small_request(1));
   ASSERT_TRUE(r);
-  const experiments::Run* run = find_run(*r, "E4", "adaptive", "out");
+  const experiments::Run* run = report::find_run(*r, "E4", "adaptive", "out");
   ASSERT_NE(run, nullptr);
   auto model = make_flight_model(paper_setup());
   const sim::MissionSetup setup(mission::paper_plan(), **model, paper_setup().tasks);

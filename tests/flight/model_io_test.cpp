@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "core/text.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
 #include "flight/timings.hpp"
-#include "flight/vehicle_params.hpp"
 
 using namespace staygo::flight;
 

@@ -17,7 +17,7 @@
 #include "report/report_rows.hpp"
 #include "report/summary.hpp"
 
-namespace staygo::experiments {
+namespace staygo::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -46,11 +46,11 @@ sim::DayRow synthetic_row(std::size_t run, int trace, int day, int days) {
   return row;
 }
 
-Reproduction synthetic(const std::set<std::string>& only = {}) {
-  Reproduction r;
-  r.setup = paper_setup();
+experiments::Reproduction synthetic(const std::set<std::string>& only = {}) {
+  experiments::Reproduction r;
+  r.setup = experiments::paper_setup();
   r.setup.traces = kTraces;
-  auto defs = paper_experiments(r.setup);
+  auto defs = experiments::paper_experiments(r.setup);
   for (const auto& e : *defs) {
     if (only.empty() || only.count(e.id)) r.experiments.push_back(e);
   }
@@ -65,7 +65,7 @@ Reproduction synthetic(const std::set<std::string>& only = {}) {
     for (const auto& p : e.policies) {
       for (const auto& sc : r.scenario_names) {
         for (double proc : e.proc_times_s) {
-          Run run;
+          experiments::Run run;
           run.changing_world = e.changing_world;
           run.scenario = sc;
           run.proc_s = proc;
@@ -185,7 +185,7 @@ TEST(Report, FigureDataAreTheMeansOverTraces) {
         for (std::size_t i = 0; i < f.x.size(); ++i) {
           // Independent: average the DayRows of the matching cell directly.
           const auto& label = r.experiments[e].policies[k].label;
-          const Reproduction::Cell* cell = nullptr;
+          const experiments::Reproduction::Cell* cell = nullptr;
           for (const auto& c : r.cells[e]) {
             if (c.policy == label && c.scenario == r.scenario_names[s] &&
                 (e != 4 || c.proc_s == f.x[i])) {
@@ -586,4 +586,4 @@ TEST(Report, BatchNamesTheFigureGnuplotFailedOn) {
 }
 
 }  // namespace
-}  // namespace staygo::experiments
+}  // namespace staygo::report

@@ -9,8 +9,8 @@
 #include <memory>
 #include <optional>
 
+#include "flight/ardupilot_params.hpp"
 #include "flight/flight_model.hpp"
-#include "flight/vehicle_params.hpp"
 
 namespace staygo::mavlink {
 namespace {
