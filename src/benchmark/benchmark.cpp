@@ -106,7 +106,7 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
     worlds.push_back(w->extended(request.days));
   }
 
-  std::vector<const policies::RegisteredPolicy*> kinds;
+  std::vector<const policies::PolicyDescriptor*> kinds;
   if (request.policies.empty()) {
     for (const auto& p : policies::registered_policies())
       if (p.benchmarked) kinds.push_back(&p);
@@ -175,7 +175,7 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
       const auto k = task % trace_count;
       const world::World& w = worlds[cell.world];
       try {
-        const auto policy = kinds[cell.policy]->make({&w, setup.learning.seed});
+        const auto policy = kinds[cell.policy]->make_default({&w, setup.learning.seed});
         sim::CampaignRequest campaign;
         campaign.start_clock_s = cell.start_clock_s;
         campaign.trace_index = static_cast<int>(k);

@@ -46,10 +46,9 @@ Status check_store_settings(const PolicyOptions& o, const storage::Settings& sto
                             const std::string& db) {
   const auto& schema = policies::policy_settings();
   const auto from_store = as_policy_settings(stored);
-  // The settings of the store's policy: the learner's, or the adaptive policy's.
-  const auto& relevant = stored.policy == policies::PolicyKind::adaptive
-                             ? policies::adaptive_settings().names()
-                             : policies::learner_settings().names();
+  // The settings of the store's policy (its descriptor's): the learner's, or the adaptive
+  // policy's.
+  const auto relevant = policies::descriptor(stored.policy).setting_names();
   std::string differing;
   for (const auto& name : relevant) {
     if (!o.given(name)) continue;

@@ -306,3 +306,22 @@ MissionReport AdaptivePolicy::end_mission(const MissionOutcome& /*outcome*/) {
 }
 
 }  // namespace staygo::policies
+
+namespace staygo::policies {
+
+const PolicyDescriptor& adaptive_descriptor() {
+  static const PolicyDescriptor d{
+      PolicyKind::adaptive,
+      "adaptive",
+      "learns during the mission, detects change (issue 10)",
+      /*learns=*/true,
+      /*benchmarked=*/true,
+      [] { return settings::nest(adaptive_settings(), &PolicySettings::adaptive); },
+      [](const PolicySettings& s, const PolicyEnvironment&) -> Expected<std::unique_ptr<Policy>> {
+        if (auto ok = check(s.adaptive); !ok) return ok.error();
+        return std::unique_ptr<Policy>(std::make_unique<AdaptivePolicy>(s.adaptive));
+      }};
+  return d;
+}
+
+}  // namespace staygo::policies

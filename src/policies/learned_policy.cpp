@@ -109,3 +109,23 @@ MissionReport LearnedPolicy::end_mission(const MissionOutcome& outcome) {
 }
 
 }  // namespace staygo::policies
+
+namespace staygo::policies {
+
+const PolicyDescriptor& learned_descriptor() {
+  static const PolicyDescriptor d{
+      PolicyKind::learned,
+      "learned",
+      "the paper's learned policy: tree, H = 12, reset1",
+      /*learns=*/true,
+      /*benchmarked=*/true,
+      [] { return settings::nest(learner_settings(), &PolicySettings::learner); },
+      [](const PolicySettings& s, const PolicyEnvironment&) -> Expected<std::unique_ptr<Policy>> {
+        auto made = LearnedPolicy::make(s.learner);
+        if (!made) return made.error();
+        return std::unique_ptr<Policy>(std::move(*made));
+      }};
+  return d;
+}
+
+}  // namespace staygo::policies

@@ -140,3 +140,22 @@ int PerceptronPolicy::history(int poi, int slot) const {
 }
 
 }  // namespace staygo::policies
+
+namespace staygo::policies {
+
+const PolicyDescriptor& perceptron_descriptor() {
+  static const PolicyDescriptor d{
+      PolicyKind::perceptron,
+      "perceptron",
+      "P25's perceptron predictor: D = 75 m, H = 8",
+      /*learns=*/true,
+      /*benchmarked=*/true,
+      [] { return settings::nest(perceptron_settings(), &PolicySettings::perceptron); },
+      [](const PolicySettings& s, const PolicyEnvironment&) -> Expected<std::unique_ptr<Policy>> {
+        if (auto ok = perceptron_settings().validate(s.perceptron); !ok) return ok.error();
+        return std::unique_ptr<Policy>(std::make_unique<PerceptronPolicy>(s.perceptron));
+      }};
+  return d;
+}
+
+}  // namespace staygo::policies

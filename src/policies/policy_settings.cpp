@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include "policies/registry.hpp"
+
 namespace staygo::policies {
 
 namespace st = staygo::settings;
@@ -216,48 +218,16 @@ std::string describe(const LearnerSettings& s) {
                      learning::to_string(s.reset), s.op_time_s);
 }
 
-std::string_view to_string(PolicyKind kind) {
-  switch (kind) {
-    case PolicyKind::wait:
-      return "wait";
-    case PolicyKind::go:
-      return "go";
-    case PolicyKind::random:
-      return "random";
-    case PolicyKind::oracle:
-      return "oracle";
-    case PolicyKind::learned:
-      return "learned";
-    case PolicyKind::perceptron:
-      return "perceptron";
-    case PolicyKind::adaptive:
-      return "adaptive";
-    case PolicyKind::oracle_yesterday:
-      return "oracle-yesterday";
-  }
-  return "?";
-}
-
 const st::Schema<PolicySettings>& policy_settings() {
   static const st::Schema<PolicySettings> schema = [] {
+    std::vector<std::pair<std::string, PolicyKind>> choices;
+    for (const auto& p : registered_policies()) choices.emplace_back(p.name, p.kind);
     std::vector<st::Field<PolicySettings>> fields{st::choice(
         st::Info{
             .name = "policy", .option = "--policy", .description = "Policy deciding at each POI"},
-        &PolicySettings::policy,
-        {{"wait", PolicyKind::wait},
-         {"go", PolicyKind::go},
-         {"random", PolicyKind::random},
-         {"oracle", PolicyKind::oracle},
-         {"learned", PolicyKind::learned},
-         {"perceptron", PolicyKind::perceptron},
-         {"adaptive", PolicyKind::adaptive},
-         {"oracle-yesterday", PolicyKind::oracle_yesterday}})};
-    for (auto& f : st::nest(learner_settings(), &PolicySettings::learner))
-      fields.push_back(std::move(f));
-    for (auto& f : st::nest(perceptron_settings(), &PolicySettings::perceptron))
-      fields.push_back(std::move(f));
-    for (auto& f : st::nest(adaptive_settings(), &PolicySettings::adaptive))
-      fields.push_back(std::move(f));
+        &PolicySettings::policy, std::move(choices))};
+    for (const auto& p : registered_policies())
+      for (auto& f : p.settings()) fields.push_back(std::move(f));
     return st::Schema<PolicySettings>{"policy", std::move(fields)};
   }();
   return schema;

@@ -11,6 +11,7 @@
 #include "learning/anomaly_detector.hpp"
 #include "learning/regressor.hpp"
 #include "policies/adaptive_policy.hpp"
+#include "policies/descriptor.hpp"
 #include "policies/perceptron_policy.hpp"
 
 namespace staygo::policies {
@@ -44,20 +45,17 @@ const settings::Schema<AdaptiveConfig>& adaptive_settings();
 // Every adaptive setting within its declaration, and the low level's prior below the high's.
 Status check(const AdaptiveConfig& config);
 
-// The closed set of policies, in the registry's order (policies/registry.hpp).
-enum class PolicyKind { wait, go, random, oracle, learned, perceptron, adaptive, oracle_yesterday };
-std::string_view to_string(PolicyKind kind);
-
-// The policy a command flies: its kind and every configurable policy's settings (only the
-// chosen policy's are used).
+// The policy a command flies: its kind (policy_kind.hpp) and every configurable policy's
+// settings (only the chosen policy's are used). A new policy with settings adds its config
+// struct here, and its descriptor nests that struct's schema (descriptor.hpp).
 struct PolicySettings {
   PolicyKind policy = PolicyKind::wait;
   LearnerSettings learner;
   PerceptronConfig perceptron;
   AdaptiveConfig adaptive;
 };
-// policy, then the learner's, the perceptron's and the adaptive policy's settings under their
-// own names (the names are unique across the three).
+// policy (its choices: the registry's names), then every descriptor's settings in the
+// registry's order under their own names (the names are unique across the policies).
 const settings::Schema<PolicySettings>& policy_settings();
 
 }  // namespace staygo::policies

@@ -3,87 +3,67 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
-
-#include "policies/adaptive_policy.hpp"
-#include "policies/learned_policy.hpp"
-#include "policies/perceptron_policy.hpp"
-#include "policies/static_policies.hpp"
+#include <vector>
 
 namespace staygo::policies {
 
 namespace {
 
-template <class P>
-std::unique_ptr<Policy> make_plain(const PolicyEnvironment&) {
-  return std::make_unique<P>();
+const std::vector<PolicyDescriptor>& table() {
+#define STAYGO_POLICY_ENTRY(id) id##_descriptor(),
+  static const std::vector<PolicyDescriptor> all{STAYGO_POLICIES(STAYGO_POLICY_ENTRY)};
+#undef STAYGO_POLICY_ENTRY
+  static const bool checked = [] {
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (static_cast<std::size_t>(all[i].kind) != i)
+        throw std::logic_error(fmt::format("policy '{}': its descriptor has another line's kind",
+                                           all[i].name));
+    return true;
+  }();
+  (void)checked;
+  return all;
 }
-
-// A static policy, built where all of them are (build_static_policy).
-template <PolicyKind Kind>
-std::unique_ptr<Policy> make_static(const PolicyEnvironment& environment) {
-  auto made = build_static_policy(to_string(Kind), environment.world);
-  if (!made) throw std::logic_error(fmt::format("{} is not a static policy", to_string(Kind)));
-  return made;
-}
-
-std::unique_ptr<Policy> make_learned(const PolicyEnvironment& environment) {
-  LearnerSettings config;  // the paper's: tree, H = 12, reset1, opT 30 min
-  config.seed = environment.learning_seed;
-  auto made = LearnedPolicy::make(config);  // the defaults are within their declarations
-  if (!made) throw std::logic_error("the learned policy's defaults: " + made.error().message);
-  return std::move(*made);
-}
-
-constexpr RegisteredPolicy kPolicies[] = {
-    {"wait", "always stay (paper's Wait)", true, make_static<PolicyKind::wait>},
-    {"go", "always go (paper's Go)", true, make_static<PolicyKind::go>},
-    {"random", "a fair coin per POI (paper's Random)", true, make_static<PolicyKind::random>},
-    {"oracle", "the optimal decision with the true p (the yardstick)", false,
-     make_static<PolicyKind::oracle>},
-    {"learned", "the paper's learned policy: tree, H = 12, reset1", true, make_learned},
-    {"perceptron", "P25's perceptron predictor: D = 75 m, H = 8", true,
-     make_plain<PerceptronPolicy>},
-    {"adaptive", "learns during the mission, detects change (issue 10)", true,
-     make_plain<AdaptivePolicy>},
-    {"oracle-yesterday",
-     "the optimal decision with the true p of the day before (a reference: perfect learning "
-     "from past missions, none during one)",
-     false, make_static<PolicyKind::oracle_yesterday>},
-};
 
 }  // namespace
 
-std::span<const RegisteredPolicy> registered_policies() { return kPolicies; }
+std::span<const PolicyDescriptor> registered_policies() { return table(); }
 
-const RegisteredPolicy* find_policy(std::string_view name) {
-  for (const auto& p : kPolicies)
+const PolicyDescriptor& descriptor(PolicyKind kind) {
+  return table().at(static_cast<std::size_t>(kind));
+}
+
+std::string_view to_string(PolicyKind kind) { return descriptor(kind).name; }
+
+const PolicyDescriptor* find_policy(std::string_view name) {
+  for (const auto& p : table())
     if (p.name == name) return &p;
   return nullptr;
 }
 
+std::unique_ptr<Policy> PolicyDescriptor::make_default(const PolicyEnvironment& environment) const {
+  PolicySettings defaults;
+  defaults.policy = kind;
+  defaults.learner.seed = environment.learning_seed;
+  auto made = make(defaults, environment);
+  if (!made)
+    throw std::logic_error(fmt::format("the {} policy's defaults: {}", name, made.error().message));
+  return std::move(*made);
+}
+
+std::vector<std::string> PolicyDescriptor::setting_names() const {
+  std::vector<std::string> out;
+  for (const auto& field : settings()) out.push_back(field.info.name);
+  return out;
+}
+
 Expected<std::unique_ptr<Policy>> make_policy(const PolicySettings& settings,
                                               const world::World& world) {
-  switch (settings.policy) {
-    case PolicyKind::learned: {
-      auto made = LearnedPolicy::make(settings.learner);
-      if (!made) return made.error();
-      return std::unique_ptr<Policy>(std::move(*made));
-    }
-    case PolicyKind::perceptron:
-      return std::unique_ptr<Policy>(std::make_unique<PerceptronPolicy>(settings.perceptron));
-    case PolicyKind::adaptive: {
-      if (auto ok = check(settings.adaptive); !ok) return ok.error();
-      return std::unique_ptr<Policy>(std::make_unique<AdaptivePolicy>(settings.adaptive));
-    }
-    default:
-      break;
-  }
-  return make_static_policy(to_string(settings.policy), world);
+  return descriptor(settings.policy).make(settings, {&world, settings.learner.seed});
 }
 
 std::string policy_names() {
   std::string out;
-  for (const auto& p : kPolicies) out += fmt::format("{}{}", out.empty() ? "" : ", ", p.name);
+  for (const auto& p : table()) out += fmt::format("{}{}", out.empty() ? "" : ", ", p.name);
   return out;
 }
 

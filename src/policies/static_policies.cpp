@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "policies/policy_settings.hpp"
 #include "policies/registry.hpp"
 #include "world/world.hpp"
 
@@ -13,28 +14,68 @@ namespace staygo::policies {
 namespace {
 
 template <class P>
-std::unique_ptr<Policy> make_plain(const world::World* /*world*/) {
-  return std::make_unique<P>();
+Expected<std::unique_ptr<Policy>> make_plain(const PolicySettings& /*settings*/,
+                                             const PolicyEnvironment& /*environment*/) {
+  return std::unique_ptr<Policy>(std::make_unique<P>());
 }
 
 template <int LagDays>
-std::unique_ptr<Policy> make_oracle(const world::World* world) {
-  if (world == nullptr) throw std::logic_error("the oracle needs the world");
-  return std::make_unique<OraclePolicy>(*world, LagDays);
+Expected<std::unique_ptr<Policy>> make_oracle(const PolicySettings& /*settings*/,
+                                              const PolicyEnvironment& environment) {
+  if (environment.world == nullptr) throw std::logic_error("the oracle needs the world");
+  return std::unique_ptr<Policy>(std::make_unique<OraclePolicy>(*environment.world, LagDays));
 }
 
-struct StaticPolicy {
-  std::string_view name;
-  std::unique_ptr<Policy> (*make)(const world::World* world);
-};
-
-constexpr StaticPolicy kStaticPolicies[] = {
-    {"wait", make_plain<WaitPolicy>},     {"go", make_plain<GoPolicy>},
-    {"random", make_plain<RandomPolicy>}, {"oracle", make_oracle<0>},
-    {"oracle-yesterday", make_oracle<1>},
-};
-
 }  // namespace
+
+const PolicyDescriptor& wait_descriptor() {
+  static const PolicyDescriptor d{PolicyKind::wait,       "wait", "always stay (paper's Wait)",
+                                  /*learns=*/false,       /*benchmarked=*/true,
+                                  no_settings,            make_plain<WaitPolicy>};
+  return d;
+}
+
+const PolicyDescriptor& go_descriptor() {
+  static const PolicyDescriptor d{PolicyKind::go,   "go",        "always go (paper's Go)",
+                                  false,            true,        no_settings,
+                                  make_plain<GoPolicy>};
+  return d;
+}
+
+const PolicyDescriptor& random_descriptor() {
+  static const PolicyDescriptor d{PolicyKind::random,
+                                  "random",
+                                  "a fair coin per POI (paper's Random)",
+                                  false,
+                                  true,
+                                  no_settings,
+                                  make_plain<RandomPolicy>};
+  return d;
+}
+
+const PolicyDescriptor& oracle_descriptor() {
+  static const PolicyDescriptor d{PolicyKind::oracle,
+                                  "oracle",
+                                  "the optimal decision with the true p (the yardstick)",
+                                  false,
+                                  false,
+                                  no_settings,
+                                  make_oracle<0>};
+  return d;
+}
+
+const PolicyDescriptor& oracle_yesterday_descriptor() {
+  static const PolicyDescriptor d{
+      PolicyKind::oracle_yesterday,
+      "oracle-yesterday",
+      "the optimal decision with the true p of the day before (a reference: perfect learning "
+      "from past missions, none during one)",
+      false,
+      false,
+      no_settings,
+      make_oracle<1>};
+  return d;
+}
 
 std::string_view to_string(Decision decision) { return decision == Decision::go ? "go" : "wait"; }
 
@@ -72,10 +113,14 @@ Decision ScriptedPolicy::decide(const VisitContext&) {
   return d;
 }
 
+bool is_static(const PolicyDescriptor& policy) {
+  return !policy.learns && policy.settings().empty();
+}
+
 std::unique_ptr<Policy> build_static_policy(std::string_view name, const world::World* world) {
-  for (const auto& p : kStaticPolicies)
-    if (p.name == name) return p.make(world);
-  return nullptr;
+  const auto* policy = find_policy(name);
+  if (policy == nullptr || !is_static(*policy)) return nullptr;
+  return policy->make_default({world, 0});
 }
 
 Expected<std::unique_ptr<Policy>> make_static_policy(std::string_view name,

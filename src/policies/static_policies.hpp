@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/splitmix64.hpp"
+#include "policies/descriptor.hpp"
 #include "policies/policy.hpp"
 
 namespace staygo::world {
@@ -75,9 +76,11 @@ class ScriptedPolicy final : public Policy {
   std::size_t next_ = 0;
 };
 
-// "wait" | "go" | "random" | "oracle" | "oracle-yesterday" -> the policy, nullptr for any other
-// name: the one place each is built (make_static_policy and the registry call it). The oracles
-// read `world` (std::logic_error if null), the others need none.
+// A static policy: one that neither learns nor has settings (wait, go, random, the oracles).
+bool is_static(const PolicyDescriptor& policy);
+
+// A static policy's name -> the policy with its descriptor's factory, nullptr for any other
+// name. The oracles read `world` (std::logic_error if null), the others need none.
 std::unique_ptr<Policy> build_static_policy(std::string_view name, const world::World* world);
 
 // build_static_policy, or an error naming the policies; "learned", "perceptron" and "adaptive"

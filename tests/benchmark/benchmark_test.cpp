@@ -73,7 +73,7 @@ TEST(Bench, CellsEqualCampaignsFlownDirectly) {
   for (std::size_t s = 0; s < 3; ++s) {
     const auto& cell = r->cell(1, s, p);
     for (int k = 0; k < 3; ++k) {
-      auto policy = policies::find_policy("perceptron")->make({&world, 0});
+      auto policy = policies::find_policy("perceptron")->make_default({&world, 0});
       sim::CampaignRequest c;
       c.start_clock_s = cell.start_clock_s;
       c.trace_index = k;

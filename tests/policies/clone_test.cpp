@@ -73,7 +73,7 @@ TEST(Clone, EveryRegisteredPolicysCloneDecidesAsTheOriginal) {
   std::set<std::string> cloned;
   for (const auto& registered : registered_policies()) {
     for (const int fork_day : {0, 9}) {
-      auto original = registered.make({&w, 3});
+      auto original = registered.make_default({&w, 3});
       SplitMix64 rng(7);
       for (int day = 0; day < fork_day; ++day) fly(*original, plan, w, day, rng);
       const auto copy = original->clone();
@@ -89,6 +89,24 @@ TEST(Clone, EveryRegisteredPolicysCloneDecidesAsTheOriginal) {
   // What reproduce copies into the changing world (plan_forks): the policies whose whole state
   // is in the object.
   EXPECT_EQ(cloned, (std::set<std::string>{"wait", "go", "random", "perceptron", "adaptive"}));
+}
+
+// A descriptor's `learns` is what the policy does: one that learns decides otherwise on day 12
+// (after the swap of POIs 4..8 on day 8) for having flown days 0..11 than a fresh one does on
+// day 12; one that does not decides alike (the oracles read the day, the coin is seeded by it).
+TEST(Descriptor, LearnsIsWhetherExperienceChangesTheDecisions) {
+  const auto plan = line_plan();
+  const auto w = test_world();
+  for (const auto& registered : registered_policies()) {
+    auto experienced = registered.make_default({&w, 3});
+    SplitMix64 rng(7);
+    for (int day = 0; day < 12; ++day) fly(*experienced, plan, w, day, rng);
+    auto fresh = registered.make_default({&w, 3});
+    SplitMix64 fresh_rng = rng;
+    const auto fresh_decisions = fly(*fresh, plan, w, 12, fresh_rng);
+    const auto experienced_decisions = fly(*experienced, plan, w, 12, rng);
+    EXPECT_EQ(fresh_decisions != experienced_decisions, registered.learns) << registered.name;
+  }
 }
 
 }  // namespace
