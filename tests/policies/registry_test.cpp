@@ -57,16 +57,21 @@ std::string demangled(const Policy& policy) {
   int status = 0;
   std::unique_ptr<char, decltype(&std::free)> name(
       abi::__cxa_demangle(typeid(policy).name(), nullptr, nullptr, &status), &std::free);
-  return status == 0 ? std::string(name.get()) : std::string(typeid(policy).name());
+  std::string out = status == 0 ? std::string(name.get()) : std::string(typeid(policy).name());
+  // A class in an unnamed namespace (a policy's own .cpp) is named as the sources name it.
+  const std::string unnamed = "(anonymous namespace)::";
+  for (auto at = out.find(unnamed); at != std::string::npos; at = out.find(unnamed))
+    out.erase(at, unnamed.size());
+  return out;
 }
 
-// The classes deriving from Policy in src/policies' headers, as the compiler names them.
+// The classes deriving from Policy in src/policies' sources, as the compiler names them.
 std::set<std::string> policy_classes_in_the_sources() {
   std::set<std::string> out;
   const std::regex declared(R"(class\s+(\w+)\s+(final\s+)?:\s*public\s+Policy\b)");
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(STAYGO_SOURCE_DIR) + "/src/policies")) {
-    if (entry.path().extension() != ".hpp") continue;
+    if (entry.path().extension() != ".hpp" && entry.path().extension() != ".cpp") continue;
     std::ifstream in(entry.path());
     std::stringstream text;
     text << in.rdbuf();
