@@ -16,8 +16,8 @@ const std::vector<PolicyDescriptor>& table() {
   static const bool checked = [] {
     for (std::size_t i = 0; i < all.size(); ++i)
       if (static_cast<std::size_t>(all[i].kind) != i)
-        throw std::logic_error(fmt::format("policy '{}': its descriptor has another line's kind",
-                                           all[i].name));
+        throw std::logic_error(
+            fmt::format("policy '{}': its descriptor has another line's kind", all[i].name));
     return true;
   }();
   (void)checked;

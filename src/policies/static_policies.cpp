@@ -29,16 +29,19 @@ Expected<std::unique_ptr<Policy>> make_oracle(const PolicySettings& /*settings*/
 }  // namespace
 
 const PolicyDescriptor& wait_descriptor() {
-  static const PolicyDescriptor d{PolicyKind::wait,       "wait", "always stay (paper's Wait)",
-                                  /*learns=*/false,       /*benchmarked=*/true,
-                                  no_settings,            make_plain<WaitPolicy>};
+  static const PolicyDescriptor d{PolicyKind::wait,
+                                  "wait",
+                                  "always stay (paper's Wait)",
+                                  /*learns=*/false,
+                                  /*benchmarked=*/true,
+                                  no_settings,
+                                  make_plain<WaitPolicy>};
   return d;
 }
 
 const PolicyDescriptor& go_descriptor() {
-  static const PolicyDescriptor d{PolicyKind::go,   "go",        "always go (paper's Go)",
-                                  false,            true,        no_settings,
-                                  make_plain<GoPolicy>};
+  static const PolicyDescriptor d{PolicyKind::go, "go",        "always go (paper's Go)", false,
+                                  true,           no_settings, make_plain<GoPolicy>};
   return d;
 }
 

@@ -121,8 +121,7 @@ TEST(Registry, EveryBuiltPolicyIsInEveryListAUserSees) {
     EXPECT_NE(names.find(name), std::string::npos) << name << " is not in policy_names()";
     EXPECT_NE(help.find(name), std::string::npos) << name << " is not in simulate --help";
     for (const auto& setting : p.setting_names()) {
-      EXPECT_NE(std::find(setting_names.begin(), setting_names.end(), setting),
-                setting_names.end())
+      EXPECT_NE(std::find(setting_names.begin(), setting_names.end(), setting), setting_names.end())
           << name << "'s setting " << setting << " is not a policy setting";
       EXPECT_EQ(std::count(setting_names.begin(), setting_names.end(), setting), 1) << setting;
     }
