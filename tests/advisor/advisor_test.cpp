@@ -37,7 +37,7 @@ struct PaperSetup {
   sim::MissionSetup setup{plan, *model, mission::TaskTimes{}};
 };
 
-std::unique_ptr<policies::LearnedPolicy> learned(const Settings& s) {
+std::unique_ptr<policies::LearnedPolicy> learned(const storage::Settings& s) {
   auto made = policies::LearnedPolicy::make(s);
   if (!made) throw std::logic_error(made.error().message);
   return std::move(*made);
@@ -61,7 +61,7 @@ TEST_P(AdvisorMatchesLearnedPolicy, DecisionsEstimatesResetsAndMemory) {
   ASSERT_TRUE(world) << world.error().message;
   const auto trace = world::generate_trace(*world, 3);
 
-  OpenOptions options;
+  storage::OpenOptions options;
   options.settings_for_new.reset = GetParam();
   options.settings_for_new.seed = 77;
   auto advisor = Advisor::open(path, options);
@@ -135,7 +135,7 @@ TEST(AdvisorPolicy, ACampaignThroughTheStoreMatchesTheLearnedPolicy) {
   const auto trace = world::generate_trace(*world, 5);
   const sim::CampaignRequest request{8 * 3600.0, 5, world->day_count() - 1, 0};
 
-  auto owned_reference = learned(Settings{});
+  auto owned_reference = learned(storage::Settings{});
   policies::LearnedPolicy& reference = *owned_reference;
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
   auto advisor = Advisor::open(dir.file("run.db"));
@@ -172,7 +172,7 @@ TEST(AdvisorAdaptive, AcrossReopeningsTheAdvisorDecidesAsTheSimulator) {
   auto world = world::builtin_world("changing");
   ASSERT_TRUE(world) << world.error().message;
   const auto trace = world::generate_trace(*world, 4);
-  OpenOptions options;
+  storage::OpenOptions options;
   options.settings_for_new.policy = policies::PolicyKind::adaptive;
   auto advisor = Advisor::open(path, options);
   ASSERT_TRUE(advisor) << advisor.error().message;
@@ -231,7 +231,7 @@ TEST(AdvisorAdaptive, ACampaignThroughTheStoreMatchesTheAdaptivePolicy) {
   const sim::CampaignRequest request{8 * 3600.0, 6, world->day_count() - 1, 0};
   policies::AdaptivePolicy reference;
   const auto want = sim::run_campaign(paper.setup, *world, trace, reference, request);
-  OpenOptions options;
+  storage::OpenOptions options;
   options.settings_for_new.policy = policies::PolicyKind::adaptive;
   auto advisor = Advisor::open(dir.file("run.db"), options);
   ASSERT_TRUE(advisor);
@@ -276,7 +276,7 @@ TEST(AdvisorAdaptive, AStoreFliesAndReplaysWithItsOwnAdaptiveSettings) {
     differing_days += want[i].mission_time_s != defaults[i].mission_time_s ? 1 : 0;
   EXPECT_GT(differing_days, 3) << "these settings hardly matter: the test would prove little";
 
-  OpenOptions options;
+  storage::OpenOptions options;
   options.settings_for_new.policy = policies::PolicyKind::adaptive;
   options.settings_for_new.adaptive = config;
   auto advisor = Advisor::open(dir.file("run.db"), options);
@@ -313,7 +313,7 @@ TEST_P(AdvisorAbandoned, IsListedAndNeverLearnedFrom) {
   auto world = world::builtin_world("changing");
   ASSERT_TRUE(world) << world.error().message;
   const auto trace = world::generate_trace(*world, 7);
-  OpenOptions options;
+  storage::OpenOptions options;
   options.settings_for_new.policy = GetParam();
   const std::string saw = dir.file("saw.db");
   const std::string never = dir.file("never.db");
@@ -461,7 +461,7 @@ TEST(AdvisorEstimates, TreeEstimatesAreTheFrequenciesOfTheLastHEntries) {
   plan.pois = {{0, 0}, {40, 0}, {40, 40}, {0, 40}, {0, 80}};
   auto model = flight::make_kinematic_model(flight::FlightParams{}, flight::Profile::guided);
   const sim::MissionSetup setup(plan, *model, mission::TaskTimes{});
-  OpenOptions options;
+  storage::OpenOptions options;
   options.settings_for_new.memory = 3;
   options.settings_for_new.reset = learning::ResetMethod::none;
   auto advisor = Advisor::open(dir.file("freq.db"), options);

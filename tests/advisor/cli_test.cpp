@@ -56,7 +56,7 @@ class CliTest : public ::testing::Test {
   std::string log_path(int day) const { return dir.file(fmt::format("day{}.csv", day)); }
   std::string db() const { return dir.file("store.db"); }
   std::string dump() const {
-    auto store = Store::open(db());
+    auto store = storage::Store::open(db());
     return store ? *store->dump() : store.error().message;
   }
   // Writes `lines` of the day-0 log, each passed through `edit`, and returns the path.

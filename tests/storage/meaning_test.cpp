@@ -76,7 +76,7 @@ void flip_double_in_file(const std::string& path, double value) {
 std::vector<learning::Entry> experience_of(const std::string& path) {
   OpenOptions options;
   options.mode = OpenMode::read_only;
-  auto advisor = Advisor::open(path, options);
+  auto advisor = advisor::Advisor::open(path, options);
   if (!advisor) ADD_FAILURE() << advisor.error().message;
   return advisor ? advisor->experience() : std::vector<learning::Entry>{};
 }
@@ -134,7 +134,7 @@ TEST(StoreMeaning, ACraftedStoreIsReportedRefusedAndRepaired) {
   ASSERT_FALSE(writable);
   EXPECT_NE(writable.error().message.find("refused for writing"), std::string::npos);
   EXPECT_NE(writable.error().message.find("staygo repair --db"), std::string::npos);
-  EXPECT_FALSE(Advisor::open(path, read_only));  // nor replayed
+  EXPECT_FALSE(advisor::Advisor::open(path, read_only));  // nor replayed
   auto r = staygo(dir, fmt::format("run --policy learned --db '{}' --plan paper --traces 0-0 "
                                    "--csv '{}'",
                                    path, dir.file("run.csv")));
