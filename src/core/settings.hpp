@@ -6,7 +6,7 @@
 //
 //   TOML (experiments/config.cpp)   a typed node  -> Schema::set(s, "memory", value)
 //   command line (cli/settings_options.cpp)  text -> Schema::set(s, "memory", Value{"inf"})
-//   experience store (storage/store.cpp)  a column -> Schema::set(...)
+//   experience store (storage/store_settings.cpp)  a column -> Schema::set(...)
 //   --help, Python bindings, sweeps  Schema::fields() (each Info) and set by name from a string
 //
 // so a bad value is refused with the same words wherever it comes from; only the prefix that
