@@ -77,15 +77,31 @@ std::vector<const BenchCell*> world_policy_cells(const BenchResult& r, std::size
   return cells;
 }
 
+// How a panel draws its series: lines over a continuous x (days), or a dot per series at each
+// category (worlds), the series side by side within the category and nothing drawn between
+// categories (a line between two worlds would mean nothing).
+enum class Marks { lines, dots };
+
 // The panel layout of the reproduction's figures: panels side by side above one legend strip.
+// Column 1 of the data is x (the category's index with Marks::dots), column k + 2 series k.
 std::string panels_script(const std::string& name, const std::vector<std::string>& titles,
                           const std::vector<std::string>& series_titles,
                           const std::vector<std::string>& colours, const std::string& xlabel,
                           const std::string& ylabel, const std::string& x_setup,
-                          const std::vector<std::pair<double, double>>& yranges,
-                          const std::string& using_x, const std::string& extra, bool png) {
+                          const std::vector<std::pair<double, double>>& yranges, Marks marks,
+                          const std::string& extra, bool png) {
   const double strip = 0.11;
   const std::size_t panels = std::max<std::size_t>(1, titles.size());
+  const std::string style =
+      marks == Marks::dots ? "with points pt 7 ps 1.3" : "with linespoints lw 2 pt 7 ps 0.6";
+  // Dots: series k at x + its offset, the series spread over 0.6 of the category's width.
+  const auto x_of = [&](std::size_t k) {
+    if (marks == Marks::lines || series_titles.size() < 2) return std::string("1");
+    const double step = 0.6 / static_cast<double>(series_titles.size() - 1);
+    return fmt::format(
+        "($1{:+.4f})",
+        (static_cast<double>(k) - 0.5 * static_cast<double>(series_titles.size() - 1)) * step);
+  };
   std::string body = "set multiplot\nunset key\n";
   body += "set grid xtics ytics lc rgb '#b8b8b8' lw 1 dt 3\n";
   body += fmt::format("set xlabel {}\nset ylabel {}\n", quoted(xlabel), quoted(ylabel));
@@ -98,9 +114,9 @@ std::string panels_script(const std::string& name, const std::vector<std::string
                         yranges[s].first, yranges[s].second);
     body += "plot ";
     for (std::size_t k = 0; k < series_titles.size(); ++k) {
-      body += fmt::format(
-          "{}{} index {} using {}:{} with linespoints lw 2 pt 7 ps 0.6 lc rgb '{}' notitle",
-          k ? ", \\\n     " : "", quoted(name + ".dat"), s, using_x, k + 2, colours[k]);
+      body +=
+          fmt::format("{}{} index {} using {}:{} {} lc rgb '{}' notitle", k ? ", \\\n     " : "",
+                      quoted(name + ".dat"), s, x_of(k), k + 2, style, colours[k]);
     }
     body += "\n";
   }
@@ -111,8 +127,8 @@ std::string panels_script(const std::string& name, const std::vector<std::string
       "plot ",
       strip);
   for (std::size_t k = 0; k < series_titles.size(); ++k) {
-    body += fmt::format("{}NaN with linespoints lw 2 pt 7 ps 0.6 lc rgb '{}' title {}",
-                        k ? ", \\\n     " : "", colours[k], quoted(series_titles[k]));
+    body += fmt::format("{}NaN {} lc rgb '{}' title {}", k ? ", \\\n     " : "", style, colours[k],
+                        quoted(series_titles[k]));
   }
   body += "\nunset multiplot\n";
   return report::figure_images_script(
@@ -268,9 +284,9 @@ std::vector<BenchFigure> bench_figures(const BenchResult& r, bool png) {
                   "lc rgb '#404040'\n",
                   r.change_days[w])
             : std::string();
-    f.script =
-        panels_script(f.name, panel_titles, titles, colours, "day", "mean RI (%)",
-                      fmt::format("set xrange [1:{}]\n", r.days - 1), ranges, "1", arrow, png);
+    f.script = panels_script(f.name, panel_titles, titles, colours, "day", "mean RI (%)",
+                             fmt::format("set xrange [1:{}]\n", r.days - 1), ranges, Marks::lines,
+                             arrow, png);
     out.push_back(std::move(f));
   }
 
@@ -279,7 +295,8 @@ std::vector<BenchFigure> bench_figures(const BenchResult& r, bool png) {
   f.name = "bench_median_worst";
   f.caption = fmt::format(
       "Per-mission RI over the oracle, every scenario and trace and day >= 1 pooled: (a) the "
-      "median, (b) the worst case (maximum), per world; a line per policy.");
+      "median, (b) the worst case (maximum), per world; a dot per policy, side by side within "
+      "each world.");
   f.dat = fmt::format("# {}: {}\n# x = world index (0-based), y = RI (%)\n", f.name, f.caption);
   std::vector<std::pair<double, double>> ranges;
   for (int panel = 0; panel < 2; ++panel) {
@@ -299,12 +316,19 @@ std::vector<BenchFigure> bench_figures(const BenchResult& r, bool png) {
     }
     ranges.push_back(range_from_zero(all));
   }
-  std::string xtics = fmt::format("set xrange [-0.5:{}.5]\nset xtics (", r.worlds.size() - 1);
+  // The worlds are categories: one tic each, a dotted separator between two, no grid line
+  // through their dots.
+  std::string xtics =
+      fmt::format("set xrange [-0.5:{}.5]\nset xtics scale 0 (", r.worlds.size() - 1);
   for (std::size_t w = 0; w < r.worlds.size(); ++w)
     xtics += fmt::format("{}{} {}", w ? ", " : "", quoted(r.worlds[w]), w);
-  xtics += ")\n";
+  xtics += ")\nset grid noxtics ytics lc rgb '#b8b8b8' lw 1 dt 3\n";
+  for (std::size_t w = 0; w + 1 < r.worlds.size(); ++w)
+    xtics += fmt::format(
+        "set arrow {} from {}.5, graph 0 to {}.5, graph 1 nohead lc rgb '#b8b8b8' lw 1 dt 3\n",
+        w + 1, w, w);
   f.script = panels_script(f.name, {"(a) median per-mission RI", "(b) worst case (maximum)"},
-                           titles, colours, "world", "RI (%)", xtics, ranges, "1", "", png);
+                           titles, colours, "world", "RI (%)", xtics, ranges, Marks::dots, "", png);
   out.push_back(std::move(f));
   return out;
 }
