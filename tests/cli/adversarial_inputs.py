@@ -397,6 +397,30 @@ def option_cases(c):
         c.add(f"fly --events {bad!r}", ["fly", "--connect", "tcp:127.0.0.1:9", "--events", bad], ["--events"])
 
 
+def setup_cases(c, source):
+    """The paper setup (config/paper.toml) with one value of the wrong TOML type: a number where a
+    list is expected (issue 25.8: memories = 12 was once accepted), text where a number is."""
+    with open(os.path.join(source, "config", "paper.toml"), encoding="utf-8") as f:
+        paper = f.read().splitlines()
+    swaps = {
+        "memories": ["12", "inf", '"8"', "[[8]]", "{ h = 8 }"],
+        "proc_times_s": ["2", '"2"', "[2, [4]]"],
+        "traces": ['"20"', "[20]", "20.5"],
+        "proc_time_s": ['"10"', "[10]"],
+    }
+    sections = {"memories": "experiments", "proc_times_s": "experiments", "traces": "experiments",
+                "proc_time_s": "mission"}
+    for key, values in swaps.items():
+        at = next(i for i, line in enumerate(paper) if line.startswith(key + " ="))
+        for value in values:
+            lines = list(paper)
+            lines[at] = f"{key} = {value}"
+            p = c.file("setup.toml", "\n".join(lines) + "\n")
+            c.add(f"reproduce --setup {key} = {value}",
+                  ["reproduce", "--setup", p, "--out", os.path.join(c.tmp, "r")],
+                  [f"{sections[key]}.{key}"])
+
+
 def run_case(staygo, label, argv, names, no_file, cwd):
     try:
         r = subprocess.run([staygo] + argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
@@ -423,7 +447,7 @@ def run_case(staygo, label, argv, names, no_file, cwd):
 
 
 def main():
-    staygo, _source = os.path.abspath(sys.argv[1]), sys.argv[2]
+    staygo, source = os.path.abspath(sys.argv[1]), sys.argv[2]
     tmp = tempfile.mkdtemp(prefix="staygo-adversarial-")
     try:
         c = Cases(tmp)
@@ -437,6 +461,7 @@ def main():
         mission_log_cases(c, staygo)
         trace_cases(c)
         option_cases(c)
+        setup_cases(c, source)
         if "--list" in sys.argv:
             for label, argv, _, _ in c.items:
                 print(label, "::", " ".join(argv))

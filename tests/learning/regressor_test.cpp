@@ -1,9 +1,12 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 
 #include "core/splitmix64.hpp"
 #include "learning/experience_memory.hpp"
@@ -163,8 +166,12 @@ TEST(Bayes, ConstantTargetAndSingleSample) {
   EXPECT_NEAR(at(*r, 1, 1), 0.0, 1e-12);
 }
 
-// Memory-shaped data: the aggregated, weighted fit equals the fit on the repeated rows.
-void check_aggregation(std::uint64_t seed, std::optional<int> h, int missions) {
+// Memory-shaped data: the aggregated, weighted fit equals the fit on the repeated rows. The
+// first difference found, in words (nullopt: none): a value, so that both the GoogleTest loop and
+// the rapidcheck property (which must see a failure to shrink it: RC_ASSERT, not ASSERT_*)
+// report it their own way.
+std::optional<std::string> aggregation_failure(std::uint64_t seed, std::optional<int> h,
+                                               int missions) {
   SplitMix64 rng(seed);
   ExperienceMemory m(h);
   const int first_hour = static_cast<int>(rng.next() % 20);
@@ -183,33 +190,40 @@ void check_aggregation(std::uint64_t seed, std::optional<int> h, int missions) {
   for (const auto& name : regressor_names()) {
     auto a = make(name.c_str());
     auto b = make(name.c_str());
-    ASSERT_TRUE(a->fit(agg.features, agg.targets, &agg.weights));
-    ASSERT_TRUE(b->fit(rows.features, rows.targets));
+    if (auto fit = a->fit(agg.features, agg.targets, &agg.weights); !fit)
+      return fmt::format("{}: the weighted fit failed: {}", name, fit.error().message);
+    if (auto fit = b->fit(rows.features, rows.targets); !fit)
+      return fmt::format("{}: the fit on the rows failed: {}", name, fit.error().message);
     for (int poi = 1; poi <= 50; ++poi) {
       for (int hour = first_hour - 1; hour <= first_hour + 3; ++hour) {
         const double pa = at(*a, poi, hour), pb = at(*b, poi, hour);
-        if (name == "tree") {
-          // Sums of 0/1 targets and whole weights are exact: the same tree, bit for bit.
-          ASSERT_EQ(pa, pb) << name << " seed " << seed << " poi " << poi << " hour " << hour;
-        } else {
-          ASSERT_NEAR(pa, pb, 1e-9 * std::max(1.0, std::abs(pb)))
-              << name << " seed " << seed << " poi " << poi << " hour " << hour;
-        }
+        // The tree: sums of 0/1 targets and whole weights are exact, the same tree bit for bit.
+        const bool same =
+            name == "tree" ? pa == pb : std::abs(pa - pb) <= 1e-9 * std::max(1.0, std::abs(pb));
+        if (!same)
+          return fmt::format(
+              "{} seed {} H {} missions {}: at POI {} hour {} weighted {} != rows {}", name, seed,
+              h ? std::to_string(*h) : "inf", missions, poi, hour, pa, pb);
       }
     }
   }
+  return std::nullopt;
 }
 
 TEST(Aggregation, WeightedUniqueRowsEqualRepeatedRows) {
   for (std::uint64_t seed = 0; seed < 20; ++seed)
-    check_aggregation(seed, seed % 2 ? std::optional<int>(12) : std::nullopt, 1 + 2 * seed);
+    EXPECT_EQ(aggregation_failure(seed, seed % 2 ? std::optional<int>(12) : std::nullopt,
+                                  static_cast<int>(1 + 2 * seed)),
+              std::nullopt);
 }
 
 RC_GTEST_PROP(Aggregation, HoldsForRandomCampaigns, ()) {
   const auto seed = *rc::gen::arbitrary<std::uint64_t>();
   const int missions = *rc::gen::inRange(1, 30);
   const int h = *rc::gen::inRange(1, 25);
-  check_aggregation(seed, h, missions);
+  const auto failure = aggregation_failure(seed, h, missions);
+  if (failure) RC_LOG() << *failure << "\n";
+  RC_ASSERT(!failure.has_value());
 }
 
 // predict_grid (the tree's one descent, the others' default loop) gives at every grid point the
