@@ -46,6 +46,14 @@ add_test(NAME bench_goals_script
                  $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(bench_goals_script PROPERTIES TIMEOUT 300 LABELS no_sanitizer)
 
+# The adaptive policy's no-regression claim on the held-out worlds (examples/worlds/heldout),
+# cell by cell from bench.csv, and scripts/bench_safety.py reporting the same cells.
+add_test(NAME bench_safety_heldout
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_safety_test.py
+                 $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR}/scripts
+                 ${PROJECT_SOURCE_DIR}/examples/worlds/heldout)
+set_tests_properties(bench_safety_heldout PROPERTIES TIMEOUT 300 LABELS no_sanitizer)
+
 # The CI checks can fail (a broken clang-tidy, findings, node-mavlink missing).
 add_test(NAME ci_checks_can_fail
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ci_checks_test.sh ${CMAKE_BINARY_DIR})

@@ -7,6 +7,7 @@
 
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
+#include "benchmark/speed_choice.hpp"
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "core/limits.hpp"
@@ -26,6 +27,7 @@ struct BenchOptions {
   bool quiet = false;
   bool no_figures = false;
   bool png = false;
+  bool speed_choice = false;
   std::string setup_file;
   std::string plan;
   std::string params_file;
@@ -66,6 +68,37 @@ int run_bench(const BenchOptions& o) {
   if (!written) {
     fmt::print(stderr, "staygo: {}\n", written.error().message);
     return 1;
+  }
+  if (o.speed_choice) {
+    // The third decision, measured with the oracle (benchmark/speed_choice.hpp): a CSV, and a
+    // table appended to the report (or a file of its own without figures).
+    benchmark::SpeedChoiceRequest speeds;
+    speeds.setup = request.setup;
+    speeds.worlds = o.worlds;
+    speeds.traces = std::min(o.traces, 5);
+    speeds.days = o.days;
+    auto rows = benchmark::speed_choice(speeds);
+    if (!rows) return input_error(rows.error().message);
+    const std::string csv = o.out_dir + "/speed_choice.csv";
+    const std::string md = o.out_dir + (o.no_figures ? "/speed_choice.md" : "/report.md");
+    std::ofstream csv_out(csv, std::ios::binary);
+    csv_out << benchmark::speed_choice_csv(*rows);
+    std::ofstream md_out(md, std::ios::binary | std::ios::app);
+    md_out << fmt::format(
+        "\n## The speed of going\n\nGo at a slower speed v until the result is in, then on "
+        "or back at WPNAV_SPEED, against the binary wait/go, both with the true p (the oracle), "
+        "on the binary oracle's missions ({} traces, days 1-{}; v in steps of {:g} m/s; "
+        "src/benchmark/README.md):\n\n{}",
+        speeds.traces, speeds.days - 1, speeds.speed_step_mps,
+        benchmark::speed_choice_markdown(*rows));
+    csv_out.close();
+    md_out.close();
+    if (!csv_out || !md_out) {
+      fmt::print(stderr, "staygo: cannot write {} or {}\n", csv, md);
+      return 1;
+    }
+    written->push_back(csv);
+    if (o.no_figures) written->push_back(md);
   }
   if (!o.quiet) {
     fmt::print(
@@ -111,6 +144,10 @@ const Registration registration{
                    "Also draw each figure as a PNG (the SVG is always drawn; a PNG costs about ten "
                    "times its CPU)")
           ->excludes(no_figures);
+      app.add_flag("--speed-choice", o->speed_choice,
+                   "Also measure, with the oracle, what choosing a slower speed of going gains "
+                   "over wait/go (procT 2-14 s, both profiles): speed_choice.csv and a table in "
+                   "the report (speed_choice.md with --no-figures)");
       app.add_option("--setup", o->setup_file, "A setup TOML in the shape of config/paper.toml");
       app.add_option("--plan", o->plan, "Your mission plan instead of the setup's");
       app.add_option("--params", o->params_file, "ArduPilot parameter file over the setup's");

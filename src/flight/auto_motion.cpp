@@ -29,6 +29,7 @@ double error_for_speed(double speed_mps, double p, double accel_max) {
 
 AutoMotion::AutoMotion(const FlightParams& params, const Vector3d& hover_pos_m)
     : params_(params),
+      speed_xy_mps_(params.wpnav_speed_mps),
       limits_(SCurveLimits::from(params)),
       origin_m_(hover_pos_m),
       destination_m_(hover_pos_m) {
@@ -66,7 +67,7 @@ void AutoMotion::set_destination(const Vector3d& dest_m) {
   direction_ = length > 0.0 ? Vector3d(delta / length) : Vector3d::Zero();
   SCurveLimits lim = limits_;
   if (length > 0.0) {
-    lim.speed_mps = kinematic_limit(direction_, params_.wpnav_speed_mps, params_.wpnav_speed_dn_mps,
+    lim.speed_mps = kinematic_limit(direction_, speed_xy_mps_, params_.wpnav_speed_dn_mps,
                                     params_.wpnav_speed_up_mps);
     lim.accel_mps2 = kinematic_limit(direction_, params_.wpnav_accel_mps2,
                                      params_.wpnav_accel_z_mps2, params_.wpnav_accel_z_mps2);
@@ -74,6 +75,22 @@ void AutoMotion::set_destination(const Vector3d& dest_m) {
   leg_ = SCurve::rest_to_rest(lim, length);
   curve_time_s_ = 0.0;
   reached_ = false;
+}
+
+void AutoMotion::set_speed_xy(double speed_mps) {
+  if (speed_mps == speed_xy_mps_) return;
+  speed_xy_mps_ = speed_mps;
+  if (reached_ || !(leg_.duration_s() > 0.0) || curve_time_s_ >= leg_.duration_s()) return;
+  const AxisState now = leg_.state_at(curve_time_s_);
+  origin_m_ += direction_ * now.pos_m;
+  const double remaining_m = (destination_m_ - origin_m_).dot(direction_);
+  SCurveLimits lim = limits_;
+  lim.speed_mps = kinematic_limit(direction_, speed_xy_mps_, params_.wpnav_speed_dn_mps,
+                                  params_.wpnav_speed_up_mps);
+  lim.accel_mps2 = kinematic_limit(direction_, params_.wpnav_accel_mps2,
+                                   params_.wpnav_accel_z_mps2, params_.wpnav_accel_z_mps2);
+  leg_ = SCurve::from_speed(lim, now.vel_mps, remaining_m);
+  curve_time_s_ = 0.0;
 }
 
 void AutoMotion::advance_target(double dt) {
@@ -146,7 +163,12 @@ bool AutoMotion::arrived() const {
 }
 
 AutoNavigator::AutoNavigator(const FlightParams& params, const Vector3d& hover_pos_m)
-    : params_(params), motion_(params, hover_pos_m) {}
+    : params_(params), speed_xy_mps_(params.wpnav_speed_mps), motion_(params, hover_pos_m) {}
+
+void AutoNavigator::set_speed_xy(double speed_mps) {
+  speed_xy_mps_ = speed_mps;
+  motion_.set_speed_xy(speed_mps);
+}
 
 void AutoNavigator::set_current_item(const Vector3d& dest_m) {
   if (leg_pending() || motion_.reached_destination()) {
@@ -162,6 +184,7 @@ void AutoNavigator::step(double dt_s) {
   // Half a step of tolerance, so a delay of k loop steps starts the leg on step k.
   if (pending_dest_m_ && time_s_ >= leg_starts_at_s_ - 0.5 * dt_s) {
     motion_ = AutoMotion(params_, motion_.vehicle().pos_m);
+    motion_.set_speed_xy(speed_xy_mps_);
     motion_.set_destination(*pending_dest_m_);
     pending_dest_m_.reset();
   }

@@ -32,6 +32,12 @@ class AutoMotion {
 
   // The mission's current item becomes a waypoint at dest_m (AC_WPNav::set_wp_destination).
   void set_destination(const Eigen::Vector3d& dest_m);
+  // MAV_CMD_DO_CHANGE_SPEED (AC_WPNav::set_speed_NE): the horizontal speed of the legs planned
+  // from now on (WPNAV_SPEED at construction) and, mid-leg, a raise of the current leg's speed:
+  // the rest of the leg is replanned from the target's point and speed on the curve (a speed
+  // change up, a cruise, the braking: SCurve::from_speed; exact when the curve cruises then, as
+  // after the slow leg's ramp; its acceleration is dropped if it is still ramping).
+  void set_speed_xy(double speed_mps);
   void step(double dt_s);
 
   const Eigen::Vector3d& destination_m() const { return destination_m_; }
@@ -50,6 +56,7 @@ class AutoMotion {
   void track_target(double dt_s);
 
   FlightParams params_;
+  double speed_xy_mps_;
   SCurveLimits limits_;
   SCurve leg_;
   Eigen::Vector3d origin_m_;
@@ -79,6 +86,8 @@ class AutoNavigator {
   AutoNavigator(const FlightParams& params, const Eigen::Vector3d& hover_pos_m);
 
   void set_current_item(const Eigen::Vector3d& dest_m);
+  // MAV_CMD_DO_CHANGE_SPEED: AutoMotion::set_speed_xy now, and for every leg started later.
+  void set_speed_xy(double speed_mps);
   void step(double dt_s);
 
   // The current item's position (also while its leg waits for the start delay).
@@ -95,6 +104,7 @@ class AutoNavigator {
 
  private:
   FlightParams params_;
+  double speed_xy_mps_;
   AutoMotion motion_;
   std::optional<Eigen::Vector3d> pending_dest_m_;
   double leg_starts_at_s_ = 0.0;

@@ -91,6 +91,28 @@ double guided_penalty_time_s(const FlightParams& p, double leg_m, double proc_s)
   return fly_until_arrived(motion, home, guard_s);
 }
 
+SlowGoTimes guided_slow_go_times(const FlightParams& p, double leg_m, double proc_s,
+                                 double speed_mps) {
+  const Vector3d home(0.0, 0.0, p.mission_alt_m);
+  const Vector3d next = home + Vector3d(std::max(leg_m, 0.0), 0.0, 0.0);
+  GuidedMotion motion(p, home);
+  motion.set_max_speed_xy(speed_mps);
+  motion.set_position_target(next);
+  const double guard_s = time_guard_s(leg_m, std::min(speed_mps, p.wpnav_speed_mps));
+  while (motion.time_s() < proc_s - 0.5 * kLoopDt_s) {
+    if (motion.arrived() || motion.time_s() > guard_s)
+      return {motion.time_s(), guided_leg_time_s(p, leg_m)};
+    motion.step(kLoopDt_s);
+  }
+  if (motion.arrived()) return {motion.time_s(), guided_leg_time_s(p, leg_m)};
+  GuidedMotion back = motion;
+  const double at_result_s = motion.time_s();
+  motion.set_max_speed_xy(p.wpnav_speed_mps);
+  const double on_s = fly_until_arrived(motion, next, guard_s);
+  back.set_max_speed_xy(p.wpnav_speed_mps);
+  return {at_result_s + on_s, fly_until_arrived(back, home, guard_s)};
+}
+
 double guided_takeoff_time_s(const FlightParams& p) {
   // Takeoff ends within 0.3 m of the altitude and under 0.2 m/s (calibration/README.md).
   GuidedMotion motion(p, Vector3d::Zero());
@@ -146,6 +168,28 @@ double auto_penalty_time_s(const FlightParams& p, double leg_m, double proc_s) {
   if (nav.arrived()) return leg_s;
   nav.set_current_item(home);  // replanned from the stopping point (at once, if it had left)
   return fly_auto_until_arrived(nav, guard_s);
+}
+
+SlowGoTimes auto_slow_go_times(const FlightParams& p, double leg_m, double proc_s,
+                               double speed_mps) {
+  const Vector3d home(0.0, 0.0, p.mission_alt_m);
+  AutoNavigator nav(p, home);
+  nav.set_speed_xy(speed_mps);
+  nav.set_current_item(home + Vector3d(std::max(leg_m, 0.0), 0.0, 0.0));
+  const double guard_s =
+      p.auto_start_delay_s + time_guard_s(leg_m, std::min(speed_mps, p.wpnav_speed_mps));
+  while (nav.time_s() < proc_s - 0.5 * kLoopDt_s) {
+    if (nav.arrived() || nav.time_s() > guard_s) return {nav.time_s(), auto_leg_time_s(p, leg_m)};
+    nav.step(kLoopDt_s);
+  }
+  if (nav.arrived()) return {nav.time_s(), auto_leg_time_s(p, leg_m)};
+  AutoNavigator back = nav;
+  const double at_result_s = nav.time_s();
+  nav.set_speed_xy(p.wpnav_speed_mps);
+  const double on_s = fly_auto_until_arrived(nav, guard_s);
+  back.set_speed_xy(p.wpnav_speed_mps);
+  back.set_current_item(home);
+  return {at_result_s + on_s, fly_auto_until_arrived(back, guard_s)};
 }
 
 double auto_penalty_after_leaving_s(const FlightParams& p, double leg_m, double proc_s) {

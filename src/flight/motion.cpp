@@ -149,7 +149,7 @@ double sqrt_controller(double error, double p, double second_ord_lim, double dt)
 }
 
 GuidedMotion::GuidedMotion(const FlightParams& params, const Vector3d& hover_pos_m)
-    : params_(params), destination_m_(hover_pos_m) {
+    : params_(params), speed_xy_mps_(params.wpnav_speed_mps), destination_m_(hover_pos_m) {
   target_.pos_m = hover_pos_m;
   vehicle_.pos_m = hover_pos_m;
 }
@@ -165,8 +165,8 @@ void GuidedMotion::shape_target(double dt) {
   double vel_max_z = 0.0;
   if (to_dest.squaredNorm() > 0.0) {
     const Vector3d unit = to_dest.normalized();
-    const double vel_max = kinematic_limit(unit, params_.wpnav_speed_mps,
-                                           params_.wpnav_speed_dn_mps, params_.wpnav_speed_up_mps);
+    const double vel_max = kinematic_limit(unit, speed_xy_mps_, params_.wpnav_speed_dn_mps,
+                                           params_.wpnav_speed_up_mps);
     vel_max_xy = vel_max * unit.head<2>().norm();
     vel_max_z = std::fabs(vel_max * unit.z());
   }
@@ -215,8 +215,8 @@ long long GuidedMotion::skip_steady_cruise(double margin_s, long long max_steps)
   const double remaining_m = to_dest.norm();
   if (!(remaining_m > 0.0)) return 0;
   const Vector3d unit = to_dest / remaining_m;
-  const double vel_max = kinematic_limit(unit, params_.wpnav_speed_mps, params_.wpnav_speed_dn_mps,
-                                         params_.wpnav_speed_up_mps);
+  const double vel_max =
+      kinematic_limit(unit, speed_xy_mps_, params_.wpnav_speed_dn_mps, params_.wpnav_speed_up_mps);
   if (!(vel_max > 0.0)) return 0;
   const Vector3d cruise = unit * vel_max;
   if ((target_.vel_mps - cruise).norm() > kTolerance || target_.accel_mps2.norm() > kTolerance ||

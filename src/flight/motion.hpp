@@ -48,6 +48,11 @@ class GuidedMotion {
 
   // A new position target (GUIDED SET_POSITION_TARGET); takes effect from the next step.
   void set_position_target(const Eigen::Vector3d& target_m);
+  // MAV_CMD_DO_CHANGE_SPEED in GUIDED (AC_PosControl::set_max_speed_accel_xy): the shaper's
+  // horizontal speed limit from the next step on (WPNAV_SPEED at construction). Above it, the
+  // target slows along the shaper's jerk-limited ramp; below it, it speeds up the same way.
+  void set_max_speed_xy(double speed_mps) { speed_xy_mps_ = speed_mps; }
+  double max_speed_xy() const { return speed_xy_mps_; }
   // Advances the shaper and the vehicle by dt_s (normally kLoopDt_s).
   void step(double dt_s);
 
@@ -74,6 +79,7 @@ class GuidedMotion {
   void track_target(double dt_s);
 
   FlightParams params_;
+  double speed_xy_mps_;
   Eigen::Vector3d destination_m_;
   KinematicState target_;
   KinematicState vehicle_;

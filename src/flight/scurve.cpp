@@ -105,6 +105,51 @@ SCurve SCurve::rest_to_rest(const SCurveLimits& lim, double distance_m) {
   return curve;
 }
 
+SCurve SCurve::from_speed(const SCurveLimits& lim, double speed0_mps, double distance_m) {
+  if (!(speed0_mps > 0.0)) return rest_to_rest(lim, distance_m);
+  SCurve curve;
+  curve.distance_m_ = std::max(distance_m, 0.0);
+  curve.initial_speed_mps_ = speed0_mps;
+  // A speed change's shape does not depend on the speed it starts from: up by du is the
+  // change from rest to du, its distance speed0 * duration more; the braking from u is the
+  // change from rest to u, mirrored. Planned without a length limit (the speed binds).
+  constexpr double kUnbounded = 1e12;
+  const auto change_to = [&](double speed) {
+    SCurveLimits l = lim;
+    l.speed_mps = speed;
+    return plan_speed_change(l, kUnbounded);
+  };
+  const auto distance_for = [&](double peak) {
+    const SpeedChange up = change_to(peak - speed0_mps);
+    const double up_m = up.jerk_mps3 > 0.0 ? speed0_mps * up.duration_s() + up.distance_m() : 0.0;
+    return up_m + change_to(peak).distance_m();
+  };
+  double peak = std::max(speed0_mps, lim.speed_mps);
+  if (distance_for(peak) > curve.distance_m_) {
+    double lo = speed0_mps;
+    double hi = peak;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (distance_for(mid) <= curve.distance_m_ ? lo : hi) = mid;
+    }
+    peak = lo;
+  }
+  const SpeedChange up = change_to(peak - speed0_mps);
+  if (up.jerk_mps3 > 0.0 && peak > speed0_mps) curve.add_speed_change(up, 1.0);
+  AxisState s;
+  s.vel_mps = speed0_mps;
+  for (const auto& seg : curve.segments_) s = advance(s, seg, seg.duration_s);
+  curve.accel_phase_s_ = 0.0;
+  for (const auto& seg : curve.segments_) curve.accel_phase_s_ += seg.duration_s;
+  curve.peak_speed_mps_ = s.vel_mps;
+  const SpeedChange down = change_to(s.vel_mps);
+  const double cruise_s = std::max(0.0, (curve.distance_m_ - s.pos_m - down.distance_m()) / s.vel_mps);
+  curve.segments_.push_back({cruise_s, Kind::constant, 0.0});
+  if (down.jerk_mps3 > 0.0) curve.add_speed_change(down, -1.0);
+  for (const auto& seg : curve.segments_) curve.duration_s_ += seg.duration_s;
+  return curve;
+}
+
 AxisState SCurve::advance(const AxisState& s, const Segment& seg, double t) {
   // Closed-form integrals of the segment's jerk over [0, t].
   AxisState out = s;
@@ -134,6 +179,7 @@ AxisState SCurve::advance(const AxisState& s, const Segment& seg, double t) {
 
 AxisState SCurve::state_at(double t_s) const {
   AxisState s;
+  s.vel_mps = initial_speed_mps_;
   double remaining = std::clamp(t_s, 0.0, duration_s_);
   for (const auto& seg : segments_) {
     if (remaining <= seg.duration_s) return advance(s, seg, remaining);

@@ -52,6 +52,12 @@ class SCurve {
  public:
   // Hover to hover over distance_m (>= 0) along one axis.
   static SCurve rest_to_rest(const SCurveLimits& limits, double distance_m);
+  // From cruising at speed0_mps (> 0) to rest over distance_m: one speed change up to at most
+  // limits.speed_mps (never down: a lower limit cruises on at speed0_mps), a cruise, the
+  // braking. The peak is lowered (bisection) until the speed change and the braking fit; if even
+  // the braking from speed0_mps does not fit, the curve brakes at once (and ends past
+  // distance_m). speed0_mps <= 0 is rest_to_rest.
+  static SCurve from_speed(const SCurveLimits& limits, double speed0_mps, double distance_m);
 
   double duration_s() const { return duration_s_; }
   double distance_m() const { return distance_m_; }
@@ -76,6 +82,7 @@ class SCurve {
   double distance_m_ = 0.0;
   double peak_speed_mps_ = 0.0;
   double accel_phase_s_ = 0.0;
+  double initial_speed_mps_ = 0.0;
 };
 
 }  // namespace staygo::flight

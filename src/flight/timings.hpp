@@ -5,6 +5,21 @@
 
 namespace staygo::flight {
 
+// A third decision besides wait and go (measured by `staygo bench --speed-choice`, not flown):
+// go at a slower horizontal speed until the result is in. The vehicle is sent toward wp_{i+1}
+// (leg_m away) at speed_mps (MAV_CMD_DO_CHANGE_SPEED before the go); proc_s after the go
+// command (counted as penalty_time_s counts it) it is either sped up to WPNAV_SPEED toward
+// wp_{i+1} (no event) or told back to wp_i at WPNAV_SPEED (an event). With speed_mps =
+// WPNAV_SPEED these are the leg and the penalty of a plain go.
+struct SlowGoTimes {
+  double arrival_s = 0;  // no event: from the go command until the arrival rule holds at wp_{i+1}
+  double return_s = 0;   // an event: from the return command until it holds at wp_i again
+};
+SlowGoTimes guided_slow_go_times(const FlightParams& p, double leg_m, double proc_s,
+                                 double speed_mps);
+SlowGoTimes auto_slow_go_times(const FlightParams& p, double leg_m, double proc_s,
+                               double speed_mps);
+
 // GUIDED: GuidedMotion (flight/motion.hpp) flown at 400 Hz until the arrival rule holds.
 double guided_leg_time_s(const FlightParams& p, double distance_m);
 double guided_penalty_time_s(const FlightParams& p, double leg_m, double proc_s);

@@ -15,6 +15,17 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMinLevel = 1e-3;
 
+// The guard (src/policies/README.md, model item 8), fixed parts of the model: the log-odds
+// between the model's estimate and the reference are kept within +-2 (each keeps at least
+// 12 % of the weight) and start at 0; the reference weighs a cell's results 11/12 per newer
+// result (about the learned policy's memory of 12) and shrinks to the model's history estimate
+// with the strength of 2 results.
+constexpr double kGuardCap = 2.0;
+constexpr double kGuardStart = 0.0;
+constexpr double kGuardDiscount = 11.0 / 12.0;
+constexpr double kGuardPrior = 2.0;
+constexpr double kGuardClamp = 0.01;
+
 double logistic(double log_odds) {
   const double l = std::clamp(log_odds, -50.0, 50.0);
   return 1.0 / (1.0 + std::exp(-l));
@@ -149,6 +160,21 @@ double AdaptivePolicy::estimate(int poi, int hour) const {
   return (1 - changed) * p[0] + changed * p[1];
 }
 
+double AdaptivePolicy::reference(int poi, int hour) const {
+  const double high = high_class_probability(poi, hour);
+  const double prior = high * mu_high_ + (1 - high) * mu_low_;
+  if (!in_plan(poi, hour)) return prior;
+  const std::size_t c = cell(poi, hour);
+  return (freq_events_[c] + kGuardPrior * prior) / (freq_visits_[c] + kGuardPrior);
+}
+
+double AdaptivePolicy::decision_probability(int poi, int hour) const {
+  const double model = estimate(poi, hour);
+  if (!begun_) return model;
+  const double w = logistic(guard_log_odds_);
+  return w * model + (1 - w) * reference(poi, hour);
+}
+
 void AdaptivePolicy::begin_mission(const MissionContext& context) {
   if (context.plan == nullptr) throw std::logic_error("AdaptivePolicy: mission without a plan");
   const int n = static_cast<int>(context.plan->poi_count());
@@ -166,6 +192,9 @@ void AdaptivePolicy::begin_mission(const MissionContext& context) {
     change_after_.assign(static_cast<std::size_t>(n), ChangeState{});
     change_likelihood_.assign(static_cast<std::size_t>(n), {});
     smoothed_.assign(static_cast<std::size_t>(n), 0);
+    freq_events_.assign(cells, 0);
+    freq_visits_.assign(cells, 0);
+    guard_log_odds_ = kGuardStart;
     high_events_ = high_visits_ = low_events_ = low_visits_ = 0;
     change_starts_ = change_missions_ = 0;
     mission_ = 0;
@@ -182,12 +211,21 @@ void AdaptivePolicy::begin_mission(const MissionContext& context) {
 
 Decision AdaptivePolicy::decide(const VisitContext& visit) {
   if (!begun_) return Decision::wait;
-  return go_pays(estimate(visit.poi, visit.hour), visit.gain_s, visit.penalty_s) ? Decision::go
-                                                                                 : Decision::wait;
+  return go_pays(decision_probability(visit.poi, visit.hour), visit.gain_s, visit.penalty_s)
+             ? Decision::go
+             : Decision::wait;
 }
 
 void AdaptivePolicy::observe(const VisitOutcome& visit) {
   if (!begun_ || observed_ >= poi_count_) return;
+  {
+    // The guard's evidence: how each estimate predicted this result, before either learns it.
+    const auto clamped = [](double q) { return std::clamp(q, kGuardClamp, 1 - kGuardClamp); };
+    const double model = clamped(estimate(visit.poi, visit.hour));
+    const double ref = clamped(reference(visit.poi, visit.hour));
+    const double ratio = visit.event ? model / ref : (1 - model) / (1 - ref);
+    guard_log_odds_ = std::clamp(guard_log_odds_ + std::log(ratio), -kGuardCap, kGuardCap);
+  }
   const ChangeState prior = next_change_state();
   const auto p = predictions(visit.poi, visit.hour);
   const double same = visit.event ? p[0] : 1 - p[0];
@@ -297,6 +335,8 @@ MissionReport AdaptivePolicy::end_mission(const MissionOutcome& /*outcome*/) {
     }
     const std::size_t c = cell(v.poi, v.hour);
     log_odds_[c] += v.event ? log_event : log_none;
+    freq_events_[c] = kGuardDiscount * freq_events_[c] + (v.event ? 1 : 0);
+    freq_visits_[c] = kGuardDiscount * freq_visits_[c] + 1;
   }
   ++mission_;
   set_levels();

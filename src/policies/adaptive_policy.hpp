@@ -82,6 +82,12 @@ class AdaptivePolicy final : public Policy {
   double high_class_probability(int poi, int hour) const;
   // P(the world changed at the next POI | the results seen so far in this mission).
   double change_probability() const;
+  // The probability decide() acts on: estimate() blended with the guard's reference estimate
+  // (each cell's own recent frequency), weighed by how well each predicted the results so far
+  // (src/policies/README.md, model item 8).
+  double decision_probability(int poi, int hour) const;
+  // The guard's log-odds of the model's estimate against the reference (within +-2).
+  double guard_log_odds() const { return guard_log_odds_; }
   double low_level() const { return mu_low_; }
   double high_level() const { return mu_high_; }
   bool change_declared() const { return declared_; }
@@ -144,6 +150,12 @@ class AdaptivePolicy final : public Policy {
   std::vector<std::array<double, 2>> change_likelihood_;
   std::vector<double> smoothed_;  // scratch of end_mission: P(changed at visit k | today)
   bool declared_ = false;
+  // The guard (model item 8): each cell's discounted results (events, visits), and the
+  // log-odds of the model's estimate against the reference, from their predictions so far.
+  double reference(int poi, int hour) const;
+  std::vector<double> freq_events_;
+  std::vector<double> freq_visits_;
+  double guard_log_odds_ = 0;
   // The mission hazard's evidence: changes at a mission's first POI (smoothed) and missions.
   double change_starts_ = 0;
   double change_missions_ = 0;

@@ -460,3 +460,65 @@ TEST(GuidedMotion, LegCostDoesNotGrowWithLength) {
 }
 
 }  // namespace
+
+// ---- The third decision: go slowly until the result is in (MAV_CMD_DO_CHANGE_SPEED) ----
+
+TEST(SlowGo, AtCruiseSpeedItIsThePlainLegAndPenalty) {
+  const FlightParams p;
+  for (const double leg_m : {25.0, 50.0, 100.0}) {
+    for (const double proc_s : {2.0, 6.0, 10.0, 14.0, 40.0}) {
+      SCOPED_TRACE(::testing::Message() << leg_m << " m, procT " << proc_s);
+      const auto guided = guided_slow_go_times(p, leg_m, proc_s, p.wpnav_speed_mps);
+      EXPECT_EQ(guided.return_s, guided_penalty_time_s(p, leg_m, proc_s));
+      EXPECT_NEAR(guided.arrival_s, std::max(guided_leg_time_s(p, leg_m), 0.0), 1e-9);
+      const auto automatic = auto_slow_go_times(p, leg_m, proc_s, p.wpnav_speed_mps);
+      EXPECT_EQ(automatic.return_s, auto_penalty_time_s(p, leg_m, proc_s));
+      EXPECT_NEAR(automatic.arrival_s, auto_leg_time_s(p, leg_m), 1e-9);
+    }
+  }
+}
+
+TEST(SlowGo, SlowerIsCloserToComeBackAndLaterToArrive) {
+  // Against the plain kinematics: a slower first part leaves the vehicle nearer wp_i at the
+  // result (a shorter way back) and farther from wp_{i+1} (a later arrival), in both profiles,
+  // and the arrival is at least the slow part plus the rest at cruise speed.
+  const FlightParams p;
+  const double leg_m = 50;
+  for (const double proc_s : {4.0, 8.0, 12.0}) {
+    double last_back = 0;
+    double last_arrival = 1e9;
+    for (const double v : {0.5, 1.0, 2.0, 3.0, 4.0}) {
+      SCOPED_TRACE(::testing::Message() << "procT " << proc_s << ", v " << v);
+      const auto g = guided_slow_go_times(p, leg_m, proc_s, v);
+      const auto a = auto_slow_go_times(p, leg_m, proc_s, v);
+      EXPECT_GT(g.return_s, last_back);
+      EXPECT_LT(g.arrival_s, last_arrival);
+      EXPECT_GE(g.arrival_s, std::max(proc_s, (leg_m - v * proc_s) / p.wpnav_speed_mps));
+      EXPECT_GE(a.arrival_s, std::max(proc_s, (leg_m - v * proc_s) / p.wpnav_speed_mps));
+      last_back = g.return_s;
+      last_arrival = g.arrival_s;
+    }
+  }
+}
+
+TEST(SCurve, FromSpeedEndsAtRestAtItsDistance) {
+  const FlightParams p;
+  const SCurveLimits lim = SCurveLimits::from(p);
+  for (const double v0 : {0.5, 2.0, 3.9}) {
+    for (const double d : {10.0, 30.0, 200.0}) {
+      SCOPED_TRACE(::testing::Message() << v0 << " m/s, " << d << " m");
+      const SCurve s = SCurve::from_speed(lim, v0, d);
+      EXPECT_DOUBLE_EQ(s.state_at(0).vel_mps, v0);
+      const auto end = s.state_at(s.duration_s());
+      EXPECT_NEAR(end.vel_mps, 0.0, 1e-6);
+      EXPECT_NEAR(end.pos_m, d, 1e-6);
+      EXPECT_LE(s.peak_speed_mps(), lim.speed_mps + 1e-9);
+      // Speed never above the peak, acceleration within the limit, along the whole curve.
+      for (double t = 0; t < s.duration_s(); t += 0.05) {
+        const auto st = s.state_at(t);
+        EXPECT_LE(st.vel_mps, s.peak_speed_mps() + 1e-9);
+        EXPECT_LE(std::fabs(st.accel_mps2), lim.accel_mps2 + 1e-9);
+      }
+    }
+  }
+}
