@@ -48,7 +48,8 @@ Expected<std::unique_ptr<LearnedPolicy>> LearnedPolicy::fork(
   same_but_memory.memory = config_.memory;
   same_but_memory.reset = config_.reset;
   if (!(same_but_memory == config_))
-    return Error{"fork: only the memory H and the reset method may differ"};
+    return Error{ErrorCode::invalid_input,
+                 "fork: only the memory H and the reset method may differ"};
   auto made = make(settings);
   if (!made) return made.error();
   LearnedPolicy& child = **made;
@@ -106,6 +107,26 @@ MissionReport LearnedPolicy::end_mission(const MissionOutcome& outcome) {
       detector_.observe(outcome.daily_penalty_s, detector_seed(config_.seed, stream_, outcome.day));
   if (anomaly) memory_.reset_to_last_mission();
   return MissionReport{anomaly};
+}
+
+}  // namespace staygo::policies
+
+namespace staygo::policies {
+
+const PolicyDescriptor& learned_descriptor() {
+  static const PolicyDescriptor d{
+      PolicyKind::learned,
+      "learned",
+      "the paper's learned policy: tree, H = 12, reset1",
+      /*learns=*/true,
+      /*benchmarked=*/true,
+      [] { return settings::nest(learner_settings(), &PolicySettings::learner); },
+      [](const PolicySettings& s, const PolicyEnvironment&) -> Expected<std::unique_ptr<Policy>> {
+        auto made = LearnedPolicy::make(s.learner);
+        if (!made) return made.error();
+        return std::unique_ptr<Policy>(std::move(*made));
+      }};
+  return d;
 }
 
 }  // namespace staygo::policies
