@@ -57,9 +57,11 @@ flight::SlowGoTimes slow_go(flight::Profile profile, const flight::FlightParams&
 }  // namespace
 
 Expected<std::vector<SpeedChoiceRow>> speed_choice(const SpeedChoiceRequest& request) {
-  if (request.traces < 1) return Error{"--traces: at least 1 trace"};
-  if (request.days < 2) return Error{"--days: at least 2 days (day 0 is not scored)"};
-  if (!(request.speed_step_mps > 0)) return Error{"speed step must be > 0"};
+  if (request.traces < 1) return Error{ErrorCode::invalid_input, "--traces: at least 1 trace"};
+  if (request.days < 2)
+    return Error{ErrorCode::invalid_input, "--days: at least 2 days (day 0 is not scored)"};
+  if (!(request.speed_step_mps > 0))
+    return Error{ErrorCode::invalid_input, "speed step must be > 0"};
   auto plan = mission::load_plan(request.setup.plan);
   if (!plan) return experiments::at_setting(request.setup, "mission.plan", plan.error());
   std::vector<std::string> names = request.worlds;
@@ -185,10 +187,10 @@ std::string speed_choice_markdown(const std::vector<SpeedChoiceRow>& rows) {
       "max | visits where a slower v pays (%) | any world: bound (%) | its v (m/s), p |\n"
       "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows)
-    out += fmt::format("| {} | {} | {:g} | {:.4f} | {:.4f} | {} | {:.2f} | {:.3f} | {:g}, {:.3f} |\n",
-                       r.profile, r.scenario, r.proc_s, r.mean_gain_percent, r.max_gain_percent,
-                       r.max_world, r.visits_choosing_speed_percent, r.bound_percent,
-                       r.bound_speed_mps, r.bound_p);
+    out += fmt::format(
+        "| {} | {} | {:g} | {:.4f} | {:.4f} | {} | {:.2f} | {:.3f} | {:g}, {:.3f} |\n", r.profile,
+        r.scenario, r.proc_s, r.mean_gain_percent, r.max_gain_percent, r.max_world,
+        r.visits_choosing_speed_percent, r.bound_percent, r.bound_speed_mps, r.bound_p);
   return out;
 }
 
@@ -197,10 +199,10 @@ std::string speed_choice_csv(const std::vector<SpeedChoiceRow>& rows) {
       "profile,scenario,proc_s,mean_gain_percent,max_gain_percent,max_world,"
       "visits_choosing_speed_percent,bound_percent,bound_speed_mps,bound_p\n";
   for (const auto& r : rows)
-    out += fmt::format("{},{},{:g},{:.6f},{:.6f},{},{:.6f},{:.6f},{:g},{:.3f}\n", r.profile,
-                       r.scenario, r.proc_s, r.mean_gain_percent, r.max_gain_percent, r.max_world,
-                       r.visits_choosing_speed_percent, r.bound_percent, r.bound_speed_mps,
-                       r.bound_p);
+    out +=
+        fmt::format("{},{},{:g},{:.6f},{:.6f},{},{:.6f},{:.6f},{:g},{:.3f}\n", r.profile,
+                    r.scenario, r.proc_s, r.mean_gain_percent, r.max_gain_percent, r.max_world,
+                    r.visits_choosing_speed_percent, r.bound_percent, r.bound_speed_mps, r.bound_p);
   return out;
 }
 

@@ -87,8 +87,8 @@ void AutoMotion::set_speed_xy(double speed_mps) {
   SCurveLimits lim = limits_;
   lim.speed_mps = kinematic_limit(direction_, speed_xy_mps_, params_.wpnav_speed_dn_mps,
                                   params_.wpnav_speed_up_mps);
-  lim.accel_mps2 = kinematic_limit(direction_, params_.wpnav_accel_mps2,
-                                   params_.wpnav_accel_z_mps2, params_.wpnav_accel_z_mps2);
+  lim.accel_mps2 = kinematic_limit(direction_, params_.wpnav_accel_mps2, params_.wpnav_accel_z_mps2,
+                                   params_.wpnav_accel_z_mps2);
   leg_ = SCurve::from_speed(lim, now.vel_mps, remaining_m);
   curve_time_s_ = 0.0;
 }

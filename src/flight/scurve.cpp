@@ -143,7 +143,8 @@ SCurve SCurve::from_speed(const SCurveLimits& lim, double speed0_mps, double dis
   for (const auto& seg : curve.segments_) curve.accel_phase_s_ += seg.duration_s;
   curve.peak_speed_mps_ = s.vel_mps;
   const SpeedChange down = change_to(s.vel_mps);
-  const double cruise_s = std::max(0.0, (curve.distance_m_ - s.pos_m - down.distance_m()) / s.vel_mps);
+  const double cruise_s =
+      std::max(0.0, (curve.distance_m_ - s.pos_m - down.distance_m()) / s.vel_mps);
   curve.segments_.push_back({cruise_s, Kind::constant, 0.0});
   if (down.jerk_mps3 > 0.0) curve.add_speed_change(down, -1.0);
   for (const auto& seg : curve.segments_) curve.duration_s_ += seg.duration_s;

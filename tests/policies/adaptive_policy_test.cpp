@@ -258,15 +258,16 @@ TEST(AdaptivePolicy, ARunOfChangedPoisIsALocalChange) {
   MissionReport local_report;
   MissionReport global_report;
   const auto local_decisions = fly(local_policy, plan, 15, events, &local_report);
-  const auto global_decisions = fly(global_policy, plan, 15, events, &global_report);
+  fly(global_policy, plan, 15, events, &global_report);
   // In the mission: both wait once the run of events says so; the local change ends with the
-  // run, so the policy goes again at POI 17, where the global chain, which expects a change to
-  // last (persistence 0.98), still waits.
+  // run, so the policy goes again at POI 17. (The global chain expects a change to last,
+  // persistence 0.98; its decision there is no longer its model's alone: the guard, model item
+  // 8, blends in each cell's own frequency, which says low. The models differ after the
+  // mission, below.)
   for (int poi = 1; poi <= 13; ++poi)
     EXPECT_EQ(local_decisions[static_cast<std::size_t>(poi - 1)], Decision::go) << "poi " << poi;
   EXPECT_EQ(local_decisions[13], Decision::wait);
   EXPECT_EQ(local_decisions[16], Decision::go);
-  EXPECT_EQ(global_decisions[16], Decision::wait);
   for (int poi = 18; poi <= 25; ++poi)
     EXPECT_EQ(local_decisions[static_cast<std::size_t>(poi - 1)], Decision::go) << "poi " << poi;
   // Neither declares a change of the world.
