@@ -5,15 +5,18 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/option_checks.hpp"
+#include "cli/settings_options.hpp"
 #include "cli/vehicle_connection.hpp"
 #include "core/output_file.hpp"
 #include "core/text.hpp"
 #include "executor/calibrate.hpp"
+#include "executor/component_settings.hpp"
 #include "flight/params.hpp"
 
 namespace staygo::cli {
@@ -27,7 +30,8 @@ struct CalibrateOptions {
   std::string mode = "guided";
   std::string params_file;
   std::string params_from = "check";
-  int sysid = 255;
+  std::optional<int> sysid;  // none: the vehicle's
+  executor::ComponentSettings component;
   double telemetry_hz = 50;
   double link_timeout_s = 5;
   double connect_timeout_s = 15;
@@ -71,7 +75,7 @@ int run_calibrate(const CalibrateOptions& o) {
   if (auto from = check_params_from(o.params_from, file->path); !from)
     return input_error(from.error().message);
   const flight::FlightParams& params = file->params;
-  if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
+  if (o.sysid && (*o.sysid < 1 || *o.sysid > 255)) return input_error("--sysid must be 1..255");
   if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
   // Before the flights: a folder that cannot take the table fails now, not after them.
   if (o.out != "-") {
@@ -85,8 +89,8 @@ int run_calibrate(const CalibrateOptions& o) {
   executor::LinkOptions link_options;
   link_options.heartbeat_timeout_s = o.link_timeout_s;
   link_options.connect_timeout_s = o.connect_timeout_s;
-  auto session =
-      connect_vehicle(o.connect, static_cast<uint8_t>(o.sysid), link_options, params, log);
+  auto session = connect_vehicle(o.connect, own_sysid(o.sysid), component_id(o.component),
+                                 link_options, params, log);
   if (!session) {
     log(session.error().message);
     return 1;
@@ -132,9 +136,10 @@ const Registration registration{
                      "ArduPilot parameter file: mission altitude and arrival rule (STAYGO_*); "
                      "its ArduPilot parameters are checked against the vehicle's");
       add_params_from_option(app, o->params_from);
-      app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str()
+      app.add_option("--sysid", o->sysid,
+                     "Our MAVLink system id (default: the vehicle's, as a component on board)")
           ->check(whole_number(1, 255));
+      add_setting(app, executor::component_settings(), o->component, "component_id");
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
           ->capture_default_str()
           ->check(finite_positive(1000, "Hz"));

@@ -13,10 +13,12 @@
 #include "cli/mission_output.hpp"
 #include "cli/option_checks.hpp"
 #include "cli/policy_options.hpp"
+#include "cli/settings_options.hpp"
 #include "cli/setup_options.hpp"
 #include "cli/vehicle_connection.hpp"
 #include "core/output_file.hpp"
 #include "core/text.hpp"
+#include "executor/component_settings.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/mission_transfer.hpp"
 #include "executor/processing.hpp"
@@ -40,7 +42,8 @@ struct FlyOptions {
   std::string log_file;
   std::string params_from = "check";
   bool json = false;
-  int sysid = 255;
+  std::optional<int> sysid;  // none: the vehicle's
+  executor::ComponentSettings component;
   double telemetry_hz = 50;
   double link_timeout_s = 5;
   double connect_timeout_s = 15;
@@ -195,7 +198,7 @@ int run_fly(const FlyOptions& o) {
   if (!setup) return input_error(setup.error().message);
   ProcessingSpec spec;
   if (int rc = parse_processing(o, *setup->world, spec)) return rc;
-  if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
+  if (o.sysid && (*o.sysid < 1 || *o.sysid > 255)) return input_error("--sysid must be 1..255");
   if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
   // Before the flight: an output that cannot be written fails now, not after landing.
   for (const std::string* out : {&o.timeline_file, &o.log_file}) {
@@ -222,8 +225,8 @@ int run_fly(const FlyOptions& o) {
   executor::LinkOptions link_options;
   link_options.heartbeat_timeout_s = o.link_timeout_s;
   link_options.connect_timeout_s = o.connect_timeout_s;
-  auto session =
-      connect_vehicle(o.connect, static_cast<uint8_t>(o.sysid), link_options, file->params, log);
+  auto session = connect_vehicle(o.connect, own_sysid(o.sysid), component_id(o.component),
+                                 link_options, file->params, log);
   if (!session) {
     log(session.error().message);
     return 1;
@@ -316,9 +319,10 @@ const Registration registration{
       app.add_option("--log", o->log_file,
                      "Write the mission log (for 'staygo record') to this CSV");
       app.add_flag("--json", o->json, "Print JSON (as 'staygo simulate --json') instead of text");
-      app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str()
+      app.add_option("--sysid", o->sysid,
+                     "Our MAVLink system id (default: the vehicle's, as a component on board)")
           ->check(whole_number(1, 255));
+      add_setting(app, executor::component_settings(), o->component, "component_id");
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
           ->capture_default_str()
           ->check(finite_positive(1000, "Hz"));

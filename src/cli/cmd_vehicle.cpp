@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
@@ -25,7 +26,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
 struct Options {
-  std::string listen;
+  std::vector<std::string> listen;  // one link each, as SITL's serial ports
   double speedup = 1.0;
   std::string params_file;
   std::string home = "-35.363262,149.165237";  // ArduPilot SITL's default location (CMAC)
@@ -66,24 +67,35 @@ int run(const Options& o) {
   config.home_alt_msl_m = o.home_alt_m;
   config.sysid = static_cast<uint8_t>(o.sysid);
 
-  auto endpoint = mavlink::parse_endpoint(o.listen);
-  if (!endpoint) return input_error("--listen " + endpoint.error().message);
-  if (endpoint->kind == mavlink::Endpoint::Kind::serial)
-    return input_error("--listen: the emulator listens on tcp: or udp:");
-  auto link = mavlink::open_link(*endpoint, mavlink::LinkMode::listen);
-  if (!link) {
-    fmt::print(stderr, "staygo: {}\n", link.error().message);
-    return 1;
+  std::vector<mavlink::Endpoint> endpoints;
+  for (const std::string& listen : o.listen) {
+    auto endpoint = mavlink::parse_endpoint(listen);
+    if (!endpoint) return input_error("--listen " + endpoint.error().message);
+    if (endpoint->kind == mavlink::Endpoint::Kind::serial)
+      return input_error("--listen: the emulator listens on tcp: or udp:");
+    endpoints.push_back(*endpoint);
   }
-  fmt::print("staygo vehicle: listening on {} (speedup {})\n", (*link)->describe(), o.speedup);
+  std::vector<std::unique_ptr<mavlink::Connection>> connections;
+  for (const auto& endpoint : endpoints) {
+    auto link = mavlink::open_link(endpoint, mavlink::LinkMode::listen);
+    if (!link) {
+      fmt::print(stderr, "staygo: {}\n", link.error().message);
+      return 1;
+    }
+    // One line per link, in the order given (a test reads the ephemeral ports from them).
+    fmt::print("staygo vehicle: listening on {} (speedup {})\n", (*link)->describe(), o.speedup);
+    connections.push_back(
+        std::make_unique<mavlink::Connection>(std::move(*link), config.sysid, config.compid));
+  }
   std::fflush(stdout);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   SteadyClock clock(o.speedup);
   mavlink::Vehicle vehicle(config, clock);
-  mavlink::Connection connection(std::move(*link), config.sysid, config.compid);
-  mavlink::VehicleServer server(vehicle, connection);
+  std::vector<mavlink::Connection*> links;
+  for (auto& c : connections) links.push_back(c.get());
+  mavlink::VehicleServer server(vehicle, links, config.sysid, config.compid);
   while (!g_stop && (!o.duration_s || clock.now_s() / o.speedup < *o.duration_s)) {
     Status s = server.poll(2);
     if (!s) {
@@ -98,8 +110,12 @@ Runner setup(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("--listen", o->listen,
                  "Link to serve: tcp:HOST:PORT (TCP server) or udp:HOST:PORT (UDP, replies to "
-                 "the last sender); PORT 0 picks a free port, printed on start")
-      ->required();
+                 "the last sender); PORT 0 picks a free port, printed on start. Repeat it for "
+                 "more links (a ground station on one, staygo on another): messages are routed "
+                 "between them as ArduPilot routes its links")
+      ->required()
+      ->take_all()
+      ->allow_extra_args(false);
   app.add_option("--speedup", o->speedup, "Simulated seconds per real second")
       ->default_val(1.0)
       ->check(finite_positive(1000, "simulated seconds per second"));

@@ -15,24 +15,28 @@ Status check_connect(const std::string& url) {
   return Ok{};
 }
 
-Expected<VehicleSession> connect_vehicle(const std::string& url, uint8_t sysid,
-                                         const executor::LinkOptions& options,
+Expected<VehicleSession> connect_vehicle(const std::string& url, std::optional<uint8_t> sysid,
+                                         uint8_t compid, executor::LinkOptions options,
                                          const flight::FlightParams& params,
                                          const executor::Logger& log) {
   VehicleSession session;
+  // Until the vehicle's HEARTBEAT gives its system id nothing is sent (VehicleLink::pump).
+  options.sysid_of_vehicle = !sysid.has_value();
+  const uint8_t own_sysid = sysid.value_or(255);
   const Clock* clock = &steady_clock();
   if (url == kEmulatorUrl) {
     mavlink::VehicleConfig config;
     config.params = params;
     auto emulated = std::make_unique<mavlink::EmulatedLink>(config);
     clock = &emulated->clock();
-    session.connection = std::make_unique<mavlink::Connection>(std::move(emulated), sysid, 190);
+    session.connection =
+        std::make_unique<mavlink::Connection>(std::move(emulated), own_sysid, compid);
   } else {
     auto endpoint = mavlink::parse_endpoint(url);
     if (!endpoint) return Error{"--connect " + endpoint.error().message};
     auto link = mavlink::open_link(*endpoint, mavlink::LinkMode::connect);
     if (!link) return link.error();
-    session.connection = std::make_unique<mavlink::Connection>(std::move(*link), sysid, 190);
+    session.connection = std::make_unique<mavlink::Connection>(std::move(*link), own_sysid, compid);
   }
   session.link = std::make_unique<executor::VehicleLink>(*session.connection, options, log, *clock);
   log(fmt::format("waiting up to {:g} s for the vehicle's HEARTBEAT on {}",

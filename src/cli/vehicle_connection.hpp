@@ -6,9 +6,11 @@
 #include <CLI/CLI.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/expected.hpp"
+#include "executor/component_settings.hpp"
 #include "executor/vehicle_link.hpp"
 #include "executor/vehicle_params.hpp"
 #include "flight/params.hpp"
@@ -26,10 +28,20 @@ struct VehicleSession {
   std::unique_ptr<executor::VehicleLink> link;
 };
 
+// --sysid and --component-id as the link takes them.
+inline std::optional<uint8_t> own_sysid(const std::optional<int>& sysid) {
+  if (!sysid) return std::nullopt;
+  return static_cast<uint8_t>(*sysid);
+}
+inline uint8_t component_id(const executor::ComponentSettings& c) {
+  return static_cast<uint8_t>(c.component_id);
+}
+
 // Opens the link and waits for the vehicle's first HEARTBEAT (`params`: the emulator's flight
-// parameters). A failure is an error to log (exit status 1).
-Expected<VehicleSession> connect_vehicle(const std::string& url, uint8_t sysid,
-                                         const executor::LinkOptions& options,
+// parameters). staygo is component `compid` of the vehicle's system (or of system `sysid` when
+// given). A failure is an error to log (exit status 1).
+Expected<VehicleSession> connect_vehicle(const std::string& url, std::optional<uint8_t> sysid,
+                                         uint8_t compid, executor::LinkOptions options,
                                          const flight::FlightParams& params,
                                          const executor::Logger& log);
 

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/text.hpp"
+#include "executor/operator_report.hpp"
 #include "mission/plan.hpp"
 #include "sim/mission_flow.hpp"
 
@@ -297,12 +298,14 @@ namespace {
 class LinkedVehicle {
  public:
   LinkedVehicle(VehicleLink& link, const sim::MissionSetup& setup, const ExecutorOptions& options,
-                const Logger& log, Processing& processing, double start_clock_s)
+                const Logger& log, Processing& processing, OperatorReport& report,
+                double start_clock_s)
       : link_(link),
         setup_(setup),
         options_(options),
         log_(log),
         processing_(processing),
+        report_(report),
         start_clock_s_(start_clock_s) {}
 
   bool ok() const { return status_.has_value(); }
@@ -353,6 +356,7 @@ class LinkedVehicle {
   const ExecutorOptions& options_;
   const Logger& log_;
   Processing& processing_;
+  OperatorReport& report_;
   double start_clock_s_;
   Status status_ = Ok{};
   bool airborne_ = false;
@@ -492,6 +496,7 @@ double LinkedVehicle::fly_to(int to, double, double model_s) {
 }
 
 double LinkedVehicle::fly_back(int poi, double, double model_s) {
+  if (ok()) report_.returning(poi);
   return command_leg(poi, model_s, fmt::format("the return to POI {}", poi));
 }
 
@@ -581,14 +586,24 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
   if (auto valid = validate(options_); !valid) return valid.error();
   const sim::MissionRequest mission{request.start_clock_s, request.day, request.stream, true};
   policy.begin_mission(sim::mission_context(setup_, mission));
-  LinkedVehicle vehicle(link_, setup_, options_, log_, processing, request.start_clock_s);
+  OperatorReport report(link_);
+  LinkedVehicle vehicle(link_, setup_, options_, log_, processing, report, request.start_clock_s);
   sim::MissionResult result;
   // The simulator's own state machine (sim::fly_mission flies the same loop).
   sim::MissionFlow<LinkedVehicle&> flow(setup_, vehicle, mission, result);
-  const auto observe = [&](const policies::VisitOutcome& visit) { policy.observe(visit); };
-  while (!flow.done()) flow.apply(policy.decide(flow.visit()), observe);
+  const auto observe = [&](const policies::VisitOutcome& visit) {
+    report.result(visit.poi, visit.event);
+    policy.observe(visit);
+  };
+  while (!flow.done()) {
+    const policies::VisitContext& visit = flow.visit();
+    const policies::Decision decision = policy.decide(visit);
+    report.decision(visit.poi, decision, estimator_ ? estimator_(visit) : std::nullopt);
+    flow.apply(decision, observe);
+  }
   stopped_clock_s_ = vehicle.clock_now();
   if (const Status& s = vehicle.status(); !s) {
+    report.stopped(s.error());
     processing.cancel();
     if (s.error().code == ErrorCode::pilot_override) {
       // The pilot's choice stands: no BRAKE, no RTL over it; the mission is abandoned.
@@ -601,6 +616,7 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
     safe_action(link_, vehicle.airborne() || !link_.on_ground(), log_);
     return s.error();
   }
+  report.done(result.mission_time_s);
   return result;
 }
 

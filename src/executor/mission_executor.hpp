@@ -25,6 +25,9 @@
 // the ground armed: disarm. A mode set by someone else (pilot_override) is respected: no BRAKE,
 // no RTL. fly() then returns the error; fly_and_record (recorded_flight.hpp) records the mission
 // as abandoned.
+//
+// The operator's ground station sees each decision, result and return, the landing, and a
+// WARNING when staygo stops (executor/operator_report.hpp).
 #include <functional>
 #include <optional>
 #include <string>
@@ -107,12 +110,17 @@ class MissionExecutor {
   // the accepted NAV_TAKEOFF (the start clock if the takeoff did not complete). The moment an
   // abandoned mission ended.
   double stopped_clock_s() const { return stopped_clock_s_; }
+  // p̂ of the visit just decided, for the operator's ground station (operator_report.hpp);
+  // without one the decisions are shown without p̂.
+  using Estimator = std::function<std::optional<double>(const policies::VisitContext&)>;
+  void set_estimator(Estimator estimator) { estimator_ = std::move(estimator); }
 
  private:
   VehicleLink& link_;
   const sim::MissionSetup& setup_;
   ExecutorOptions options_;
   Logger log_;
+  Estimator estimator_;
   double stopped_clock_s_ = 0;
 };
 

@@ -2,16 +2,23 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "policies/adaptive_policy.hpp"
+#include "policies/learned_policy.hpp"
 
 namespace staygo::executor {
 
 policies::Decision AdvisorPolicy::decide(const policies::VisitContext& visit) {
   auto advice = advisor_.decide(visit.poi, visit.clock_s);
+  last_p_.reset();
   if (!advice) {
     if (status_) status_ = advice.error();
     return policies::Decision::wait;
   }
+  if (std::isfinite(advice->p)) last_p_ = advice->p;
   return advice->decision;
 }
 
@@ -22,6 +29,20 @@ void AdvisorPolicy::observe(const policies::VisitOutcome& visit) {
 }
 
 namespace {
+
+// p̂ as the policy that decided saw it: the advisor's, or a learning policy's own.
+std::optional<double> estimate(const std::optional<AdvisorPolicy>& advisor,
+                               const policies::Policy& policy,
+                               const policies::VisitContext& visit) {
+  if (advisor) return advisor->last_p();
+  double p = std::numeric_limits<double>::quiet_NaN();
+  if (const auto* learned = dynamic_cast<const policies::LearnedPolicy*>(&policy))
+    p = learned->estimate(visit.poi, visit.hour);
+  else if (const auto* adaptive = dynamic_cast<const policies::AdaptivePolicy*>(&policy))
+    p = adaptive->estimate(visit.poi, visit.hour);
+  if (!std::isfinite(p)) return std::nullopt;
+  return p;
+}
 
 // The mission ends without being stored whole: with an advisor it is recorded as an abandoned
 // mission (its code, reason and results so far; not learned from), and the line says so.
@@ -56,6 +77,8 @@ Expected<RecordedFlight> fly_and_record(MissionExecutor& executor, Processing& p
   std::optional<AdvisorPolicy> advisor_policy;
   if (decider.advisor) advisor_policy.emplace(*decider.advisor);
   policies::Policy& policy = advisor_policy ? *advisor_policy : *decider.own;
+  executor.set_estimator(
+      [&](const policies::VisitContext& visit) { return estimate(advisor_policy, policy, visit); });
 
   auto flown = executor.fly(policy, processing, request);
   if (!flown) return failed(decider.advisor, log, flown.error(), "", executor.stopped_clock_s());

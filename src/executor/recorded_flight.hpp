@@ -27,10 +27,13 @@ class AdvisorPolicy final : public policies::Policy {
   policies::Decision decide(const policies::VisitContext& visit) override;
   void observe(const policies::VisitOutcome& visit) override;
   const Status& status() const { return status_; }
+  // p̂ of the last decision (nullopt without experience).
+  std::optional<double> last_p() const { return last_p_; }
 
  private:
   storage::Advisor& advisor_;
   Status status_ = Ok{};
+  std::optional<double> last_p_;
 };
 
 struct RecordedFlight {

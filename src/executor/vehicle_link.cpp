@@ -7,6 +7,8 @@
 #include <thread>
 #include <utility>
 
+#include "mavlink/routing.hpp"
+
 namespace staygo::executor {
 
 namespace ml = staygo::mavlink;
@@ -65,6 +67,7 @@ void VehicleLink::handle(const ml::Frame& frame, const ml::Message& message) {
       target_system_ = frame.sysid;
       target_component_ = frame.compid;
       have_target_ = true;
+      if (options_.sysid_of_vehicle) connection_.set_sysid(frame.sysid);
     }
     if (frame.sysid != target_system_ || frame.compid != target_component_) return;
     last_heartbeat_local_s_ = local;
@@ -74,7 +77,9 @@ void VehicleLink::handle(const ml::Frame& frame, const ml::Message& message) {
     mode_ = hb->custom_mode;
     return;
   }
-  if (!have_target_ || frame.sysid != target_system_) return;
+  // The autopilot's own messages only, and of those what is for everyone or for us.
+  if (!have_target_ || frame.sysid != target_system_ || frame.compid != target_component_) return;
+  if (!addressed_to_us(message)) return;
   if (const auto* p = std::get_if<ml::LocalPositionNed>(&message)) {
     const double t = p->time_boot_ms * 1e-3;
     clock_.observe(local, t);
@@ -100,8 +105,7 @@ void VehicleLink::handle(const ml::Frame& frame, const ml::Message& message) {
     if (e->landed_state == static_cast<uint8_t>(ml::LandedState::on_ground) && clock_.valid())
       on_ground_seen_s_ = clock_.at(local);
   } else if (const auto* v = std::get_if<ml::ParamValue>(&message)) {
-    if (frame.compid == target_component_)
-      param_values_[ml::param_id_string(v->param_id)] = v->param_value;
+    param_values_[ml::param_id_string(v->param_id)] = v->param_value;
   } else if (const auto* a = std::get_if<ml::CommandAck>(&message)) {
     acks_.push_back(*a);
   } else if (const auto* t = std::get_if<ml::StatusText>(&message)) {
@@ -110,16 +114,28 @@ void VehicleLink::handle(const ml::Frame& frame, const ml::Message& message) {
   }
 }
 
+bool VehicleLink::addressed_to_us(const ml::Message& message) const {
+  const ml::Targets t = ml::targets_of(message);
+  if (t.system && *t.system != 0 && *t.system != connection_.sysid()) return false;
+  if (t.component && *t.component != 0 && *t.component != connection_.compid()) return false;
+  return true;
+}
+
 Status VehicleLink::pump(int timeout_ms) {
   const double local = local_now_s();
-  if (local - last_gcs_heartbeat_local_s_ >= 1.0) {
-    // A GCS HEARTBEAT once a second, so the autopilot's GCS failsafe sees us.
-    ml::Heartbeat hb;
-    hb.type = static_cast<uint8_t>(ml::MavType::gcs);
-    hb.autopilot = static_cast<uint8_t>(ml::MavAutopilot::invalid);
-    hb.system_status = static_cast<uint8_t>(ml::MavState::active);
-    if (auto s = send(hb); !s) return s;
-    last_gcs_heartbeat_local_s_ = local;
+  if (local - last_own_heartbeat_local_s_ >= 1.0) {
+    // Our own HEARTBEAT once a second, from the moment the vehicle is known (its system id is
+    // ours): a component on board (routers and ground stations list it; the autopilot's GCS
+    // failsafe watches the operator's ground station, not us). The second's phase is the first
+    // pump's either way.
+    last_own_heartbeat_local_s_ = local;
+    if (have_target_) {
+      ml::Heartbeat hb;
+      hb.type = static_cast<uint8_t>(ml::MavType::onboard_controller);
+      hb.autopilot = static_cast<uint8_t>(ml::MavAutopilot::invalid);
+      hb.system_status = static_cast<uint8_t>(ml::MavState::active);
+      if (auto s = send(hb); !s) return s;
+    }
   }
   // Drain what has arrived, for a bounded time: a peer flooding frames (none of them the
   // vehicle's HEARTBEAT) must not keep the caller from its deadlines.

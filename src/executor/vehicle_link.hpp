@@ -65,6 +65,10 @@ struct LinkOptions {
   // PARAM_REQUEST_READ waits this long for its PARAM_VALUE, and is resent this many times.
   double param_timeout_s = 1.0;
   int param_retries = 3;
+  // A component on board the vehicle sends with the vehicle's system id (and its own component
+  // id, the Connection's): the connection takes the autopilot's system id from its first
+  // HEARTBEAT. false: the Connection's system id stays (fly --sysid).
+  bool sysid_of_vehicle = true;
 };
 
 // Every timeout must be a finite time in (0, kMaxTimeoutS]: callers check with validate();
@@ -82,10 +86,16 @@ class VehicleLink {
   VehicleLink(mavlink::Connection& connection, LinkOptions options, Logger log,
               const Clock& local_clock = steady_clock());
 
-  // Waits for a HEARTBEAT from an autopilot (not a GCS) and targets it from then on.
+  // Waits for a HEARTBEAT from an autopilot (not a GCS, not another component on board) and
+  // targets it from then on: commands go to its system and component, and only its messages,
+  // and of those only the ones for everyone or for us (target_system / target_component), are
+  // read. A ground station's traffic on the same link (its commands, the vehicle's answers to
+  // its mission download) is ignored.
   Status wait_heartbeat();
-  // Reads what has arrived, waiting at most timeout_ms for the first frame; sends our GCS
-  // HEARTBEAT once a second; fails when the vehicle's HEARTBEAT stopped.
+  // Reads what has arrived, waiting at most timeout_ms for the first frame; once the vehicle is
+  // known, sends our own HEARTBEAT once a second (MAV_TYPE_ONBOARD_CONTROLLER, autopilot
+  // MAV_AUTOPILOT_INVALID: a component on board, not a ground station); fails when the vehicle's
+  // HEARTBEAT stopped.
   Status pump(int timeout_ms);
 
   double now_s() const;  // the vehicle clock now
@@ -124,6 +134,9 @@ class VehicleLink {
   const LinkOptions& options() const { return options_; }
   uint8_t target_system() const { return target_system_; }
   uint8_t target_component() const { return target_component_; }
+  // Our own ids on the link (the vehicle's system id once it is known, our component id).
+  uint8_t own_system() const { return connection_.sysid(); }
+  uint8_t own_component() const { return connection_.compid(); }
   const std::optional<GlobalSample>& last_global() const { return last_global_; }
 
   // Any message to the vehicle (the mission protocol's; executor/mission_transfer.hpp).
@@ -139,6 +152,7 @@ class VehicleLink {
 
  private:
   void handle(const mavlink::Frame& frame, const mavlink::Message& message);
+  bool addressed_to_us(const mavlink::Message& message) const;
   Status send(const mavlink::Message& message);
   Expected<bool> await_ack(uint16_t command, double deadline_local_s, uint8_t& result);
 
@@ -150,7 +164,7 @@ class VehicleLink {
   uint8_t target_system_ = 1, target_component_ = 1;
   bool have_target_ = false;
   double last_heartbeat_local_s_ = 0;
-  double last_gcs_heartbeat_local_s_ = -1e9;
+  double last_own_heartbeat_local_s_ = -1e9;
   std::optional<PositionSample> last_position_;
   std::vector<PositionSample> new_samples_;
   bool armed_ = false;

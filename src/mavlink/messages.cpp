@@ -151,6 +151,16 @@ void StatusText::set_text(std::string_view s) {
   std::copy_n(s.begin(), std::min(s.size(), text.size()), text.begin());
 }
 
+std::string NamedValueFloat::name_string() const {
+  const auto end = std::find(name.begin(), name.end(), '\0');
+  return std::string(name.begin(), end);
+}
+
+void NamedValueFloat::set_name(std::string_view s) {
+  name.fill('\0');
+  std::copy_n(s.begin(), std::min(s.size(), name.size()), name.begin());
+}
+
 std::string param_id_string(const ParamId& id) {
   const auto end = std::find(id.begin(), id.end(), '\0');
   return std::string(id.begin(), end);

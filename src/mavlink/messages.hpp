@@ -46,7 +46,20 @@ enum class MavState : uint8_t {
   poweroff = 7,
   flight_termination = 8,
 };
-enum class MavType : uint8_t { generic = 0, fixed_wing = 1, quadrotor = 2, gcs = 6 };
+enum class MavType : uint8_t {
+  generic = 0,
+  fixed_wing = 1,
+  quadrotor = 2,
+  gcs = 6,
+  onboard_controller = 18,
+};
+// MAV_COMPONENT ids staygo uses: the autopilot's, a ground station's (Mission Planner's), and the
+// one staygo is by default on the vehicle (MAV_COMP_ID_ONBOARD_COMPUTER).
+namespace component {
+inline constexpr uint8_t autopilot1 = 1;
+inline constexpr uint8_t missionplanner = 190;
+inline constexpr uint8_t onboard_computer = 191;
+}  // namespace component
 enum class MavAutopilot : uint8_t { generic = 0, ardupilotmega = 3, invalid = 8, px4 = 12 };
 enum class MavResult : uint8_t {
   accepted = 0,
@@ -810,6 +823,25 @@ struct StatusText {
   void set_text(std::string_view s);  // truncated to 50 bytes
 };
 
+// A named value a ground station plots (QGroundControl's MAVLink Inspector / Analyze, Mission
+// Planner's Quick and Tuning views).
+struct NamedValueFloat {
+  static constexpr uint32_t kId = 251;
+  static constexpr const char* kName = "NAMED_VALUE_FLOAT";
+  static constexpr std::array kFields{
+      FieldDef{"time_boot_ms", "uint32_t", 0, false},
+      FieldDef{"name", "char", 10, false},
+      FieldDef{"value", "float", 0, false},
+  };
+  uint32_t time_boot_ms = 0;
+  std::array<char, 10> name{};  // not NUL-terminated when all 10 are used
+  float value = 0;
+  auto members() { return std::tie(time_boot_ms, name, value); }
+
+  std::string name_string() const;    // up to the first NUL
+  void set_name(std::string_view s);  // truncated to 10 bytes
+};
+
 using Message =
     std::variant<Heartbeat, SysStatus, SetMode, ParamRequestRead, ParamRequestList, ParamValue,
                  ParamSet, LocalPositionNed, GlobalPositionInt, MissionRequest, MissionSetCurrent,
@@ -817,7 +849,7 @@ using Message =
                  MissionItemReached, MissionAck, MissionRequestInt, MissionItemInt, CommandInt,
                  CommandLong, CommandAck, SetPositionTargetLocalNed, PositionTargetLocalNed,
                  SetPositionTargetGlobalInt, PositionTargetGlobalInt, HomePosition,
-                 ExtendedSysState, StatusText>;
+                 ExtendedSysState, NamedValueFloat, StatusText>;
 
 uint32_t message_id(const Message& m);
 std::string_view message_name(const Message& m);

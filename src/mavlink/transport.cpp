@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <utility>
 
@@ -130,6 +131,19 @@ class Fd {
 class TcpClient final : public Link {
  public:
   TcpClient(Fd fd, std::string name) : fd_(std::move(fd)), name_(std::move(name)) {}
+  TcpClient(const TcpClient&) = delete;
+  TcpClient& operator=(const TcpClient&) = delete;
+  // A graceful close: our FIN after the last bytes, then what the peer still sends is read
+  // (for at most kCloseDrainMs) until it closes too. Closing with unread telemetry in the
+  // receive buffer would send a reset instead, and the peer could lose our last messages.
+  ~TcpClient() override {
+    if (fd_.get() < 0 || ::shutdown(fd_.get(), SHUT_WR) != 0) return;
+    uint8_t buf[4096];
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(kCloseDrainMs);
+    while (std::chrono::steady_clock::now() < until && wait_readable(fd_.get(), 20))
+      if (::recv(fd_.get(), buf, sizeof buf, 0) <= 0) break;
+  }
+  static constexpr int kCloseDrainMs = 200;
   Status write(std::span<const uint8_t> b) override { return write_all(fd_.get(), b, name_); }
   Expected<size_t> read(std::span<uint8_t> buf, int timeout_ms) override {
     if (!wait_readable(fd_.get(), timeout_ms)) return size_t{0};

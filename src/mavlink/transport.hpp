@@ -63,6 +63,8 @@ class Connection {
   const ParserStats& parser_stats() const { return parser_.stats(); }
   uint8_t sysid() const { return sysid_; }
   uint8_t compid() const { return compid_; }
+  // A component on board takes its vehicle's system id once it has seen the vehicle.
+  void set_sysid(uint8_t sysid) { sysid_ = sysid; }
 
  private:
   std::unique_ptr<Link> link_;

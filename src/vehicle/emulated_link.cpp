@@ -9,8 +9,9 @@ namespace staygo::mavlink {
 EmulatedLink::EmulatedLink(const VehicleConfig& config)
     : config_(config), vehicle_(config_, clock_) {}
 
-void EmulatedLink::from_gcs(const Message& message, uint8_t sysid, std::vector<Message>& replies) {
-  vehicle_.handle(message, sysid, replies);
+void EmulatedLink::from_gcs(const Message& message, uint8_t sysid, uint8_t compid,
+                            std::vector<Message>& replies) {
+  vehicle_.handle(message, sysid, compid, replies);
 }
 
 void EmulatedLink::send_to_gcs(const std::vector<Message>& messages) {
@@ -25,7 +26,7 @@ Status EmulatedLink::write(std::span<const uint8_t> bytes) {
   parser_.feed(bytes);
   std::vector<Message> replies;
   while (auto frame = parser_.next())
-    if (auto m = decode(*frame)) from_gcs(*m, frame->sysid, replies);
+    if (auto m = decode(*frame)) from_gcs(*m, frame->sysid, frame->compid, replies);
   send_to_gcs(replies);
   return Ok{};
 }

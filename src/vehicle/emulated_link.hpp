@@ -42,7 +42,8 @@ class EmulatedLink : public Link {
  protected:
   // One message from the GCS; the vehicle's replies go to `replies` (a test double overrides
   // this to refuse chosen commands).
-  virtual void from_gcs(const Message& message, uint8_t sysid, std::vector<Message>& replies);
+  virtual void from_gcs(const Message& message, uint8_t sysid, uint8_t compid,
+                        std::vector<Message>& replies);
   // Whether a message from the vehicle reaches the GCS (a test double cuts the link).
   virtual bool reaches_gcs(const Message&) { return true; }
 

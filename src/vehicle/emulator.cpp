@@ -239,16 +239,18 @@ void Vehicle::step_auto(std::vector<Message>& out) {
 void Vehicle::request_item(std::vector<Message>& out) {
   MissionRequestInt r;
   r.target_system = upload_->gcs_sysid;
-  r.target_component = 0;
+  r.target_component = upload_->gcs_compid;
   r.seq = static_cast<uint16_t>(upload_->items.size());
   upload_->requested_at_s = sim_time_s_;
   out.emplace_back(r);
 }
 
-void Vehicle::handle_mission(const Message& msg, uint8_t from, std::vector<Message>& out) {
+void Vehicle::handle_mission(const Message& msg, uint8_t from, uint8_t from_compid,
+                             std::vector<Message>& out) {
   auto ack = [&](MissionResult r) {
     MissionAck a;
     a.target_system = from;
+    a.target_component = from_compid;
     a.type = static_cast<uint8_t>(r);
     out.emplace_back(a);
   };
@@ -264,7 +266,7 @@ void Vehicle::handle_mission(const Message& msg, uint8_t from, std::vector<Messa
       current_seq_ = 0;
       return ack(MissionResult::accepted);
     }
-    upload_ = Upload{from, c->count, {}, sim_time_s_, 0};
+    upload_ = Upload{from, from_compid, c->count, {}, sim_time_s_, 0};
     return request_item(out);
   }
   if (const auto* item = std::get_if<MissionItemInt>(&msg)) {
@@ -308,7 +310,7 @@ void Vehicle::handle_mission(const Message& msg, uint8_t from, std::vector<Messa
       it.z = static_cast<float>(config_.home_alt_msl_m);
     }
     it.target_system = from;
-    it.target_component = 0;
+    it.target_component = from_compid;
     it.seq = seq;
     it.current = seq == current_seq_ ? 1 : 0;
     it.mission_type = kMissionTypeMission;
@@ -321,6 +323,7 @@ void Vehicle::handle_mission(const Message& msg, uint8_t from, std::vector<Messa
     if (l->mission_type != kMissionTypeMission) return ack(MissionResult::unsupported);
     MissionCount c;
     c.target_system = from;
+    c.target_component = from_compid;
     c.count = static_cast<uint16_t>(mission_.size());
     out.emplace_back(c);
     return;
@@ -417,14 +420,16 @@ std::optional<ParamValue> Vehicle::param_value(std::string_view name, int index)
   return v;
 }
 
-void Vehicle::handle(const Message& msg, uint8_t from_sysid, std::vector<Message>& out) {
+void Vehicle::handle(const Message& msg, uint8_t from_sysid, uint8_t from_compid,
+                     std::vector<Message>& out) {
   const auto for_us = [&](uint8_t target) { return target == 0 || target == config_.sysid; };
-  auto ack = [&](uint16_t c, MavResult r, uint8_t ts, uint8_t tc) {
+  // Addressed to the sender, as ArduPilot's GCS_MAVLINK::handle_command_long does.
+  auto ack = [&](uint16_t c, MavResult r) {
     CommandAck a;
     a.command = c;
     a.result = static_cast<uint8_t>(r);
-    a.target_system = ts;
-    a.target_component = tc;
+    a.target_system = from_sysid;
+    a.target_component = from_compid;
     out.emplace_back(a);
   };
   update(out);  // commands act on the state at their arrival time
@@ -433,7 +438,7 @@ void Vehicle::handle(const Message& msg, uint8_t from_sysid, std::vector<Message
     const MavResult r =
         command(c->command,
                 {c->param1, c->param2, c->param3, c->param4, c->param5, c->param6, c->param7}, out);
-    ack(c->command, r, 0, 0);
+    ack(c->command, r);
   } else if (const auto* ci = std::get_if<CommandInt>(&msg)) {
     if (!for_us(ci->target_system)) return;
     MavResult r = MavResult::unsupported;
@@ -445,7 +450,7 @@ void Vehicle::handle(const Message& msg, uint8_t from_sysid, std::vector<Message
                   {ci->param1, ci->param2, ci->param3, ci->param4, static_cast<float>(ci->x),
                    static_cast<float>(ci->y), ci->z},
                   out);
-    ack(ci->command, r, 0, 0);
+    ack(ci->command, r);
   } else if (const auto* r = std::get_if<ParamRequestRead>(&msg)) {
     if (!for_us(r->target_system)) return;
     if (auto v = param_value(param_id_string(r->param_id), r->param_index)) out.emplace_back(*v);
@@ -458,7 +463,7 @@ void Vehicle::handle(const Message& msg, uint8_t from_sysid, std::vector<Message
     const MavResult r = (sm->base_mode & mode_flag::custom_mode_enabled)
                             ? set_mode(sm->custom_mode, out)
                             : MavResult::unsupported;
-    ack(SetMode::kId, r, 0, 0);  // ArduPilot acknowledges SET_MODE with a COMMAND_ACK
+    ack(SetMode::kId, r);  // ArduPilot acknowledges SET_MODE with a COMMAND_ACK
   } else if (std::holds_alternative<MissionCount>(msg) ||
              std::holds_alternative<MissionItemInt>(msg) ||
              std::holds_alternative<MissionRequestInt>(msg) ||
@@ -469,7 +474,7 @@ void Vehicle::handle(const Message& msg, uint8_t from_sysid, std::vector<Message
     std::visit(
         [&](const auto& m) {
           if constexpr (requires { m.target_system; })
-            if (for_us(m.target_system)) handle_mission(msg, from_sysid, out);
+            if (for_us(m.target_system)) handle_mission(msg, from_sysid, from_compid, out);
         },
         msg);
   } else if (const auto* t = std::get_if<SetPositionTargetLocalNed>(&msg)) {
@@ -653,20 +658,38 @@ std::optional<Message> Vehicle::telemetry(uint32_t msgid) const {
   }
 }
 
+VehicleServer::VehicleServer(Vehicle& vehicle, std::vector<Connection*> connections, uint8_t sysid,
+                             uint8_t compid)
+    : vehicle_(vehicle), connections_(std::move(connections)), routes_(sysid, compid) {}
+
 Status VehicleServer::poll(int timeout_ms) {
   std::vector<Message> out;
-  for (int wait = timeout_ms;; wait = 0) {
-    auto f = connection_.receive(wait);
-    if (!f) return f.error();
-    if (!*f) break;
-    auto m = decode(**f);
-    if (m) vehicle_.handle(*m, (*f)->sysid, out);
+  const std::size_t n = connections_.size();
+  // The wait shared out between the links (each at least a poll).
+  const int wait_each = n > 1 ? timeout_ms / static_cast<int>(n) : timeout_ms;
+  for (std::size_t in = 0; in < n; ++in) {
+    for (int wait = wait_each;; wait = 0) {
+      auto f = connections_[in]->receive(wait);
+      if (!f) return f.error();
+      if (!*f) break;
+      const Frame& frame = **f;
+      auto m = decode(frame);
+      if (!m) continue;
+      const auto routed = routes_.route(in, n, frame.sysid, frame.compid, *m);
+      if (!routed.forward_to.empty()) {
+        // Resent as it came: the sender's ids and sequence number, its MAVLink version.
+        const auto bytes = encode(*m, frame.sysid, frame.compid, frame.seq,
+                                  frame.version == 1 ? Version::v1 : Version::v2);
+        for (const std::size_t link : routed.forward_to)
+          if (Status s = connections_[link]->link().write(bytes); !s) return s;
+      }
+      if (routed.process_locally) vehicle_.handle(*m, frame.sysid, frame.compid, out);
+    }
   }
   vehicle_.update(out);
-  for (const Message& m : out) {
-    Status s = connection_.send(m);
-    if (!s) return s;
-  }
+  for (const Message& m : out)
+    for (const std::size_t link : routes_.links_for(m, n))
+      if (Status s = connections_[link]->send(m); !s) return s;
   return Ok{};
 }
 

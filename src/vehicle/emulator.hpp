@@ -59,6 +59,7 @@
 #include "flight/motion.hpp"
 #include "flight/params.hpp"
 #include "mavlink/messages.hpp"
+#include "mavlink/routing.hpp"
 #include "mavlink/transport.hpp"
 
 namespace staygo::mavlink {
@@ -81,8 +82,11 @@ class Vehicle {
  public:
   Vehicle(const VehicleConfig& config, const Clock& clock);
 
-  // Handles one message from a GCS; replies are appended to `out`.
-  void handle(const Message& msg, uint8_t from_sysid, std::vector<Message>& out);
+  // Handles one message from a GCS (or another component) sent by (from_sysid, from_compid);
+  // replies are appended to `out`, those for the sender addressed to it (COMMAND_ACK's and the
+  // mission protocol's target_system / target_component, as ArduPilot fills them in).
+  void handle(const Message& msg, uint8_t from_sysid, uint8_t from_compid,
+              std::vector<Message>& out);
   // Advances the motion to the clock's time and appends the telemetry now due.
   void update(std::vector<Message>& out);
 
@@ -102,12 +106,14 @@ class Vehicle {
   // An upload in progress: the items so far, the next one asked for.
   struct Upload {
     uint8_t gcs_sysid = 0;
+    uint8_t gcs_compid = 0;
     uint16_t count = 0;
     std::vector<MissionItemInt> items;
     double requested_at_s = 0;
     int rerequests = 0;
   };
-  void handle_mission(const Message& msg, uint8_t from_sysid, std::vector<Message>& out);
+  void handle_mission(const Message& msg, uint8_t from_sysid, uint8_t from_compid,
+                      std::vector<Message>& out);
   void request_item(std::vector<Message>& out);
   MavResult set_mission_current(uint32_t seq, std::vector<Message>& out);
   void start_item(std::vector<Message>& out);
@@ -151,17 +157,24 @@ class Vehicle {
   std::map<uint32_t, double> next_due_s_;
 };
 
-// Serves one vehicle over a connection: poll() reads what arrived (waiting up to
-// timeout_ms), handles it, advances the vehicle and sends replies and telemetry.
+// Serves one vehicle over one or more connections (`staygo vehicle --listen A --listen B`, as
+// SITL's serial ports): poll() reads what arrived on each (waiting up to timeout_ms in all),
+// routes it as ArduPilot does (mavlink/routing.hpp: what is not for the vehicle goes on to the
+// link its target was seen on, a HEARTBEAT or a broadcast to every other link), hands the
+// vehicle what is for it, advances the vehicle and sends its replies to the link of their
+// target and its telemetry and STATUSTEXTs to every link.
 class VehicleServer {
  public:
+  VehicleServer(Vehicle& vehicle, std::vector<Connection*> connections,
+                uint8_t sysid = VehicleConfig{}.sysid, uint8_t compid = VehicleConfig{}.compid);
   VehicleServer(Vehicle& vehicle, Connection& connection)
-      : vehicle_(vehicle), connection_(connection) {}
+      : VehicleServer(vehicle, std::vector<Connection*>{&connection}) {}
   Status poll(int timeout_ms);
 
  private:
   Vehicle& vehicle_;
-  Connection& connection_;
+  std::vector<Connection*> connections_;
+  RoutingTable routes_;
 };
 
 }  // namespace staygo::mavlink

@@ -625,6 +625,10 @@ TEST(Executor, APilotsModeChangeIsSeenAtOnceAndRespected) {
     EXPECT_LE(vehicle.clock().now_s() - switched_s, 1.2) << "switch at " << at_s << " s";
     EXPECT_EQ(vehicle.mode(), mavlink::copter_mode::loiter) << at_s << " s";
     EXPECT_TRUE(vehicle.armed());
+    // The operator's ground station is told, as a WARNING, that staygo stopped.
+    ASSERT_FALSE(vehicle.texts().empty());
+    EXPECT_EQ(vehicle.texts().back().text_string(), "staygo: pilot override, stopped");
+    EXPECT_EQ(vehicle.texts().back().severity, static_cast<uint8_t>(mavlink::Severity::warning));
     for (const auto& c : vehicle.log()) {
       EXPECT_NE(c, "176:17") << at_s << " s: BRAKE over the pilot";
       EXPECT_NE(c, "176:6") << at_s << " s: RTL over the pilot";

@@ -56,7 +56,8 @@ class SimulatedVehicle {
                             std::string unanswered_param = {}) {
     auto link = std::make_unique<Link>(std::move(deny), config, std::move(unanswered_param));
     link_ = link.get();
-    connection_ = std::make_unique<mavlink::Connection>(std::move(link), 255, 190);
+    connection_ = std::make_unique<mavlink::Connection>(std::move(link), 255,
+                                                        mavlink::component::onboard_computer);
   }
   // The GCS side of the link, and the clock its VehicleLink must read.
   mavlink::Connection& connection() { return *connection_; }
@@ -67,6 +68,8 @@ class SimulatedVehicle {
   const mavlink::Vehicle& vehicle() const { return link_->vehicle(); }
   // Messages from the vehicle for which `drop` holds never arrive (a lossy link).
   void drop(std::function<bool(const mavlink::Message&)> drop) { link_->drop = std::move(drop); }
+  // The STATUSTEXTs staygo sent the operator, oldest first.
+  const std::vector<mavlink::StatusText>& texts() const { return link_->texts; }
   // From simulated time t_s on, nothing the vehicle sends arrives (a lost link).
   void silent_from(double t_s) { link_->silent_from_s = t_s; }
   // At simulated time t_s a second GCS (system 254: the pilot's radio or QGroundControl)
@@ -87,15 +90,18 @@ class SimulatedVehicle {
     std::string unanswered;
     std::function<bool(const mavlink::Message&)> drop;
     std::vector<std::string> log;
+    std::vector<mavlink::StatusText> texts;
     double silent_from_s = std::numeric_limits<double>::infinity();
     double pilot_at_s = std::numeric_limits<double>::infinity();
     uint32_t pilot_mode = 0;
     double pilot_switched_s = std::numeric_limits<double>::quiet_NaN();
 
    protected:
-    void from_gcs(const mavlink::Message& m, uint8_t sysid,
+    void from_gcs(const mavlink::Message& m, uint8_t sysid, uint8_t compid,
                   std::vector<mavlink::Message>& replies) override {
-      if (screen(m, deny, log, replies, unanswered)) EmulatedLink::from_gcs(m, sysid, replies);
+      if (const auto* t = std::get_if<mavlink::StatusText>(&m)) texts.push_back(*t);
+      if (screen(m, deny, log, replies, unanswered))
+        EmulatedLink::from_gcs(m, sysid, compid, replies);
     }
     // Called for every message the vehicle sends (at its telemetry rate): the pilot's command
     // goes in at the first one from pilot_at_s on; its acknowledgement goes to the pilot.
@@ -108,7 +114,7 @@ class SimulatedVehicle {
         c.param1 = 1;  // MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
         c.param2 = static_cast<float>(pilot_mode);
         std::vector<mavlink::Message> to_the_pilot;
-        EmulatedLink::from_gcs(c, 254, to_the_pilot);
+        EmulatedLink::from_gcs(c, 254, mavlink::component::missionplanner, to_the_pilot);
       }
       return clock().now_s() < silent_from_s;
     }
@@ -160,7 +166,7 @@ class FakeVehicle {
           if (!f || !*f) break;
           auto m = mavlink::decode(**f);
           if (!m) continue;
-          if (screen(*m, deny_, log_, out)) vehicle_->handle(*m, (*f)->sysid, out);
+          if (screen(*m, deny_, log_, out)) vehicle_->handle(*m, (*f)->sysid, (*f)->compid, out);
         }
         vehicle_->update(out);
       }

@@ -59,6 +59,7 @@ TEST(MessageInfo, CrcExtraAndLengthsMatchPublishedValues) {
       {87, {150, 51, 51}},
       {242, {104, 52, 60}},
       {245, {130, 2, 2}},
+      {251, {170, 18, 18}},
       {253, {83, 51, 54}},
       // the parameter protocol
       {20, {214, 20, 20}},

@@ -1,0 +1,6 @@
+# staygo beside an independent ground station (node-mavlink) on a second link of the emulator.
+add_test(NAME vehicle_ground_station_on_a_second_link
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/ground_station_test.py
+                 $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR})
+set_tests_properties(vehicle_ground_station_on_a_second_link PROPERTIES TIMEOUT 300
+                     LABELS no_sanitizer)
