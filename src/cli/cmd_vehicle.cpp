@@ -36,7 +36,7 @@ struct Options {
 };
 
 int run(const Options& o) {
-  mavlink::VehicleConfig config;
+  vehicle::VehicleConfig config;
   // A vehicle as it leaves the factory: ArduCopter's defaults (WPNAV_SPEED 1000 cm/s), a
   // parameter file over them.
   config.params = flight::arducopter_defaults();
@@ -92,10 +92,10 @@ int run(const Options& o) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   SteadyClock clock(o.speedup);
-  mavlink::Vehicle vehicle(config, clock);
+  vehicle::Vehicle vehicle(config, clock);
   std::vector<mavlink::Connection*> links;
   for (auto& c : connections) links.push_back(c.get());
-  mavlink::VehicleServer server(vehicle, links, config.sysid, config.compid);
+  vehicle::VehicleServer server(vehicle, links, config.sysid, config.compid);
   while (!g_stop && (!o.duration_s || clock.now_s() / o.speedup < *o.duration_s)) {
     Status s = server.poll(2);
     if (!s) {

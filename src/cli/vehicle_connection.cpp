@@ -25,9 +25,9 @@ Expected<VehicleSession> connect_vehicle(const std::string& url, std::optional<u
   const uint8_t own_sysid = sysid.value_or(255);
   const Clock* clock = &steady_clock();
   if (url == kEmulatorUrl) {
-    mavlink::VehicleConfig config;
+    vehicle::VehicleConfig config;
     config.params = params;
-    auto emulated = std::make_unique<mavlink::EmulatedLink>(config);
+    auto emulated = std::make_unique<vehicle::EmulatedLink>(config);
     clock = &emulated->clock();
     session.connection =
         std::make_unique<mavlink::Connection>(std::move(emulated), own_sysid, compid);

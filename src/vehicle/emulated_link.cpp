@@ -4,7 +4,9 @@
 
 #include "flight/motion.hpp"
 
-namespace staygo::mavlink {
+namespace staygo::vehicle {
+
+using namespace staygo::mavlink;  // NOLINT(google-build-using-namespace)
 
 EmulatedLink::EmulatedLink(const VehicleConfig& config)
     : config_(config), vehicle_(config_, clock_) {}
@@ -48,4 +50,4 @@ Expected<size_t> EmulatedLink::read(std::span<uint8_t> buffer, int timeout_ms) {
   return n;
 }
 
-}  // namespace staygo::mavlink
+}  // namespace staygo::vehicle

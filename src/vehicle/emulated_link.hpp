@@ -7,7 +7,7 @@
 // allows and gives the same result however loaded the machine is. The GCS side reads the
 // same clock (VehicleLink's local clock), so its waits and timeouts pass in simulated time.
 //
-//   auto emulated = std::make_unique<mavlink::EmulatedLink>(mavlink::VehicleConfig{});
+//   auto emulated = std::make_unique<vehicle::EmulatedLink>(vehicle::VehicleConfig{});
 //   const Clock& clock = emulated->clock();
 //   mavlink::Connection connection(std::move(emulated), 255, 190);
 //   executor::VehicleLink link(connection, {}, log, clock);
@@ -22,9 +22,9 @@
 #include "mavlink/transport.hpp"
 #include "vehicle/emulator.hpp"
 
-namespace staygo::mavlink {
+namespace staygo::vehicle {
 
-class EmulatedLink : public Link {
+class EmulatedLink : public mavlink::Link {
  public:
   explicit EmulatedLink(const VehicleConfig& config);
 
@@ -42,20 +42,20 @@ class EmulatedLink : public Link {
  protected:
   // One message from the GCS; the vehicle's replies go to `replies` (a test double overrides
   // this to refuse chosen commands).
-  virtual void from_gcs(const Message& message, uint8_t sysid, uint8_t compid,
-                        std::vector<Message>& replies);
+  virtual void from_gcs(const mavlink::Message& message, uint8_t sysid, uint8_t compid,
+                        std::vector<mavlink::Message>& replies);
   // Whether a message from the vehicle reaches the GCS (a test double cuts the link).
-  virtual bool reaches_gcs(const Message&) { return true; }
+  virtual bool reaches_gcs(const mavlink::Message&) { return true; }
 
  private:
-  void send_to_gcs(const std::vector<Message>& messages);
+  void send_to_gcs(const std::vector<mavlink::Message>& messages);
 
   VehicleConfig config_;
   ManualClock clock_;
   Vehicle vehicle_;
-  Parser parser_;
+  mavlink::Parser parser_;
   std::deque<uint8_t> to_gcs_;
   uint8_t seq_ = 0;
 };
 
-}  // namespace staygo::mavlink
+}  // namespace staygo::vehicle

@@ -62,7 +62,7 @@
 #include "mavlink/routing.hpp"
 #include "mavlink/transport.hpp"
 
-namespace staygo::mavlink {
+namespace staygo::vehicle {
 
 struct VehicleConfig {
   // What it flies with and answers parameter reads with. `staygo vehicle` starts from
@@ -85,10 +85,10 @@ class Vehicle {
   // Handles one message from a GCS (or another component) sent by (from_sysid, from_compid);
   // replies are appended to `out`, those for the sender addressed to it (COMMAND_ACK's and the
   // mission protocol's target_system / target_component, as ArduPilot fills them in).
-  void handle(const Message& msg, uint8_t from_sysid, uint8_t from_compid,
-              std::vector<Message>& out);
+  void handle(const mavlink::Message& msg, uint8_t from_sysid, uint8_t from_compid,
+              std::vector<mavlink::Message>& out);
   // Advances the motion to the clock's time and appends the telemetry now due.
-  void update(std::vector<Message>& out);
+  void update(std::vector<mavlink::Message>& out);
 
   uint32_t mode() const { return mode_; }
   bool armed() const { return armed_; }
@@ -99,7 +99,7 @@ class Vehicle {
   Eigen::Vector3d position_ned_m() const;
   Eigen::Vector3d velocity_ned_mps() const;
   // The stored mission (item 0 as uploaded; a download answers home there) and its current item.
-  const std::vector<MissionItemInt>& mission() const { return mission_; }
+  const std::vector<mavlink::MissionItemInt>& mission() const { return mission_; }
   uint16_t mission_current() const { return current_seq_; }
 
  private:
@@ -108,34 +108,35 @@ class Vehicle {
     uint8_t gcs_sysid = 0;
     uint8_t gcs_compid = 0;
     uint16_t count = 0;
-    std::vector<MissionItemInt> items;
+    std::vector<mavlink::MissionItemInt> items;
     double requested_at_s = 0;
     int rerequests = 0;
   };
-  void handle_mission(const Message& msg, uint8_t from_sysid, uint8_t from_compid,
-                      std::vector<Message>& out);
-  void request_item(std::vector<Message>& out);
-  MavResult set_mission_current(uint32_t seq, std::vector<Message>& out);
-  void start_item(std::vector<Message>& out);
-  void step_auto(std::vector<Message>& out);
-  MissionCurrent mission_current_message() const;
-  Eigen::Vector3d item_enu(const MissionItemInt& item) const;
+  void handle_mission(const mavlink::Message& msg, uint8_t from_sysid, uint8_t from_compid,
+                      std::vector<mavlink::Message>& out);
+  void request_item(std::vector<mavlink::Message>& out);
+  mavlink::MavResult set_mission_current(uint32_t seq, std::vector<mavlink::Message>& out);
+  void start_item(std::vector<mavlink::Message>& out);
+  void step_auto(std::vector<mavlink::Message>& out);
+  mavlink::MissionCurrent mission_current_message() const;
+  Eigen::Vector3d item_enu(const mavlink::MissionItemInt& item) const;
   const flight::KinematicState& state() const;
   Eigen::Vector3d destination_enu() const;
-  MavResult set_mode(uint32_t custom_mode, std::vector<Message>& out);
-  MavResult command(uint16_t command, const std::array<float, 7>& p, std::vector<Message>& out);
-  MavResult arm(bool arm, bool force, std::vector<Message>& out);
+  mavlink::MavResult set_mode(uint32_t custom_mode, std::vector<mavlink::Message>& out);
+  mavlink::MavResult command(uint16_t command, const std::array<float, 7>& p,
+                             std::vector<mavlink::Message>& out);
+  mavlink::MavResult arm(bool arm, bool force, std::vector<mavlink::Message>& out);
   void set_target_ned(const Eigen::Vector3d& ned_m);
-  void step_physics(std::vector<Message>& out);
-  void text(Severity s, const std::string& msg, std::vector<Message>& out);
-  std::optional<Message> telemetry(uint32_t msgid) const;
-  Heartbeat heartbeat() const;
-  std::optional<ParamValue> param_value(std::string_view name, int index) const;
+  void step_physics(std::vector<mavlink::Message>& out);
+  void text(mavlink::Severity s, const std::string& msg, std::vector<mavlink::Message>& out);
+  std::optional<mavlink::Message> telemetry(uint32_t msgid) const;
+  mavlink::Heartbeat heartbeat() const;
+  std::optional<mavlink::ParamValue> param_value(std::string_view name, int index) const;
 
   VehicleConfig config_;
   const Clock& clock_;
   flight::GuidedMotion motion_;
-  uint32_t mode_ = copter_mode::stabilize;
+  uint32_t mode_ = mavlink::copter_mode::stabilize;
   bool armed_ = false;
   bool landed_ = true;
   double armed_at_s_ = 0.0;
@@ -150,7 +151,7 @@ class Vehicle {
   std::optional<flight::AutoNavigator> auto_;
   std::optional<double> hold_ends_at_s_;  // reached the current waypoint: holding until then
   bool mission_done_ = false;
-  std::vector<MissionItemInt> mission_;
+  std::vector<mavlink::MissionItemInt> mission_;
   uint16_t current_seq_ = 0;
   std::optional<Upload> upload_;
   std::map<uint32_t, double> interval_s_;  // msgid -> period
@@ -165,16 +166,16 @@ class Vehicle {
 // target and its telemetry and STATUSTEXTs to every link.
 class VehicleServer {
  public:
-  VehicleServer(Vehicle& vehicle, std::vector<Connection*> connections,
+  VehicleServer(Vehicle& vehicle, std::vector<mavlink::Connection*> connections,
                 uint8_t sysid = VehicleConfig{}.sysid, uint8_t compid = VehicleConfig{}.compid);
-  VehicleServer(Vehicle& vehicle, Connection& connection)
-      : VehicleServer(vehicle, std::vector<Connection*>{&connection}) {}
+  VehicleServer(Vehicle& vehicle, mavlink::Connection& connection)
+      : VehicleServer(vehicle, std::vector<mavlink::Connection*>{&connection}) {}
   Status poll(int timeout_ms);
 
  private:
   Vehicle& vehicle_;
-  std::vector<Connection*> connections_;
-  RoutingTable routes_;
+  std::vector<mavlink::Connection*> connections_;
+  mavlink::RoutingTable routes_;
 };
 
-}  // namespace staygo::mavlink
+}  // namespace staygo::vehicle

@@ -481,7 +481,7 @@ TEST_F(FlyCli, TheVehiclesOwnParametersMakeTheModel) {
   const auto s10 = nlohmann::json::parse(sim10.out), s4 = nlohmann::json::parse(sim4.out);
   ASSERT_NE(decisions_of(s10), decisions_of(s4)) << "the models must decide differently here";
 
-  staygo::mavlink::VehicleConfig config;
+  staygo::vehicle::VehicleConfig config;
   config.params = staygo::flight::arducopter_defaults();
   staygo::testing::FakeVehicle vehicle(20, {}, config);
   auto fly = run("fly --connect " + vehicle.url() + " --events trace:3:5" + common);
@@ -517,7 +517,7 @@ TEST_F(FlyCli, ADisagreeingParamsFileIsRefusedUnlessTheUserChose) {
                           "[regions]\nall = { pois = \"1-4\" }\n";
   const std::string common = " --plan " + plan_ + " --world " + world +
                              " --policy oracle --proc-time 4 --start 12:30 --json";
-  staygo::mavlink::VehicleConfig config;
+  staygo::vehicle::VehicleConfig config;
   config.params = staygo::flight::arducopter_defaults();
   staygo::testing::FakeVehicle vehicle(20, {}, config);
   const std::string err = (dir_ / "err.txt").string();

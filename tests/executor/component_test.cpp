@@ -22,7 +22,7 @@ namespace ml = staygo::mavlink;
 // The emulated vehicle on a link it shares with another ground station (255, 190): before each
 // of the vehicle's answers to staygo comes an answer addressed to that ground station (a
 // COMMAND_ACK DENIED for the same command, a MISSION_COUNT of its download).
-class SharedLink : public ml::EmulatedLink {
+class SharedLink : public vehicle::EmulatedLink {
  public:
   using EmulatedLink::EmulatedLink;
   std::vector<std::pair<ml::Frame, ml::Message>> from_staygo;
@@ -61,7 +61,7 @@ struct Shared {
 
 Shared connect() {
   Shared s;
-  auto link = std::make_unique<SharedLink>(ml::VehicleConfig{});
+  auto link = std::make_unique<SharedLink>(vehicle::VehicleConfig{});
   s.link = link.get();
   const Clock& clock = link->clock();
   s.connection =

@@ -376,7 +376,7 @@ void expect_abandoned_in(const std::string& db, const std::string& taught,
 TEST(AutoExecutor, RefusedUploadAbortsOnTheGroundWithAClearMessage) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::auto_mission);
   const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
-  mavlink::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.max_mission_items = 3;  // the plan needs 6
   SimulatedVehicle vehicle({}, config);
   policies::ScriptedPolicy policy({Decision::wait});
@@ -794,7 +794,7 @@ TEST(Calibrate, EmulatorGivesBackTheFlightModel) {
 // timeline are those of `simulate --params` with a file that says WPNAV_SPEED 1000, read here
 // by the parameter-file reader (an independent path), and not the paper's 4 m/s.
 TEST(VehicleParams, TheVehiclesWpnavSpeedMakesTheModel) {
-  mavlink::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.params = flight::arducopter_defaults();
   SimulatedVehicle vehicle({}, config);
   std::vector<std::string> log;
@@ -842,7 +842,7 @@ TEST(VehicleParams, TheVehiclesWpnavSpeedMakesTheModel) {
 // CLI's exit status 2) in one line naming the parameter, both values and their sources,
 // before anything is commanded; --params-from vehicle / file choose whose value flies.
 TEST(VehicleParams, ADisagreeingFileIsRefusedUnlessTheUserChose) {
-  mavlink::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.params = flight::arducopter_defaults();
   SimulatedVehicle vehicle({}, config);
   VehicleLink link(

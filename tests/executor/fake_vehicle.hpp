@@ -2,7 +2,7 @@
 // Emulated ArduCopters for the executor's tests. `deny` makes one refuse chosen commands
 // (COMMAND_ACK DENIED) without passing them to the vehicle: the denied-command tests.
 //  - SimulatedVehicle: the emulator behind an in-memory link in simulated time
-//    (mavlink::EmulatedLink); the executor reads the same clock, so a flight's timeline is
+//    (vehicle::EmulatedLink); the executor reads the same clock, so a flight's timeline is
 //    the same however loaded the machine is. The timeline and calibration tests use it.
 //  - FakeVehicle: served from a thread on 127.0.0.1 (an ephemeral port) in real time times a
 //    speedup, for what needs a socket (a CLI run against it, link limits). It polls the link
@@ -52,7 +52,7 @@ inline bool screen(const mavlink::Message& m, const Deny& deny, std::vector<std:
 
 class SimulatedVehicle {
  public:
-  explicit SimulatedVehicle(Deny deny = {}, const mavlink::VehicleConfig& config = {},
+  explicit SimulatedVehicle(Deny deny = {}, const vehicle::VehicleConfig& config = {},
                             std::string unanswered_param = {}) {
     auto link = std::make_unique<Link>(std::move(deny), config, std::move(unanswered_param));
     link_ = link.get();
@@ -65,7 +65,7 @@ class SimulatedVehicle {
   std::vector<std::string> log() const { return link_->log; }
   uint32_t mode() const { return link_->vehicle().mode(); }
   bool armed() const { return link_->vehicle().armed(); }
-  const mavlink::Vehicle& vehicle() const { return link_->vehicle(); }
+  const vehicle::Vehicle& vehicle() const { return link_->vehicle(); }
   // Messages from the vehicle for which `drop` holds never arrive (a lossy link).
   void drop(std::function<bool(const mavlink::Message&)> drop) { link_->drop = std::move(drop); }
   // The STATUSTEXTs staygo sent the operator, oldest first.
@@ -82,9 +82,9 @@ class SimulatedVehicle {
   double pilot_switched_s() const { return link_->pilot_switched_s; }
 
  private:
-  class Link final : public mavlink::EmulatedLink {
+  class Link final : public vehicle::EmulatedLink {
    public:
-    Link(Deny deny, const mavlink::VehicleConfig& config, std::string unanswered)
+    Link(Deny deny, const vehicle::VehicleConfig& config, std::string unanswered)
         : EmulatedLink(config), deny(std::move(deny)), unanswered(std::move(unanswered)) {}
     Deny deny;
     std::string unanswered;
@@ -125,13 +125,13 @@ class SimulatedVehicle {
 
 class FakeVehicle {
  public:
-  explicit FakeVehicle(double speedup, Deny deny = {}, mavlink::VehicleConfig config = {})
+  explicit FakeVehicle(double speedup, Deny deny = {}, vehicle::VehicleConfig config = {})
       : clock_(speedup), deny_(std::move(deny)) {
     auto link = mavlink::open_link("tcp:127.0.0.1:0", mavlink::LinkMode::listen);
     if (!link) throw std::runtime_error(link.error().message);
     port_ = (*link)->local_port();
     connection_ = std::make_unique<mavlink::Connection>(std::move(*link), 1, 1);
-    vehicle_ = std::make_unique<mavlink::Vehicle>(config, clock_);
+    vehicle_ = std::make_unique<vehicle::Vehicle>(config, clock_);
     thread_ = std::thread([this] { serve(); });
   }
   ~FakeVehicle() {
@@ -180,7 +180,7 @@ class FakeVehicle {
   Deny deny_;
   uint16_t port_ = 0;
   std::unique_ptr<mavlink::Connection> connection_;
-  std::unique_ptr<mavlink::Vehicle> vehicle_;
+  std::unique_ptr<vehicle::Vehicle> vehicle_;
   std::mutex mutex_;
   std::vector<std::string> log_;
   std::atomic<bool> stop_{false};

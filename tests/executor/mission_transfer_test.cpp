@@ -45,7 +45,7 @@ struct Gcs {
 };
 
 TEST(MissionTransfer, UploadThenDownloadGivesTheSameItems) {
-  ml::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.home_lat_deg = 47.3977419;
   config.home_lon_deg = 8.5455938;
   config.home_alt_msl_m = 488.0;
@@ -100,7 +100,7 @@ TEST(MissionTransfer, AVehicleThatDropsRequestsIsAskedAgainThenReported) {
 }
 
 TEST(MissionTransfer, RefusedUploadIsAClearError) {
-  ml::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.max_mission_items = 4;
   SimulatedVehicle vehicle({}, config);
   Gcs gcs(vehicle);

@@ -10,7 +10,9 @@
 
 #include "mavlink/transport.hpp"
 
-namespace staygo::mavlink {
+namespace staygo::vehicle {
+
+using namespace staygo::mavlink;  // NOLINT(google-build-using-namespace)
 namespace {
 
 TEST(VehicleCli, ServesOverTcpAndStopsOnSigterm) {
@@ -68,4 +70,4 @@ TEST(VehicleCli, BadListenIsInputError) {
 }
 
 }  // namespace
-}  // namespace staygo::mavlink
+}  // namespace staygo::vehicle

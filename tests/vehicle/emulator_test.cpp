@@ -12,7 +12,9 @@
 #include "flight/flight_model.hpp"
 #include "flight/vehicle_params.hpp"
 
-namespace staygo::mavlink {
+namespace staygo::vehicle {
+
+using namespace staygo::mavlink;  // NOLINT(google-build-using-namespace)
 namespace {
 
 constexpr double kDt_s = 0.02;  // manual clock step per pump; telemetry at 50 Hz
@@ -276,4 +278,4 @@ TEST(Emulator, AnswersParameterReadsAsArduPilotDoes) {
 }
 
 }  // namespace
-}  // namespace staygo::mavlink
+}  // namespace staygo::vehicle
