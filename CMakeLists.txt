@@ -85,6 +85,9 @@ foreach(module ${STAYGO_MODULES})
   endif()
 endforeach()
 add_subdirectory(src/cli)
+# The installable library libstaygo, its headers and CMake package, and the install rules of the
+# command (src/staygo/README.md); the .deb packages (cmake/StaygoPackaging.cmake).
+add_subdirectory(src/staygo)
 if(STAYGO_WITH_PYTHON)
   add_subdirectory(src/python)
 endif()
@@ -102,3 +105,5 @@ if(STAYGO_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+include(StaygoPackaging)

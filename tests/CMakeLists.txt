@@ -2,6 +2,17 @@
 # staygo_<module> (and what it depends on). Extra links: tests/<module>/links.cmake may set
 # TEST_EXTRA_LIBS.
 include(GoogleTest)
+# The staygo command the tests start. A cross build (scripts/build-arm64.sh) starts it through the
+# emulator that runs the tests (qemu-user: the build machine cannot execute it directly).
+set(staygo_for_tests $<TARGET_FILE:staygo>)
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator_line)
+  file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/staygo-emulated
+       CONTENT "#!/bin/sh\nexec ${emulator_line} $<TARGET_FILE:staygo> \"$@\"\n"
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                        WORLD_READ WORLD_EXECUTE)
+  set(staygo_for_tests ${CMAKE_BINARY_DIR}/staygo-emulated)
+endif()
 file(GLOB module_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${module_dirs})
   if(NOT IS_DIRECTORY ${dir})
@@ -22,7 +33,7 @@ foreach(dir ${module_dirs})
   target_compile_definitions(test_${module} PRIVATE
     STAYGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STAYGO_CALIBRATION_DIR="${PROJECT_SOURCE_DIR}/config/calibration"
-    STAYGO_BINARY="$<TARGET_FILE:staygo>")
+    STAYGO_BINARY="${staygo_for_tests}")
   staygo_warnings(test_${module})
   add_dependencies(test_${module} staygo)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -72,6 +83,9 @@ add_test(NAME cli.adversarial_inputs
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/adversarial_inputs.py
                  $<TARGET_FILE:staygo> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.adversarial_inputs PROPERTIES TIMEOUT 3000)
+
+# The installed library, CMake package and .deb, used from outside the repository.
+include(${CMAKE_CURRENT_SOURCE_DIR}/package/tests.cmake)
 
 # The Python module's pytest suites (tests/python), when the module is built.
 if(STAYGO_WITH_PYTHON)

@@ -28,7 +28,14 @@ add_custom_target(staygo_python ALL DEPENDS _staygo ${staygo_py_out})
 
 execute_process(COMMAND ${Python_EXECUTABLE} -c "import site; print(site.getsitepackages()[0])"
                 OUTPUT_VARIABLE staygo_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+# Under the install prefix (the default /usr/local: /usr/local/lib/python3.N/dist-packages, on
+# Debian's python3 path), relative to it, so that `cmake --install build --prefix P` keeps the
+# package under P as well.
+file(RELATIVE_PATH staygo_site_relative "${CMAKE_INSTALL_PREFIX}" "${staygo_site}")
+if(NOT staygo_site_relative MATCHES "^\\.\\.")
+  set(staygo_site "${staygo_site_relative}")
+endif()
 set(STAYGO_PYTHON_INSTALL_DIR "${staygo_site}" CACHE PATH
     "Where cmake --install puts the staygo package (the system Python's site-packages)")
-install(TARGETS _staygo LIBRARY DESTINATION ${STAYGO_PYTHON_INSTALL_DIR}/staygo)
-install(FILES ${staygo_py} DESTINATION ${STAYGO_PYTHON_INSTALL_DIR}/staygo)
+install(TARGETS _staygo LIBRARY DESTINATION ${STAYGO_PYTHON_INSTALL_DIR}/staygo COMPONENT python)
+install(FILES ${staygo_py} DESTINATION ${STAYGO_PYTHON_INSTALL_DIR}/staygo COMPONENT python)

@@ -1,5 +1,6 @@
-"""`cmake --install` puts the package in the system Python's site-packages (here under a
-DESTDIR), and the installed package imports and flies a mission without the build tree."""
+"""`cmake --install` (its component python) puts the package in the system Python's
+site-packages (here under a DESTDIR), and the installed package imports and flies a mission
+without the build tree."""
 import os
 import subprocess
 import sys
@@ -9,8 +10,8 @@ BUILD_DIR = os.environ.get("STAYGO_BUILD_DIR", "build")
 
 def test_cmake_install_into_site_packages(tmp_path):
     env = dict(os.environ, DESTDIR=str(tmp_path))
-    done = subprocess.run(["cmake", "--install", BUILD_DIR], env=env, capture_output=True,
-                          text=True)
+    done = subprocess.run(["cmake", "--install", BUILD_DIR, "--component", "python"], env=env,
+                          capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     installed = [line.split("Installing: ", 1)[1] for line in done.stdout.splitlines()
                  if "Installing: " in line and "/staygo/" in line]
