@@ -12,7 +12,8 @@
 // summary.json its policy_ri / policy_ri_changing entries and the change day's RI of learned
 // and adaptive. E1-E3 and the V1/V2 rows are c7fc384's. The adaptive rows and entries changed
 // again when the adaptive policy learnt its mission hazard and took new defaults, and when its
-// change chain gained local changes (src/policies/README.md; the paper's rows of E4/E5 are
+// change chain gained local changes, and when its decisions gained the guard (model item 8)
+// (src/policies/README.md; the paper's rows of E4/E5 are
 // still c7fc384's).
 #include <gtest/gtest.h>
 
@@ -45,13 +46,13 @@ TEST(Baseline, ReproduceIsByteIdenticalToThePreRefactorOutput) {
       {"E1.csv", "a4117a5935df7fbe2e45528003a7ee2f19b6c9251809c5d392c449da92b8b668"},
       {"E2.csv", "a4c8027e03772a7fe4e56d6ba8fee3b4431597e7de0741747c64b633f58d2401"},
       {"E3.csv", "70ca52ea62f29d0dd444be506e346dbe92b5f454697eea91b76d53ef15a91f38"},
-      {"E4.csv", "1ee97f6d878778e4ec81cff0f58bb3cfa2bab23fffd929af9681ff8a3c6674b2"},
-      {"E5.csv", "b3fbb4baeecab4ea0e38dc2ef20b6462c8cbd422e5ec6f602ff2082d9c7f9891"},
+      {"E4.csv", "37239824abe7f4ab88a166b7abddb848d1fdb084ea3c1642d5c0f0e9a44a2988"},
+      {"E5.csv", "5af7a1d1cfcdfbe868c6e7b4b08b96cb1fc32b7a7ea8e9c44e9d5c69369c3941"},
   };
   for (const auto& [file, hash] : expected)
     EXPECT_EQ(sha256_of_output("cat " + out + "/" + file), hash) << file;
   EXPECT_EQ(sha256_of_output("grep -v '\"wall_time_s\"' " + out + "/summary.json"),
-            "3a12a9c052af0fb226b63fc7ab00c273807fd887248b34ac65a9c9836ec502a7");
+            "a34cb65aec305554cd42f7127e34b743200cee16fee2315d1c02e263bbb8da02");
   EXPECT_EQ(sha256_of_output("grep '^| V[12]' " + out + "/report.md"),
             "3a315466f6d8e07c6987d8cd48daebde37b2571244cdbba57560f9ccf0cf929c");
   std::filesystem::remove_all(out);
