@@ -94,6 +94,7 @@ int run(const Options& o) {
   SteadyClock clock(o.speedup);
   vehicle::Vehicle vehicle(config, clock);
   std::vector<mavlink::Connection*> links;
+  links.reserve(connections.size());
   for (auto& c : connections) links.push_back(c.get());
   vehicle::VehicleServer server(vehicle, links, config.sysid, config.compid);
   while (!g_stop && (!o.duration_s || clock.now_s() / o.speedup < *o.duration_s)) {
