@@ -376,7 +376,7 @@ void expect_abandoned_in(const std::string& db, const std::string& taught,
 TEST(AutoExecutor, RefusedUploadAbortsOnTheGroundWithAClearMessage) {
   const auto model = flight::make_kinematic_model({}, flight::Profile::auto_mission);
   const sim::MissionSetup setup(small_plan(), *model, {1.0, 10.0, 5.0});
-  mavlink::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.max_mission_items = 3;  // the plan needs 6
   SimulatedVehicle vehicle({}, config);
   policies::ScriptedPolicy policy({Decision::wait});
@@ -689,6 +689,10 @@ TEST(Executor, APilotsModeChangeIsSeenAtOnceAndRespected) {
     EXPECT_LE(vehicle.clock().now_s() - switched_s, 1.2) << "switch at " << at_s << " s";
     EXPECT_EQ(vehicle.mode(), mavlink::copter_mode::loiter) << at_s << " s";
     EXPECT_TRUE(vehicle.armed());
+    // The operator's ground station is told, as a WARNING, that staygo stopped.
+    ASSERT_FALSE(vehicle.texts().empty());
+    EXPECT_EQ(vehicle.texts().back().text_string(), "staygo: pilot override, stopped");
+    EXPECT_EQ(vehicle.texts().back().severity, static_cast<uint8_t>(mavlink::Severity::warning));
     for (const auto& c : vehicle.log()) {
       EXPECT_NE(c, "176:17") << at_s << " s: BRAKE over the pilot";
       EXPECT_NE(c, "176:6") << at_s << " s: RTL over the pilot";
@@ -790,7 +794,7 @@ TEST(Calibrate, EmulatorGivesBackTheFlightModel) {
 // timeline are those of `simulate --params` with a file that says WPNAV_SPEED 1000, read here
 // by the parameter-file reader (an independent path), and not the paper's 4 m/s.
 TEST(VehicleParams, TheVehiclesWpnavSpeedMakesTheModel) {
-  mavlink::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.params = flight::arducopter_defaults();
   SimulatedVehicle vehicle({}, config);
   std::vector<std::string> log;
@@ -838,7 +842,7 @@ TEST(VehicleParams, TheVehiclesWpnavSpeedMakesTheModel) {
 // CLI's exit status 2) in one line naming the parameter, both values and their sources,
 // before anything is commanded; --params-from vehicle / file choose whose value flies.
 TEST(VehicleParams, ADisagreeingFileIsRefusedUnlessTheUserChose) {
-  mavlink::VehicleConfig config;
+  vehicle::VehicleConfig config;
   config.params = flight::arducopter_defaults();
   SimulatedVehicle vehicle({}, config);
   VehicleLink link(

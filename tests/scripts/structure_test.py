@@ -26,10 +26,6 @@ CORE_NAMESPACES = {"staygo", "staygo::settings", "staygo::limits"}
 
 # (rule, file relative to src/): who removes it.
 ALLOWED = {
-    ("namespace", "vehicle/emulated_link.cpp"): "mavlink (issue 25.5: vehicle/ -> staygo::vehicle)",
-    ("namespace", "vehicle/emulated_link.hpp"): "mavlink (issue 25.5: vehicle/ -> staygo::vehicle)",
-    ("namespace", "vehicle/emulator.cpp"): "mavlink (issue 25.5: vehicle/ -> staygo::vehicle)",
-    ("namespace", "vehicle/emulator.hpp"): "mavlink (issue 25.5: vehicle/ -> staygo::vehicle)",
     ("cli11", "python/options.hpp"): "app (issue 25.3: Python without CLI11)",
     ("python_cli", "python/env_core.hpp"): "app (issue 25.3: Python calls src/app, not src/cli)",
     ("python_cli", "python/module.cpp"): "app (issue 25.3: Python calls src/app, not src/cli)",
