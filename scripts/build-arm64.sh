@@ -178,7 +178,7 @@ wait "$campaigns_pid" || { echo "build-arm64: the arm64 campaigns failed" >&2; e
 compared=0
 for f in "$out/amd64"/*; do
   name=$(basename "$f")
-  case $name in *.db) continue ;; esac
+  case $name in *.db | *.db-*) continue ;; esac  # the stores (SQLite files, WAL)
   [ -s "$f" ] || { echo "build-arm64: $name is empty" >&2; status=1; }
   cmp -s "$f" "$out/arm64/$name" || { echo "build-arm64: $name differs between amd64 and arm64 (kept in $out)" >&2; status=1; }
   compared=$((compared + 1))
