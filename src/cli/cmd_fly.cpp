@@ -21,6 +21,7 @@
 #include "executor/component_settings.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/mission_transfer.hpp"
+#include "executor/operator_mission.hpp"
 #include "executor/processing.hpp"
 #include "executor/recorded_flight.hpp"
 #include "world/trace.hpp"
@@ -44,6 +45,7 @@ struct FlyOptions {
   bool json = false;
   std::optional<int> sysid;  // none: the vehicle's
   executor::ComponentSettings component;
+  executor::OperatorMissionSettings vehicle_mission;  // --pois
   double telemetry_hz = 50;
   double link_timeout_s = 5;
   double connect_timeout_s = 15;
@@ -166,19 +168,21 @@ void print_flight(const FlyOptions& o, const ResolvedSetup& setup, const Process
   std::cout << j.dump(2) << "\n";
 }
 
-// --mode auto without --plan: the mission on the vehicle, downloaded as QGroundControl does,
-// read back as a plan (executor::plan_from_mission says which items are POIs).
-Expected<mission::Plan> vehicle_plan(executor::VehicleLink& link, const executor::Logger& log) {
+// --mode auto without --plan: the operator's mission on the vehicle, downloaded as
+// QGroundControl does and flown as it is (executor/operator_mission.hpp says which items are POIs
+// and which are refused). A refused mission is bad input (exit 2), a failed download a failure.
+int vehicle_mission(executor::VehicleLink& link, const FlyOptions& o, double mission_alt_m,
+                    const executor::Logger& log, std::optional<executor::OperatorMission>& out) {
   auto items = executor::download_mission(link);
-  if (!items) return items.error();
-  auto plan = executor::plan_from_mission(*items);
-  if (!plan) return plan.error();
-  log(
-      fmt::format("the vehicle's mission: {} items; POIs are its NAV_WAYPOINTs 1..{} (item 0 is "
-                  "home{})",
-                  items->size(), plan->poi_count(),
-                  items->size() > plan->poi_count() + 1 ? ", the last one the return home" : ""));
-  return plan;
+  if (!items || items->size() < 2) {  // no mission to fly is the vehicle's state, not bad input
+    log(items ? "the vehicle holds no mission (no item after home)" : items.error().message);
+    return 1;
+  }
+  auto read = executor::read_operator_mission(std::move(*items), o.vehicle_mission, mission_alt_m);
+  if (!read) return input_error(read.error().message);
+  out = std::move(*read);
+  log(out->describe());
+  return 0;
 }
 
 int run_fly(const FlyOptions& o) {
@@ -195,6 +199,10 @@ int run_fly(const FlyOptions& o) {
     setup_options.config.profile = flight::Profile::auto_mission;
   }
   const bool download = auto_mode && o.plan_option && o.plan_option->count() == 0;
+  if (!download && !o.vehicle_mission.pois.empty())
+    return input_error(
+        "--pois names items of the vehicle's mission: give it with --mode auto "
+        "and no --plan");
   auto setup = resolve(setup_options);
   if (!setup) return input_error(setup.error().message);
   ProcessingSpec spec;
@@ -232,15 +240,14 @@ int run_fly(const FlyOptions& o) {
     log(session.error().message);
     return 1;
   }
-  std::optional<mission::Plan> vehicle_mission;
+  std::optional<executor::OperatorMission> operator_mission;
+  const mission::Plan* vehicle_plan = nullptr;
   if (download) {
-    auto plan = vehicle_plan(*session->link, log);
-    if (!plan) {
-      log(plan.error().message);
-      return 1;
-    }
-    vehicle_mission = std::move(*plan);
-    setup = resolve(setup_options, true, true, &*vehicle_mission);
+    if (int rc =
+            vehicle_mission(*session->link, o, file->params.mission_alt_m, log, operator_mission))
+      return rc;
+    vehicle_plan = &operator_mission->plan;
+    setup = resolve(setup_options, true, true, vehicle_plan);
     if (!setup) return input_error(setup.error().message);
     spec = {};
     if (int rc = parse_processing(o, *setup->world, spec)) return rc;
@@ -252,9 +259,20 @@ int run_fly(const FlyOptions& o) {
                                           o.params_from, log, flown_params))
     return rc;
   // The setup rebuilt on them (the first one stays: the policy may hold its world).
-  auto flown_setup = resolve(setup_options, true, true,
-                             vehicle_mission ? &*vehicle_mission : nullptr, &flown_params.params);
+  auto flown_setup = resolve(setup_options, true, true, vehicle_plan, &flown_params.params);
   if (!flown_setup) return input_error(flown_setup.error().message);
+  executor::LegModels leg_models;
+  if (operator_mission) {
+    // Its legs at the speeds its DO_CHANGE_SPEED items set.
+    auto legs = executor::leg_models(*operator_mission, flown_params.params,
+                                     setup_options.config.calibration_file.empty());
+    if (!legs) return input_error(legs.error().message);
+    leg_models = std::move(*legs);
+    auto mission = sim::MissionSetup::make(flown_setup->plan, *flown_setup->flight,
+                                           flown_setup->mission->tasks(), leg_models.legs);
+    if (!mission) return input_error(mission.error().message);
+    flown_setup->mission = std::move(*mission);
+  }
   if (int rc = begin_decider(*flown_setup, deciders)) return rc;
   const flight::FlightParams& params = flown_params.params;
 
@@ -272,6 +290,7 @@ int run_fly(const FlyOptions& o) {
   options.telemetry_hz = o.telemetry_hz;
   options.process_timeout_s = o.process_timeout_s;
   executor::MissionExecutor ex(*session->link, *flown_setup->mission, options, log);
+  if (operator_mission) ex.fly_vehicle_mission(&*operator_mission);
   auto flown = executor::fly_and_record(ex, *processing,
                                         {flown_setup->start_clock_s, deciders.day, deciders.stream},
                                         deciders.decider(), log);
@@ -301,8 +320,9 @@ const Registration registration{
       app.add_option("--mode", o->mode,
                      "How the legs are flown: guided (a position target per leg) or auto (the "
                      "plan uploaded as an AUTO mission, each POI a NAV_WAYPOINT held until "
-                     "staygo moves on; implies --profile auto; without --plan, the mission "
-                     "already on the vehicle is downloaded and flown)")
+                     "staygo moves on; implies --profile auto; without --plan, the operator's "
+                     "mission on the vehicle is flown as uploaded: its waypoints with a hold, or "
+                     "--pois, are the POIs)")
           ->capture_default_str();
       app.add_option("--db", o->db,
                      "Experience store (SQLite): the learned policy's memory; the flown mission "
@@ -324,6 +344,7 @@ const Registration registration{
                      "Our MAVLink system id (default: the vehicle's, as a component on board)")
           ->check(whole_number(1, 255));
       add_setting(app, executor::component_settings(), o->component, "component_id");
+      add_setting(app, executor::operator_mission_settings(), o->vehicle_mission, "pois");
       app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
           ->capture_default_str()
           ->check(finite_positive(1000, "Hz"));

@@ -254,6 +254,27 @@ Field<S> numbers(Info info, std::vector<double> S::*member) {
           }};
 }
 
+// A list of counts.
+template <typename S>
+Field<S> counts(Info info, std::vector<int> S::*member) {
+  info.kind = Kind::counts;
+  return {info,
+          [member, info](S& s, const Value& v) -> Status {
+            auto items = check_list(info, v);
+            if (!items) return items.error();
+            std::vector<int> out;
+            for (const auto& item : *items)
+              out.push_back(static_cast<int>(std::get<std::int64_t>(item.data)));
+            s.*member = std::move(out);
+            return Ok{};
+          },
+          [member](const S& s) {
+            Value::List out;
+            for (int x : s.*member) out.emplace_back(static_cast<std::int64_t>(x));
+            return Value(std::move(out));
+          }};
+}
+
 // A list of counts or "inf" (nullopt).
 template <typename S>
 Field<S> counts_or_inf(Info info, std::vector<std::optional<int>> S::*member) {

@@ -1,5 +1,5 @@
 staygo_module(executor SOURCES vehicle_link.cpp processing.cpp mission_transfer.cpp executor_options.cpp
-                               mission_items.cpp flight_phases.cpp linked_vehicle.cpp
+                               mission_items.cpp operator_mission.cpp flight_phases.cpp linked_vehicle.cpp
                                mission_executor.cpp calibrate.cpp
                                operator_report.cpp component_settings.cpp
                                recorded_flight.cpp vehicle_params.cpp

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "executor/mission_items.hpp"
@@ -14,7 +15,8 @@ namespace ml = staygo::mavlink;
 // Waypoint i of the plan (0 = home) in the vehicle's LOCAL_NED frame; see the header.
 Eigen::Vector3d LinkedVehicle::ned_of(int poi) const {
   const auto& plan = setup_.plan();
-  const mission::Point p = poi == 0 ? plan.home : plan.pois[static_cast<std::size_t>(poi - 1)];
+  mission::Point p = poi == 0 ? plan.home : plan.pois[static_cast<std::size_t>(poi - 1)];
+  if (poi == 0 && vehicle_mission_) p = vehicle_mission_->home_point;  // its return home
   return {ground_.x() + (p.y_m - plan.home.y_m), ground_.y() + (p.x_m - plan.home.x_m),
           ground_.z() - options_.mission_alt_m};
 }
@@ -32,8 +34,13 @@ Status LinkedVehicle::in_flight_check() {
 // staygo's, seen 2 s after staygo set its own, was set by someone else.
 Status LinkedVehicle::mission_check() {
   const auto poi_count = static_cast<uint16_t>(setup_.plan().poi_count());
+  const auto is_poi = [&](uint16_t seq) {
+    if (!vehicle_mission_) return seq >= 1 && seq <= poi_count;
+    const auto& pois = vehicle_mission_->poi_seq;
+    return std::find(pois.begin(), pois.end(), seq) != pois.end();
+  };
   for (const uint16_t seq : link_.take_items_reached())
-    if (expected_seq_ && seq == *expected_seq_ && seq >= 1 && seq <= poi_count)
+    if (expected_seq_ && seq == *expected_seq_ && is_poi(seq))
       return Error{ErrorCode::vehicle_refused,
                    fmt::format("the vehicle ended its hold at POI {} on its own "
                                "(MISSION_ITEM_REACHED {}) at vehicle time {:.1f} s",
@@ -50,10 +57,19 @@ Status LinkedVehicle::mission_check() {
 
 // A leg's command: GUIDED a position target; AUTO the leg's item made current
 // (DO_SET_MISSION_CURRENT), the first one with the switch to AUTO. The vehicle time it was sent.
-Expected<double> LinkedVehicle::send_leg(int to) {
+// The operator's mission: a go (or the way home) makes the item after the POI current, so its
+// DO items run as planned before the vehicle flies on; a return (`back`) makes the POI current.
+Expected<double> LinkedVehicle::send_leg(int to, bool back) {
   if (!auto_mode()) return link_.send_position_target(leg_.target);
-  const auto seq =
+  auto seq =
       static_cast<uint16_t>(to == 0 ? setup_.plan().poi_count() + 1 : static_cast<std::size_t>(to));
+  uint16_t flown = seq;  // the NAV item the vehicle flies then (its MISSION_CURRENT)
+  if (vehicle_mission_) {
+    const auto& m = *vehicle_mission_;
+    seq = back ? m.poi_seq[static_cast<std::size_t>(to - 1)]
+               : (to == 0 ? m.home_seq : m.leg_start_seq(to - 1));
+    flown = m.nav_at_or_after(seq);
+  }
   Expected<double> sent = Error{ErrorCode::internal, "not sent"};
   if (!in_auto_) {
     if (auto set = set_mission_current(link_, seq); !set) return set.error();
@@ -63,10 +79,36 @@ Expected<double> LinkedVehicle::send_leg(int to) {
     sent = set_mission_current(link_, seq);
   }
   if (sent) {
-    expected_seq_ = seq;
+    expected_seq_ = flown;
     expected_since_s_ = *sent;
   }
   return sent;
+}
+
+// The operator's mission holds a POI only param1 s: while staygo keeps the vehicle there it
+// makes the POI's item current again (ArduCopter restarts the item; it is there already, so the
+// hold starts again), 1 s after the arrival and then every hold/2.
+void LinkedVehicle::renew_hold() {
+  if (!ok() || !hold_seq_ || link_.now_s() < renew_at_s_) return;
+  auto sent = set_mission_current(link_, *hold_seq_);
+  if (!sent) return keep(sent.error());
+  expected_since_s_ = *sent;
+  renew_at_s_ = *sent + std::max(1.0, 0.5 * vehicle_mission_->items[*hold_seq_].param1);
+}
+
+double LinkedVehicle::renewal_bound(double vehicle_s) const {
+  return hold_seq_ ? std::min(vehicle_s, renew_at_s_) : vehicle_s;
+}
+
+void LinkedVehicle::hold_until(double t_s) {
+  const double until = vehicle_of(t_s);
+  while (ok()) {
+    renew_hold();
+    if (!ok()) return;
+    const double next = renewal_bound(until);
+    keep(watched_wait(next));
+    if (next >= until) return;
+  }
 }
 
 // Waits until vehicle time `vehicle_s` (or `stop`) watching the vehicle on every message it
@@ -85,7 +127,9 @@ Status LinkedVehicle::watched_wait(double vehicle_s, const std::function<bool()>
 
 double LinkedVehicle::take_off(double command_clock_s) {
   std::function<Status(const TakeoffTimes&)> upload;
-  if (auto_mode()) {
+  if (auto_mode() && vehicle_mission_) {
+    log_(vehicle_mission_->describe());
+  } else if (auto_mode()) {
     // The mission goes up on the ground, before arming: a refused upload flies nothing.
     upload = [this](const TakeoffTimes&) -> Status {
       auto ground = wait_global_position(link_);
@@ -113,12 +157,14 @@ double LinkedVehicle::take_off(double command_clock_s) {
   return clock_of(takeoff->at_altitude_s);
 }
 
-double LinkedVehicle::command_leg(int to, double model_s, std::string what) {
+double LinkedVehicle::command_leg(int to, bool back, double model_s, std::string what) {
   if (!ok()) return 0;
   leg_.what = std::move(what);
+  leg_.to = to;
   leg_.target = ned_of(to);
   leg_.arrived_s.reset();
-  auto sent = send_leg(to);
+  hold_seq_.reset();
+  auto sent = send_leg(to, back);
   if (!sent) {
     keep(sent.error());
     return 0;
@@ -132,20 +178,25 @@ double LinkedVehicle::command_leg(int to, double model_s, std::string what) {
 // Sent now (the vehicle clock is at depart_s: the flow held until then).
 double LinkedVehicle::fly_to(int to, double, double model_s) {
   return command_leg(
-      to, model_s,
+      to, false, model_s,
       to == 0 ? std::string("the arrival home") : fmt::format("the arrival at POI {}", to));
 }
 
 double LinkedVehicle::fly_back(int poi, double, double model_s) {
   if (ok()) report_.returning(poi);
-  return command_leg(poi, model_s, fmt::format("the return to POI {}", poi));
+  return command_leg(poi, true, model_s, fmt::format("the return to POI {}", poi));
 }
 
 void LinkedVehicle::feed_leg() {
   for (const auto& p : link_.take_samples())
-    if (!leg_.arrived_s)
+    if (!leg_.arrived_s) {
       leg_.arrived_s =
           leg_.detector->feed(p.t_s, (p.pos_ned_m - leg_.target).norm(), p.vel_ned_mps.norm());
+      if (leg_.arrived_s && vehicle_mission_ && leg_.to > 0) {  // holding at a POI from now
+        hold_seq_ = vehicle_mission_->poi_seq[static_cast<std::size_t>(leg_.to - 1)];
+        renew_at_s_ = *leg_.arrived_s + 1.0;
+      }
+    }
 }
 
 double LinkedVehicle::arrival() {
@@ -188,10 +239,12 @@ sim::ResultSeen LinkedVehicle::await_result(const sim::LegCost* flying) {
       keep(s);
       return {};
     }
+    renew_hold();
+    if (!ok()) return {};
     // A replayed result is due at a known vehicle time: wait for exactly that.
     Status waited = Ok{};
     if (const auto due = processing_.due_s()) {
-      waited = watched_wait(*due, arrived);
+      waited = watched_wait(renewal_bound(*due), arrived);
     } else {
       waited = link_.pump(2);
     }

@@ -11,6 +11,7 @@
 #include "core/expected.hpp"
 #include "executor/executor_options.hpp"
 #include "executor/flight_phases.hpp"
+#include "executor/operator_mission.hpp"
 #include "executor/operator_report.hpp"
 #include "executor/processing.hpp"
 #include "executor/vehicle_link.hpp"
@@ -27,14 +28,15 @@ class LinkedVehicle {
  public:
   LinkedVehicle(VehicleLink& link, const sim::MissionSetup& setup, const ExecutorOptions& options,
                 const Logger& log, Processing& processing, OperatorReport& report,
-                double start_clock_s)
+                double start_clock_s, const OperatorMission* vehicle_mission = nullptr)
       : link_(link),
         setup_(setup),
         options_(options),
         log_(log),
         processing_(processing),
         report_(report),
-        start_clock_s_(start_clock_s) {}
+        start_clock_s_(start_clock_s),
+        vehicle_mission_(vehicle_mission) {}
 
   bool ok() const { return status_.has_value(); }
   // The mission clock now (the start clock before the takeoff command was accepted).
@@ -46,9 +48,7 @@ class LinkedVehicle {
   double fly_to(int to, double depart_s, double model_s);
   double fly_back(int poi, double depart_s, double model_s);
   double arrival();
-  void hold_until(double t_s) {
-    if (ok()) keep(watched_wait(vehicle_of(t_s)));
-  }
+  void hold_until(double t_s);
   void start_processing(int poi, int hour, double clock_s, double start_s) {
     if (ok()) keep(processing_.start(poi, hour, clock_s, vehicle_of(start_s)));
   }
@@ -59,6 +59,7 @@ class LinkedVehicle {
   // The leg being flown: its target, when it was commanded, and (once seen) its arrival.
   struct Leg {
     std::string what;  // "the arrival at POI 2", for a timeout
+    int to = 0;        // its waypoint (0 home)
     Eigen::Vector3d target;
     std::optional<ThresholdDetector> detector;
     double deadline_s = 0;
@@ -74,9 +75,11 @@ class LinkedVehicle {
   bool auto_mode() const { return options_.mode == FlightMode::auto_mission; }
   Status in_flight_check();
   Status mission_check();
-  Expected<double> send_leg(int to);
+  Expected<double> send_leg(int to, bool back);
+  void renew_hold();
+  double renewal_bound(double vehicle_s) const;
   Status watched_wait(double vehicle_s, const std::function<bool()>& stop = {});
-  double command_leg(int to, double model_s, std::string what);
+  double command_leg(int to, bool back, double model_s, std::string what);
   void feed_leg();
 
   VehicleLink& link_;
@@ -96,6 +99,11 @@ class LinkedVehicle {
   bool in_auto_ = false;
   std::optional<uint16_t> expected_seq_;
   double expected_since_s_ = 0;
+  // The operator's mission (null: staygo's own upload): the POI item the vehicle holds at, and
+  // when staygo makes it current again so that its hold does not run out.
+  const OperatorMission* vehicle_mission_;
+  std::optional<uint16_t> hold_seq_;
+  double renew_at_s_ = 0;
 };
 
 }  // namespace staygo::executor

@@ -28,7 +28,10 @@ Expected<sim::MissionResult> MissionExecutor::fly(policies::Policy& policy, Proc
   const sim::MissionRequest mission{request.start_clock_s, request.day, request.stream, true};
   policy.begin_mission(sim::mission_context(setup_, mission));
   OperatorReport report(link_);
-  LinkedVehicle vehicle(link_, setup_, options_, log_, processing, report, request.start_clock_s);
+  if (vehicle_mission_ && options_.mode != FlightMode::auto_mission)
+    return Error{ErrorCode::invalid_input, "the vehicle's own mission is flown in AUTO only"};
+  LinkedVehicle vehicle(link_, setup_, options_, log_, processing, report, request.start_clock_s,
+                        vehicle_mission_);
   sim::MissionResult result;
   // The simulator's own state machine (sim::fly_mission flies the same loop).
   sim::MissionFlow<LinkedVehicle&> flow(setup_, vehicle, mission, result);

@@ -37,6 +37,7 @@
 #include "executor/flight_phases.hpp"
 #include "executor/mission_items.hpp"
 #include "executor/mission_transfer.hpp"
+#include "executor/operator_mission.hpp"
 #include "executor/processing.hpp"
 #include "executor/vehicle_link.hpp"
 #include "flight/params.hpp"
@@ -69,6 +70,10 @@ class MissionExecutor {
   // without one the decisions are shown without p̂.
   using Estimator = std::function<std::optional<double>(const policies::VisitContext&)>;
   void set_estimator(Estimator estimator) { estimator_ = std::move(estimator); }
+  // AUTO: fly the mission already on the vehicle (the operator's, read by
+  // read_operator_mission; the setup made from its plan) instead of uploading one; it must
+  // outlive fly(). Null: upload the setup's plan.
+  void fly_vehicle_mission(const OperatorMission* mission) { vehicle_mission_ = mission; }
 
  private:
   VehicleLink& link_;
@@ -76,6 +81,7 @@ class MissionExecutor {
   ExecutorOptions options_;
   Logger log_;
   Estimator estimator_;
+  const OperatorMission* vehicle_mission_ = nullptr;
   double stopped_clock_s_ = 0;
 };
 

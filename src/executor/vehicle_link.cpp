@@ -224,26 +224,6 @@ std::string_view result_name(uint8_t r) {
   return "unknown result";
 }
 
-std::string command_name(uint16_t c) {
-  switch (c) {
-    case ml::cmd::nav_takeoff:
-      return "MAV_CMD_NAV_TAKEOFF";
-    case ml::cmd::nav_land:
-      return "MAV_CMD_NAV_LAND";
-    case ml::cmd::nav_return_to_launch:
-      return "MAV_CMD_NAV_RETURN_TO_LAUNCH";
-    case ml::cmd::do_set_mode:
-      return "MAV_CMD_DO_SET_MODE";
-    case ml::cmd::component_arm_disarm:
-      return "MAV_CMD_COMPONENT_ARM_DISARM";
-    case ml::cmd::set_message_interval:
-      return "MAV_CMD_SET_MESSAGE_INTERVAL";
-    case ml::cmd::do_set_mission_current:
-      return "MAV_CMD_DO_SET_MISSION_CURRENT";
-    default:
-      return fmt::format("MAV_CMD {}", c);
-  }
-}
 }  // namespace
 
 Expected<double> VehicleLink::command(uint16_t command, std::array<float, 7> params) {
@@ -276,7 +256,7 @@ Expected<double> VehicleLink::command(uint16_t command, std::array<float, 7> par
                 : fmt::format("not acknowledged within {:g} s", options_.ack_timeout_s);
     last_code = *got ? ErrorCode::vehicle_refused : ErrorCode::link_timeout;
   }
-  return Error{last_code, fmt::format("{} {} twice", command_name(command), last)};
+  return Error{last_code, fmt::format("{} {} twice", ml::command_name(command), last)};
 }
 
 Expected<std::vector<std::optional<float>>> VehicleLink::read_params(

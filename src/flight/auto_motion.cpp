@@ -43,8 +43,10 @@ Vector3d AutoMotion::stopping_point_m() const {
   const Vector2d vel = vehicle_.vel_mps.head<2>();
   const double speed = vel.norm();
   if (!(speed > 0.0)) return stop;
-  const double dist = stopping_distance(std::min(speed, params_.wpnav_speed_mps),
-                                        params_.psc_posxy_p, params_.wpnav_accel_mps2);
+  // The position controller's speed limit, which DO_CHANGE_SPEED moves with the legs' speed
+  // (AC_WPNav::set_speed_NE: set_max_speed_accel_NE).
+  const double dist = stopping_distance(std::min(speed, speed_xy_mps_), params_.psc_posxy_p,
+                                        params_.wpnav_accel_mps2);
   stop.head<2>() += vel * (dist / speed);
   return stop;
 }
@@ -120,12 +122,12 @@ void AutoMotion::advance_target(double dt) {
 }
 
 void AutoMotion::track_target(double dt) {
-  // AC_PosControl::update_NE_controller: the error is limited to what maps to WPNAV_SPEED,
-  // then a square-root controller turns it into a velocity correction.
+  // AC_PosControl::update_NE_controller: the error is limited to what maps to the controller's
+  // speed (WPNAV_SPEED, or a DO_CHANGE_SPEED's: AC_WPNav::set_speed_NE sets the correction
+  // speed too), then a square-root controller turns it into a velocity correction.
   pos_error_m_ = (target_.pos_m - vehicle_.pos_m).head<2>();
   const double accel_max = params_.wpnav_accel_mps2;
-  limit_length(pos_error_m_,
-               error_for_speed(params_.wpnav_speed_mps, params_.psc_posxy_p, accel_max));
+  limit_length(pos_error_m_, error_for_speed(speed_xy_mps_, params_.psc_posxy_p, accel_max));
   Vector2d vel_cmd = target_.vel_mps.head<2>();
   const double error_m = pos_error_m_.norm();
   if (error_m > 0.0) {

@@ -1,5 +1,7 @@
 #include "mavlink/messages.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstring>
 #include <string_view>
@@ -89,6 +91,55 @@ static_assert(all_match(static_cast<Message*>(nullptr)),
               "a message's members() disagree with its kFields (count, order, type or length)");
 
 }  // namespace
+
+std::string command_name(uint16_t command) {
+  switch (command) {
+    case cmd::nav_waypoint:
+      return "MAV_CMD_NAV_WAYPOINT";
+    case cmd::nav_return_to_launch:
+      return "MAV_CMD_NAV_RETURN_TO_LAUNCH";
+    case cmd::nav_land:
+      return "MAV_CMD_NAV_LAND";
+    case cmd::nav_takeoff:
+      return "MAV_CMD_NAV_TAKEOFF";
+    case cmd::nav_delay:
+      return "MAV_CMD_NAV_DELAY";
+    case cmd::condition_delay:
+      return "MAV_CMD_CONDITION_DELAY";
+    case cmd::do_set_mode:
+      return "MAV_CMD_DO_SET_MODE";
+    case cmd::do_change_speed:
+      return "MAV_CMD_DO_CHANGE_SPEED";
+    case cmd::do_pause_continue:
+      return "MAV_CMD_DO_PAUSE_CONTINUE";
+    case cmd::do_set_roi_location:
+      return "MAV_CMD_DO_SET_ROI_LOCATION";
+    case cmd::do_set_roi_none:
+      return "MAV_CMD_DO_SET_ROI_NONE";
+    case cmd::do_set_roi:
+      return "MAV_CMD_DO_SET_ROI";
+    case cmd::do_digicam_control:
+      return "MAV_CMD_DO_DIGICAM_CONTROL";
+    case cmd::do_mount_control:
+      return "MAV_CMD_DO_MOUNT_CONTROL";
+    case cmd::do_set_cam_trigg_dist:
+      return "MAV_CMD_DO_SET_CAM_TRIGG_DIST";
+    case cmd::do_set_mission_current:
+      return "MAV_CMD_DO_SET_MISSION_CURRENT";
+    case cmd::component_arm_disarm:
+      return "MAV_CMD_COMPONENT_ARM_DISARM";
+    case cmd::set_message_interval:
+      return "MAV_CMD_SET_MESSAGE_INTERVAL";
+    case cmd::request_message:
+      return "MAV_CMD_REQUEST_MESSAGE";
+    case cmd::image_start_capture:
+      return "MAV_CMD_IMAGE_START_CAPTURE";
+    case cmd::image_stop_capture:
+      return "MAV_CMD_IMAGE_STOP_CAPTURE";
+    default:
+      return fmt::format("MAV_CMD {}", command);
+  }
+}
 
 std::string_view copter_mode_name(uint32_t custom_mode) {
   switch (custom_mode) {

@@ -75,9 +75,31 @@ inline constexpr uint16_t nav_waypoint = 16;
 inline constexpr uint16_t nav_return_to_launch = 20;
 inline constexpr uint16_t nav_land = 21;
 inline constexpr uint16_t nav_takeoff = 22;
+inline constexpr uint16_t nav_delay = 93;
+inline constexpr uint16_t nav_last = 95;  // MAV_CMD_NAV_LAST: ids up to it are NAV commands
+inline constexpr uint16_t condition_delay = 112;
 inline constexpr uint16_t do_set_mode = 176;
+inline constexpr uint16_t do_change_speed = 178;
 inline constexpr uint16_t do_pause_continue = 193;
+inline constexpr uint16_t do_set_roi_location = 195;
+inline constexpr uint16_t do_set_roi_none = 197;
+inline constexpr uint16_t do_set_roi = 201;
+inline constexpr uint16_t do_digicam_control = 203;
+inline constexpr uint16_t do_mount_control = 205;
+inline constexpr uint16_t do_set_cam_trigg_dist = 206;
 inline constexpr uint16_t do_set_mission_current = 224;
+inline constexpr uint16_t image_start_capture = 2000;
+inline constexpr uint16_t image_stop_capture = 2001;
+// A NAV command moves the vehicle (or holds it, NAV_DELAY); DO and CONDITION commands run beside
+// the NAV command they follow (ArduPilot's AP_Mission::is_nav_cmd).
+constexpr bool is_nav(uint16_t command) { return command <= nav_last; }
+// The camera, gimbal and ROI commands: they point or trigger a payload and take no flight time.
+constexpr bool is_payload(uint16_t command) {
+  return command == do_set_roi_location || command == do_set_roi_none || command == do_set_roi ||
+         command == do_digicam_control || command == do_mount_control ||
+         command == do_set_cam_trigg_dist || command == image_start_capture ||
+         command == image_stop_capture;
+}
 inline constexpr uint16_t component_arm_disarm = 400;
 inline constexpr uint16_t set_message_interval = 511;
 inline constexpr uint16_t request_message = 512;
@@ -135,6 +157,8 @@ inline constexpr uint32_t land = 9;
 inline constexpr uint32_t brake = 17;
 }  // namespace copter_mode
 std::string_view copter_mode_name(uint32_t custom_mode);  // "GUIDED", ... or "" if unknown
+// "MAV_CMD_NAV_TAKEOFF", ... for the commands named in cmd::, else "MAV_CMD 183".
+std::string command_name(uint16_t command);
 
 // MAV_MISSION_RESULT (MISSION_ACK.type).
 enum class MissionResult : uint8_t {

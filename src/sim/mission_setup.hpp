@@ -34,9 +34,19 @@ class MissionSetup {
   // For a model that answers everything (the kinematic model) or was checked: asking a
   // calibration table outside its range here is a broken invariant (std::logic_error).
   MissionSetup(mission::Plan plan, const flight::FlightModel& model, mission::TaskTimes tasks);
+  // Each leg flown by a model of its own where `leg_models` names one (index 0 the first leg,
+  // i the leg after POI i; a null or missing entry: `model`, which also flies the takeoff and
+  // the landing): an AUTO mission whose DO_CHANGE_SPEED items fly some legs at another speed
+  // (executor/operator_mission.hpp). Checked as make() checks; the models are only read here.
+  static Expected<std::unique_ptr<MissionSetup>> make(
+      mission::Plan plan, const flight::FlightModel& model, mission::TaskTimes tasks,
+      const std::vector<const flight::FlightModel*>& leg_models);
+  MissionSetup(mission::Plan plan, const flight::FlightModel& model, mission::TaskTimes tasks,
+               const std::vector<const flight::FlightModel*>& leg_models);
   // As make(plan, model, tasks with proc_s) for the plan and model `other` was made with: the
   // flight times do not depend on procT, so only the penalties are asked of the model (the
-  // reproduction's six procT values integrate each leg once, not six times).
+  // reproduction's six procT values integrate each leg once, not six times). Not for a setup
+  // with leg models of its own (a broken invariant: std::logic_error).
   static Expected<std::unique_ptr<MissionSetup>> make_with_proc_time(
       const MissionSetup& other, const flight::FlightModel& model, double proc_s);
 
@@ -51,7 +61,8 @@ class MissionSetup {
 
  private:
   // The legs' procT-dependent costs (gain, penalty, when the result arrives).
-  void price_legs(const flight::FlightModel& model);
+  void price_legs(const flight::FlightModel& model,
+                  const std::vector<const flight::FlightModel*>& leg_models = {});
 
   mission::Plan plan_;
   mission::TaskTimes tasks_;
@@ -59,6 +70,7 @@ class MissionSetup {
   double land_s_ = 0;
   double first_leg_s_ = 0;
   std::vector<LegCost> legs_;
+  bool own_leg_models_ = false;
 };
 
 }  // namespace staygo::sim

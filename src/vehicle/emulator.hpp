@@ -41,7 +41,16 @@
 //    item current at once, replanned from the stopping point when the vehicle is moving (the
 //    abort); MISSION_ CURRENT is sent on every change and at its requested rate. After the last
 //    item the vehicle holds there in AUTO. NAV_LAND / NAV_RETURN_TO_LAUNCH items switch to LAND /
-//    RTL.
+//    RTL. DO / CONDITION items run as AP_Mission runs them: those between two NAV items start
+//    when the mission advances to the second one (a DO_SET_MISSION_CURRENT to a DO item runs it
+//    and those after it up to the next NAV item, which becomes current), in order, a
+//    CONDITION_DELAY holding back the ones after it for param1 s; the ones still waiting when the
+//    NAV item completes are dropped. DO_CHANGE_SPEED (param1 0/1, param2 > 0 m/s) sets the
+//    AUTO legs' horizontal speed (AC_WPNav::set_speed_NE via AutoNavigator::set_speed_xy; climb
+//    and descent speeds, types 2/3, are stored and not flown: the legs are level); camera, gimbal
+//    and ROI items are run and recorded (items_done()) and take no time. NAV_DELAY holds where
+//    the vehicle is for param1 s (relative delays only). Making current the waypoint the vehicle
+//    holds at restarts its hold (ArduCopter restarts the item: it is already there).
 // Motion is flight::GuidedMotion (AUTO: flight::AutoMotion) stepped at ArduCopter's 400 Hz;
 // time comes from a Clock
 // (core/clock.hpp), so tests run on a ManualClock and `--speedup` scales real time.
@@ -101,6 +110,13 @@ class Vehicle {
   // The stored mission (item 0 as uploaded; a download answers home there) and its current item.
   const std::vector<mavlink::MissionItemInt>& mission() const { return mission_; }
   uint16_t mission_current() const { return current_seq_; }
+  // The DO items the mission has run (AUTO), in order: their item, command and time.
+  struct DoneItem {
+    uint16_t seq = 0;
+    uint16_t command = 0;
+    double at_s = 0;
+  };
+  const std::vector<DoneItem>& items_done() const { return items_done_; }
 
  private:
   // An upload in progress: the items so far, the next one asked for.
@@ -116,7 +132,8 @@ class Vehicle {
                       std::vector<mavlink::Message>& out);
   void request_item(std::vector<mavlink::Message>& out);
   mavlink::MavResult set_mission_current(uint32_t seq, std::vector<mavlink::Message>& out);
-  void start_item(std::vector<mavlink::Message>& out);
+  void start_nav(std::size_t from_seq, std::vector<mavlink::Message>& out);
+  void run_do_items();
   void step_auto(std::vector<mavlink::Message>& out);
   mavlink::MissionCurrent mission_current_message() const;
   Eigen::Vector3d item_enu(const mavlink::MissionItemInt& item) const;
@@ -149,7 +166,13 @@ class Vehicle {
   std::optional<flight::LandDescent> land_;
   // AUTO: the mission's motion (the AUTO profile's own code).
   std::optional<flight::AutoNavigator> auto_;
-  std::optional<double> hold_ends_at_s_;  // reached the current waypoint: holding until then
+  std::optional<double> hold_ends_at_s_;   // reached the current waypoint: holding until then
+  std::optional<double> delay_ends_at_s_;  // the current item is a NAV_DELAY: until then
+  // The DO / CONDITION items to run beside the current NAV item, in order, and the end of a
+  // CONDITION_DELAY holding back those after it.
+  std::vector<uint16_t> do_queue_;
+  std::optional<double> do_blocked_until_s_;
+  std::vector<DoneItem> items_done_;
   bool mission_done_ = false;
   std::vector<mavlink::MissionItemInt> mission_;
   uint16_t current_seq_ = 0;

@@ -61,6 +61,8 @@ MavResult Vehicle::set_mode(uint32_t m, std::vector<Message>& out) {
     motion_ = flight::GuidedMotion(config_.params, auto_->vehicle().pos_m);
     auto_.reset();
     hold_ends_at_s_.reset();
+    delay_ends_at_s_.reset();
+    do_queue_.clear();
   }
   mode_ = m;
   rtl_returning_ = false;
@@ -83,7 +85,7 @@ MavResult Vehicle::set_mode(uint32_t m, std::vector<Message>& out) {
       if (current_seq_ == 0 || current_seq_ >= mission_.size()) current_seq_ = 1;
       mission_done_ = false;
       text(Severity::info, fmt::format("Mode {}", copter_mode_name(m)), out);
-      start_item(out);
+      start_nav(current_seq_, out);
       return MavResult::accepted;
     } else if (m != copter_mode::guided) {
       motion_.set_position_target(here);  // BRAKE / LOITER / STABILIZE: stop and hold

@@ -42,11 +42,28 @@ MissionCurrent Vehicle::mission_current_message() const {
   return c;
 }
 
-// The current item starts (AUTO): flight::AutoNavigator starts a waypoint from a hover after the
-// start delay, from a moving vehicle at once (replanned from the stopping point); LAND / RTL
-// items switch mode.
-void Vehicle::start_item(std::vector<Message>& out) {
+// The mission advances to the first NAV item at or after `from_seq` (AP_Mission's
+// advance_current_nav_cmd): the DO / CONDITION items before it are queued to run beside it and
+// the first of them run now (before its leg is planned: a DO_CHANGE_SPEED there sets the leg's
+// speed); the NAV item becomes current and starts. flight::AutoNavigator starts a waypoint from a
+// hover after the start delay, from a moving vehicle at once (replanned from the stopping point);
+// LAND / RTL items switch mode. No NAV item left: the mission is complete, held where it is.
+void Vehicle::start_nav(std::size_t from_seq, std::vector<Message>& out) {
   hold_ends_at_s_.reset();
+  delay_ends_at_s_.reset();
+  do_queue_.clear();
+  do_blocked_until_s_.reset();
+  std::size_t seq = std::max<std::size_t>(from_seq, 1);
+  for (; seq < mission_.size() && !cmd::is_nav(mission_[seq].command); ++seq)
+    do_queue_.push_back(static_cast<uint16_t>(seq));
+  run_do_items();
+  if (seq >= mission_.size()) {
+    mission_done_ = true;
+    if (!mission_.empty()) current_seq_ = static_cast<uint16_t>(mission_.size() - 1);
+    out.emplace_back(mission_current_message());
+    return;
+  }
+  current_seq_ = static_cast<uint16_t>(seq);
   out.emplace_back(mission_current_message());
   const MissionItemInt& item = mission_[current_seq_];
   if (item.command == cmd::nav_land) {
@@ -58,8 +75,38 @@ void Vehicle::start_item(std::vector<Message>& out) {
     return;
   }
   Eigen::Vector3d dest = item_enu(item);
+  if (item.command == cmd::nav_delay) {
+    // ModeAuto::do_nav_delay: the vehicle stays where it is for the delay (relative seconds).
+    delay_ends_at_s_ = sim_time_s_ + std::max(0.0f, item.param1);
+    text(Severity::info, fmt::format("Delaying {:.0f} sec", std::max(0.0f, item.param1)), out);
+    dest = auto_->vehicle().pos_m;
+  }
   if (item.command == cmd::nav_takeoff) dest = auto_->vehicle().pos_m;  // already in the air
   auto_->set_current_item(dest);
+}
+
+// AP_Mission::update: the queued DO items run in order; a CONDITION_DELAY holds back the ones
+// after it until param1 s have passed.
+void Vehicle::run_do_items() {
+  while (!do_queue_.empty()) {
+    if (do_blocked_until_s_) {
+      if (sim_time_s_ + 1e-9 < *do_blocked_until_s_) return;
+      do_blocked_until_s_.reset();
+    }
+    const uint16_t seq = do_queue_.front();
+    do_queue_.erase(do_queue_.begin());
+    const MissionItemInt& item = mission_[seq];
+    items_done_.push_back({seq, item.command, sim_time_s_});
+    if (item.command == cmd::condition_delay) {
+      do_blocked_until_s_ = sim_time_s_ + std::max(0.0f, item.param1);
+    } else if (item.command == cmd::do_change_speed) {
+      // ModeAuto::do_change_speed: param1 the speed type (0 air, 1 ground: horizontal; 2 climb,
+      // 3 descent), param2 the speed in m/s, ignored unless positive.
+      const bool horizontal = item.param1 < 1.5f;
+      if (item.param2 > 0 && horizontal && auto_) auto_->set_speed_xy(item.param2);
+    }
+    // Camera, gimbal and ROI items: recorded above; they take no flight time.
+  }
 }
 
 MavResult Vehicle::set_mission_current(uint32_t seq, std::vector<Message>& out) {
@@ -67,32 +114,39 @@ MavResult Vehicle::set_mission_current(uint32_t seq, std::vector<Message>& out) 
     text(Severity::warning, fmt::format("Mission: no item {}", seq), out);
     return MavResult::failed;
   }
-  current_seq_ = static_cast<uint16_t>(seq);
   mission_done_ = false;
-  if (mode_ == copter_mode::auto_mission && auto_)
-    start_item(out);
-  else
+  if (mode_ == copter_mode::auto_mission && auto_) {
+    if (seq == current_seq_ && hold_ends_at_s_ && mission_[seq].command == cmd::nav_waypoint) {
+      // The waypoint it holds at restarts: it is there already, so its hold starts again.
+      hold_ends_at_s_ = sim_time_s_ + std::max(0.0f, mission_[seq].param1);
+      do_queue_.clear();
+      out.emplace_back(mission_current_message());
+      return MavResult::accepted;
+    }
+    start_nav(seq, out);
+  } else {
+    current_seq_ = static_cast<uint16_t>(seq);  // started (with the items after it) in AUTO
     out.emplace_back(mission_current_message());
+  }
   return MavResult::accepted;
 }
 
 void Vehicle::step_auto(std::vector<Message>& out) {
   auto_->step(flight::kLoopDt_s);
-  if (mission_done_ || !auto_->reached_destination()) return;
-  if (!hold_ends_at_s_)
-    hold_ends_at_s_ = sim_time_s_ + std::max(0.0f, mission_[current_seq_].param1);
-  if (sim_time_s_ + 1e-9 < *hold_ends_at_s_) return;
+  run_do_items();
+  if (mission_done_) return;
+  const MissionItemInt& item = mission_[current_seq_];
+  if (item.command == cmd::nav_delay) {
+    if (delay_ends_at_s_ && sim_time_s_ + 1e-9 < *delay_ends_at_s_) return;
+  } else {
+    if (!auto_->reached_destination()) return;
+    if (!hold_ends_at_s_) hold_ends_at_s_ = sim_time_s_ + std::max(0.0f, item.param1);
+    if (sim_time_s_ + 1e-9 < *hold_ends_at_s_) return;
+  }
   MissionItemReached reached;
   reached.seq = current_seq_;
   out.emplace_back(reached);
-  if (current_seq_ + 1u < mission_.size()) {
-    ++current_seq_;
-    start_item(out);
-  } else {
-    mission_done_ = true;  // the last item done: hold there, still in AUTO
-    hold_ends_at_s_.reset();
-    out.emplace_back(mission_current_message());
-  }
+  start_nav(current_seq_ + 1u, out);  // the DO items still waiting are dropped
 }
 
 void Vehicle::request_item(std::vector<Message>& out) {
@@ -133,7 +187,9 @@ void Vehicle::handle_mission(const Message& msg, uint8_t from, uint8_t from_comp
     if (item->seq != upload_->items.size()) return request_item(out);  // out of order: ask again
     const bool nav = item->command == cmd::nav_waypoint || item->command == cmd::nav_takeoff;
     const bool supported =
-        nav || item->command == cmd::nav_land || item->command == cmd::nav_return_to_launch;
+        nav || item->command == cmd::nav_land || item->command == cmd::nav_return_to_launch ||
+        item->command == cmd::nav_delay || item->command == cmd::condition_delay ||
+        item->command == cmd::do_change_speed || cmd::is_payload(item->command);
     const bool global = item->frame == frame::global_int ||
                         item->frame == frame::global_relative_alt_int ||
                         item->frame == frame::global || item->frame == frame::global_relative_alt;

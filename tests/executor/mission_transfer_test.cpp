@@ -239,5 +239,75 @@ TEST(AutoMission, LegAndAbortOnTheEmulatorAreTheFlightModels) {
   for (const auto seq : gcs.link.take_items_reached()) EXPECT_NE(seq, 1) << "B's hold ended";
 }
 
+// The operator's items on the emulator as ArduCopter runs them: a NAV_DELAY holds where the
+// vehicle is for its seconds, a DO_CHANGE_SPEED before a leg flies it at that speed (the flight
+// model's leg at WPNAV_SPEED = that speed), a CONDITION_DELAY holds back the DO item after it.
+TEST(AutoMission, DelaysAndSpeedChangesRunAsArduCopterRunsThem) {
+  SimulatedVehicle vehicle;
+  Gcs gcs(vehicle);
+  const ExecutorOptions options;
+  auto takeoff = prepare_and_take_off(gcs.link, options, 120.0, [](const std::string&) {});
+  ASSERT_TRUE(takeoff.has_value()) << takeoff.error().message;
+  constexpr double kMetresPerE7 = 0.011131884502145034;  // ArduPilot's LOCATION_SCALING_FACTOR
+  auto items = some_items(2);  // home, B 50 m north (hold 2 s), then home (C)
+  items[1].x = static_cast<int32_t>(std::lround(50.0 / kMetresPerE7));
+  items[1].y = 0;
+  items[1].z = 10.0f;
+  items[1].param1 = 2.0f;
+  ml::MissionItemInt c = items[2];
+  c.x = 0;
+  c.y = 0;
+  c.z = 10.0f;
+  c.param1 = 0;
+  ml::MissionItemInt delay;
+  delay.command = ml::cmd::nav_delay;
+  delay.param1 = 5;
+  ml::MissionItemInt speed;
+  speed.command = ml::cmd::do_change_speed;
+  speed.param1 = 1;
+  speed.param2 = 8;
+  ml::MissionItemInt wait = delay;
+  wait.command = ml::cmd::condition_delay;
+  wait.param1 = 3;
+  ml::MissionItemInt camera;
+  camera.command = ml::cmd::do_digicam_control;
+  items = {items[0], items[1], delay, speed, wait, camera, c};
+  ASSERT_TRUE(upload_mission(gcs.link, items).has_value());
+  auto sent = gcs.link.set_mode(ml::copter_mode::auto_mission);
+  ASSERT_TRUE(sent.has_value()) << sent.error().message;
+  // When each item completes (MISSION_ITEM_REACHED), on the vehicle clock.
+  std::vector<std::pair<uint16_t, double>> reached;
+  const Eigen::Vector3d home = takeoff->ground_ned_m + Eigen::Vector3d(0, 0, -10.0);
+  auto at_c = wait_for(
+      gcs.link,
+      [&]() -> Expected<bool> {
+        for (const auto seq : gcs.link.take_items_reached())
+          reached.emplace_back(seq, gcs.link.now_s());
+        return reached.size() >= 2;
+      },
+      *sent + 120, "the delay's end");
+  ASSERT_TRUE(at_c.has_value()) << at_c.error().message;
+  ASSERT_EQ(reached[0].first, 1);
+  ASSERT_EQ(reached[1].first, 2);
+  EXPECT_NEAR(reached[1].second - reached[0].second, 5.0, 0.05);  // NAV_DELAY 5 s
+  const double left = reached[1].second;
+  auto back = wait_arrival(gcs.link, home, options, left, left + 60, "C");
+  ASSERT_TRUE(back.has_value()) << back.error().message;
+  flight::FlightParams fast;
+  fast.wpnav_speed_mps = 8;  // the DO_CHANGE_SPEED's
+  EXPECT_NEAR(*back - left, flight::auto_leg_time_s(fast, 50.0), 0.1);
+  EXPECT_GT(*back - left, flight::auto_leg_time_s(fast, 50.0) - 0.1);
+  const flight::FlightParams plain;
+  EXPECT_GT(flight::auto_leg_time_s(plain, 50.0) - flight::auto_leg_time_s(fast, 50.0), 2.0);
+  // Items 3, 4 at once when the leg to C started, 5 held back 3 s by the CONDITION_DELAY.
+  const auto& done = vehicle.vehicle().items_done();
+  ASSERT_EQ(done.size(), 3u);
+  EXPECT_EQ(done[0].seq, 3);
+  EXPECT_EQ(done[1].seq, 4);
+  EXPECT_EQ(done[2].seq, 5);
+  EXPECT_NEAR(done[2].at_s - done[1].at_s, 3.0, 0.01);
+  EXPECT_NEAR(done[0].at_s, done[1].at_s, 1e-9);
+}
+
 }  // namespace
 }  // namespace staygo::executor
