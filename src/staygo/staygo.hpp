@@ -9,7 +9,7 @@
 //   staygo::flight::load_param_file(path)       the vehicle's parameters (ArduPilot .parm) ...
 //   staygo::flight::make_kinematic_model(...)   ... and the flight model that times its legs
 //   staygo::sim::MissionSetup::make(...)        the plan priced with that model and task times
-//   staygo::storage::Advisor                    the advisor over an experience store:
+//   staygo::advisor::Advisor                    the advisor over an experience store:
 //     Advisor::open(path)                       open (or create) the SQLite store, replay it
 //     begin_mission(setup, start_clock_s)       p̂ and the decision for every POI and hour
 //     decide(poi, clock_s)                      stay or go at a POI (no I/O, no allocation)
