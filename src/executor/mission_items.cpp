@@ -50,34 +50,4 @@ Expected<GlobalSample> wait_global_position(VehicleLink& link) {
   return *link.last_global();
 }
 
-Expected<mission::Plan> plan_from_mission(const std::vector<ml::MissionItemInt>& items) {
-  if (items.size() < 2)
-    return Error{ErrorCode::invalid_input, "the vehicle holds no mission (no item after home)"};
-  const ml::MissionItemInt& home = items[0];
-  mission::Plan plan;
-  plan.name = fmt::format("vehicle mission ({} items)", items.size());
-  plan.home = {0, 0};
-  const double scale = geo::longitude_scale(home.x * 1e-7);
-  const auto local = [&](const ml::MissionItemInt& it) {
-    return mission::Point{geo::east_m(it.y, home.y, scale), geo::north_m(it.x, home.x)};
-  };
-  for (std::size_t i = 1; i < items.size(); ++i) {
-    const auto& it = items[i];
-    const bool global = it.frame == ml::frame::global_int ||
-                        it.frame == ml::frame::global_relative_alt_int ||
-                        it.frame == ml::frame::global || it.frame == ml::frame::global_relative_alt;
-    if (it.command != ml::cmd::nav_waypoint || !global)
-      return Error{ErrorCode::invalid_input,
-                   fmt::format("the vehicle's mission item {} is MAV_CMD {} in frame {}: staygo "
-                               "flies missions of NAV_WAYPOINTs (16) in a global frame",
-                               i, it.command, it.frame)};
-    const mission::Point p = local(it);
-    if (i + 1 == items.size() && std::hypot(p.x_m, p.y_m) < 1.0) break;  // the return home
-    plan.pois.push_back(p);
-  }
-  if (plan.pois.empty())
-    return Error{ErrorCode::invalid_input, "the vehicle's mission has no POI (only home)"};
-  return plan;
-}
-
 }  // namespace staygo::executor

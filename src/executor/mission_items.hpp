@@ -1,6 +1,6 @@
 #pragma once
-// An AUTO mission's items: the plan placed on the Earth for the vehicle, and a vehicle's mission
-// read back as a plan (ArduPilot's flat-earth conversion, mavlink/geo.hpp).
+// An AUTO mission's items: the plan placed on the Earth for the vehicle (ArduPilot's flat-earth
+// conversion, mavlink/geo.hpp). The operator's own mission is read by operator_mission.hpp.
 #include <vector>
 
 #include "core/expected.hpp"
@@ -21,9 +21,5 @@ std::vector<mavlink::MissionItemInt> mission_items(const mission::Plan& plan,
 // The vehicle's GLOBAL_POSITION_INT (pumping the link up to 10 s for the first one): where an
 // AUTO mission's items are placed.
 Expected<GlobalSample> wait_global_position(VehicleLink& link);
-// A vehicle's mission read back as a plan (staygo fly --mode auto without --plan): every
-// NAV_WAYPOINT after item 0 is a POI, except a last one within 1 m of home (the return home);
-// x east, y north in metres from item 0 (home). Other items are refused, naming them.
-Expected<mission::Plan> plan_from_mission(const std::vector<mavlink::MissionItemInt>& items);
 
 }  // namespace staygo::executor

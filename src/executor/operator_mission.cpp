@@ -159,11 +159,15 @@ Expected<OperatorMission> read_operator_mission(std::vector<ml::MissionItemInt> 
       continue;
     }
     if (c == ml::cmd::do_change_speed) {
-      const bool horizontal = it.param1 < 1.5f && it.param1 > -0.5f;
-      if (!horizontal)
+      if (it.param1 == 2.0f || it.param1 == 3.0f)
         return refused(i, c,
                        "a climb or descent speed (param1 2 or 3): the flight model does not "
                        "read it");
+      if (it.param1 != 0.0f && it.param1 != 1.0f)
+        return refused(i, c,
+                       fmt::format("speed type {:g} (param1): SPEED_TYPE is 0 (air) or 1 "
+                                   "(ground) for the legs' speed",
+                                   it.param1));
       if (it.param2 == -1.0f) continue;  // no change
       if (!(it.param2 >= 0.1f && it.param2 <= 20.0f))
         return refused(i, c,

@@ -18,6 +18,7 @@
 #include "executor/calibrate.hpp"
 #include "executor/mission_executor.hpp"
 #include "executor/mission_transfer.hpp"
+#include "executor/operator_mission.hpp"
 #include "executor/recorded_flight.hpp"
 #include "executor/vehicle_params.hpp"
 #include "fake_vehicle.hpp"
@@ -543,7 +544,8 @@ TEST(Executor, VehicleFailuresAreRecordedWithTheirOwnCodes) {
   }
 }
 
-// The mission on the vehicle read back as the plan (fly --mode auto without --plan).
+// staygo's own AUTO mission read back as the operator's (fly --mode auto without --plan): its
+// held waypoints are the plan's POIs, the last one the way home.
 TEST(AutoExecutor, DownloadedMissionIsThePlan) {
   SimulatedVehicle vehicle;
   const Logger log = [](const std::string&) {};
@@ -556,20 +558,20 @@ TEST(AutoExecutor, DownloadedMissionIsThePlan) {
   ASSERT_TRUE(upload_mission(vl, mission_items(plan, ground, ExecutorOptions{})).has_value());
   auto items = download_mission(vl);
   ASSERT_TRUE(items.has_value()) << items.error().message;
-  auto back = plan_from_mission(*items);
+  auto back = read_operator_mission(*items, {}, ExecutorOptions{}.mission_alt_m);
   ASSERT_TRUE(back.has_value()) << back.error().message;
-  ASSERT_EQ(back->poi_count(), plan.poi_count());  // the last waypoint, at home, is not a POI
+  ASSERT_EQ(back->plan.poi_count(), plan.poi_count());  // the last waypoint, at home, is not a POI
   for (std::size_t i = 0; i < plan.poi_count(); ++i) {
     // degE7 rounding: within 1 cm of the plan's offsets from home
-    EXPECT_NEAR(back->pois[i].x_m, plan.pois[i].x_m - plan.home.x_m, 0.01) << i;
-    EXPECT_NEAR(back->pois[i].y_m, plan.pois[i].y_m - plan.home.y_m, 0.01) << i;
+    EXPECT_NEAR(back->plan.pois[i].x_m, plan.pois[i].x_m - plan.home.x_m, 0.01) << i;
+    EXPECT_NEAR(back->plan.pois[i].y_m, plan.pois[i].y_m - plan.home.y_m, 0.01) << i;
   }
   // A mission with another kind of item is refused, naming it.
   auto odd = *items;
-  odd[2].command = 178;  // DO_CHANGE_SPEED
-  auto refused = plan_from_mission(odd);
+  odd[2].command = 183;  // DO_SET_SERVO
+  auto refused = read_operator_mission(odd, {}, ExecutorOptions{}.mission_alt_m);
   ASSERT_FALSE(refused.has_value());
-  EXPECT_NE(refused.error().message.find("item 2 is MAV_CMD 178"), std::string::npos)
+  EXPECT_NE(refused.error().message.find("item 2 (MAV_CMD 183)"), std::string::npos)
       << refused.error().message;
 }
 

@@ -16,23 +16,13 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import tempfile
 import time
 
-staygo, source = sys.argv[1], sys.argv[2]
-node_dir = os.path.join(source, "tests", "mavlink", "node")
-if not os.path.isdir(os.path.join(node_dir, "node_modules", "node-mavlink")):
-    sys.exit("ground_station_test: node-mavlink is missing: run scripts/install-deps.sh")
+from two_links import Checks, start_vehicle
 
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what, file=sys.stderr)
-
+checks = Checks("ground_station_test")
+check, staygo, node_dir = checks.check, checks.staygo, checks.node_dir
 
 tmp = tempfile.mkdtemp(prefix="staygo_gcs_")
 plan = os.path.join(tmp, "plan.csv")
@@ -44,16 +34,9 @@ with open(world, "w") as f:
 common = ["--plan", plan, "--world", world, "--policy", "go", "--start", "12:30", "--json"]
 pois = 4
 
-vehicle = subprocess.Popen([staygo, "vehicle", "--listen", "tcp:127.0.0.1:0", "--listen",
-                            "tcp:127.0.0.1:0", "--speedup", "10", "--duration", "200"],
-                           stdout=subprocess.PIPE, text=True)
+vehicle, urls = start_vehicle(staygo, ["--speedup", "10", "--duration", "200"])
 gcs = None
 try:
-    urls = []
-    for _ in range(2):
-        line = vehicle.stdout.readline()
-        at = line.find("tcp:")
-        urls.append(line[at:line.find(" ", at)])
     check(len(urls) == 2 and all(u.startswith("tcp:127.0.0.1:") for u in urls),
           f"two listening links: {urls}")
     out_json = os.path.join(tmp, "gcs.json")
@@ -113,8 +96,6 @@ if download:
     check(all(it["command"] == 16 for it in items), "every item a NAV_WAYPOINT")
     check([it["param1"] for it in items[1:pois + 1]] == [3600] * pois,
           f"each POI held (param1 3600): {[it['param1'] for it in items]}")
-if failures:
-    print(f"ground_station_test: {len(failures)} failure(s)", file=sys.stderr)
-    sys.exit(1)
+checks.exit_on_failures()
 print(f"ground_station_test: ok ({len(ours)} staygo HEARTBEATs, {len(texts)} STATUSTEXTs, "
       f"a {download['count']}-item download on B during the flight)")

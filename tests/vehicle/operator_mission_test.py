@@ -8,7 +8,7 @@ them, the way home. `staygo fly --mode auto` without --plan flies it on link A. 
   - fly names its POIs (items 3, 6, 8, 10) and the items it keeps;
   - the flight is the flight model's for that mission: the legs flown at 5 m/s on a vehicle
     whose WPNAV_SPEED is 10 m/s, so fly's mission time equals `simulate --profile auto` with
-    WPNAV_SPEED 500 (a second computation, through no code of fly's own) within 0.5 %, with
+    WPNAV_SPEED 500 (a second computation, through no code of fly's own) within 1 %, with
     the same decisions and events, and differs from simulate at the vehicle's 10 m/s;
   - a mission with an item the flight model does not read (NAV_DELAY) is refused before
     anything flies: one line naming the item, exit 2.
@@ -17,21 +17,12 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import tempfile
 
-staygo, source = sys.argv[1], sys.argv[2]
-node_dir = os.path.join(source, "tests", "mavlink", "node")
-if not os.path.isdir(os.path.join(node_dir, "node_modules", "node-mavlink")):
-    sys.exit("operator_mission_test: node-mavlink is missing: run scripts/install-deps.sh")
+from two_links import Checks, start_vehicle
 
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what, file=sys.stderr)
+checks = Checks("operator_mission_test")
+check, staygo, node_dir = checks.check, checks.staygo, checks.node_dir
 
 
 M_PER_E7 = 0.011131884502145034  # ArduPilot's LOCATION_SCALING_FACTOR (home at 0, 0)
@@ -81,18 +72,11 @@ def run_vehicle_and(mission_items, fly_args):
     """Upload `mission_items` from B, fly on A, download from B: (fly, downloaded or None)."""
     with open(mission_json, "w") as f:
         json.dump(mission_items, f)
-    vehicle = subprocess.Popen([staygo, "vehicle", "--listen", "tcp:127.0.0.1:0", "--listen",
-                                "tcp:127.0.0.1:0", "--speedup", "10", "--duration", "250",
-                                "--home", "0,0", "--home-alt", "0"],
-                               stdout=subprocess.PIPE, text=True)
+    vehicle, urls = start_vehicle(staygo, ["--speedup", "5", "--duration", "250", "--home", "0,0",
+                                           "--home-alt", "0"])
     gcs = None
     out_json = os.path.join(tmp, "downloaded.json")
     try:
-        urls = []
-        for _ in range(2):
-            line = vehicle.stdout.readline()
-            at = line.find("tcp:")
-            urls.append(line[at:line.find(" ", at)])
         host, port = urls[1][4:].rsplit(":", 1)
         gcs = subprocess.Popen(["node", os.path.join(node_dir, "operator_mission.js"), host, port,
                                 mission_json, out_json], stdin=subprocess.PIPE,
@@ -144,8 +128,11 @@ if fly.returncode == 0 and sim_slow.returncode == 0:
           [(d["decision"], d["event"]) for d in b["decisions"]],
           "fly's decisions and events equal simulate's")
     flown_s, model_s, fast_s = b["mission_time_s"], a["mission_time_s"], c["mission_time_s"]
-    check(abs(flown_s - model_s) <= 0.005 * model_s,
-          f"flown {flown_s:.3f} s vs simulate at 5 m/s {model_s:.3f} s (0.5 %)")
+    # `staygo vehicle` runs on the wall clock (x5): the machine's load moves each step by a
+    # scheduling delay, hence 1 % here; the exact check, in simulated time, is
+    # Decisions/OperatorMissionFlown.* (0.1 %).
+    check(abs(flown_s - model_s) <= 0.01 * model_s,
+          f"flown {flown_s:.3f} s vs simulate at 5 m/s {model_s:.3f} s (1 %)")
     check(abs(flown_s - fast_s) > 5, f"flown {flown_s:.3f} s vs simulate at 10 m/s {fast_s:.3f} s")
     print(f"mission time: flown {flown_s:.3f} s, simulate WPNAV_SPEED 500 {model_s:.3f} s "
           f"({100 * (flown_s - model_s) / model_s:+.3f} %), WPNAV_SPEED 1000 {fast_s:.3f} s")
@@ -158,7 +145,5 @@ check(fly2.returncode == 2, f"NAV_DELAY: exit {fly2.returncode}: {fly2.stderr[-8
 check(len(lines) == 1 and "item 4 (MAV_CMD_NAV_DELAY)" in lines[0], f"one line naming it: {lines}")
 check(after2 is not None and [i["command"] for i in after2] == [i["command"] for i in delayed],
       "the refused mission stays on the vehicle")
-if failures:
-    print(f"operator_mission_test: {len(failures)} failure(s)", file=sys.stderr)
-    sys.exit(1)
+checks.exit_on_failures()
 print("operator_mission_test: ok")

@@ -7,35 +7,17 @@
 // MISSION_ACK), while staygo flies. On SIGTERM it writes what it saw as JSON and exits.
 // Usage: node ground_station.js HOST PORT OUT.json
 'use strict';
-const net = require('net');
 const fs = require('fs');
-const { MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, minimal, common } =
-    require('node-mavlink');
+const gcsLink = require('./gcs_link');
 
 const [host, port, outFile] = process.argv.slice(2);
 if (!outFile) {
   console.error('usage: node ground_station.js HOST PORT OUT.json');
   process.exit(2);
 }
-const REGISTRY = { ...minimal.REGISTRY, ...common.REGISTRY };
-const SYSID = 255, COMPID = 190;
-const proto = new MavLinkProtocolV2(SYSID, COMPID);
-let seq = 0;
+const { REGISTRY, SYSID, common } = gcsLink;
 const seen = { heartbeats: [], statustexts: [], named_values: [], download: null, foreign: [] };
-const socket = net.connect({ host, port: Number(port) });
-
-function send(msg) { socket.write(proto.serialize(msg, seq++ & 0xff)); }
-
-function heartbeat() {
-  const hb = new minimal.Heartbeat();
-  hb.type = 6;          // MAV_TYPE_GCS
-  hb.autopilot = 8;     // MAV_AUTOPILOT_INVALID
-  hb.baseMode = 0;
-  hb.customMode = 0;
-  hb.systemStatus = 4;  // MAV_STATE_ACTIVE
-  hb.mavlinkVersion = 3;
-  send(hb);
-}
+const { socket, send, heartbeat, reader } = gcsLink.open(host, port);
 
 // The mission download: one request outstanding, resent after 1.5 s.
 const download = { started: false, count: null, items: [], asked: null, at: 0, done: false };
@@ -65,7 +47,6 @@ socket.on('connect', () => {
   console.log('connected');
 });
 
-const reader = socket.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser());
 reader.on('data', (packet) => {
   const h = packet.header;
   const clazz = REGISTRY[h.msgid];

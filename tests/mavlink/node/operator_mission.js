@@ -7,35 +7,18 @@
 // as JSON and exits. System 255, component 190, a GCS HEARTBEAT once a second.
 // Usage: node operator_mission.js HOST PORT MISSION.json OUT.json
 'use strict';
-const net = require('net');
 const fs = require('fs');
 const readline = require('readline');
-const { MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, minimal, common } =
-    require('node-mavlink');
+const gcsLink = require('./gcs_link');
 
 const [host, port, missionFile, outFile] = process.argv.slice(2);
 if (!outFile) {
   console.error('usage: node operator_mission.js HOST PORT MISSION.json OUT.json');
   process.exit(2);
 }
-const REGISTRY = { ...minimal.REGISTRY, ...common.REGISTRY };
-const SYSID = 255, COMPID = 190;
-const proto = new MavLinkProtocolV2(SYSID, COMPID);
+const { REGISTRY, SYSID, common } = gcsLink;
 const mission = JSON.parse(fs.readFileSync(missionFile, 'utf8'));
-let seq = 0;
-const socket = net.connect({ host, port: Number(port) });
-function send(msg) { socket.write(proto.serialize(msg, seq++ & 0xff)); }
-
-function heartbeat() {
-  const hb = new minimal.Heartbeat();
-  hb.type = 6;          // MAV_TYPE_GCS
-  hb.autopilot = 8;     // MAV_AUTOPILOT_INVALID
-  hb.baseMode = 0;
-  hb.customMode = 0;
-  hb.systemStatus = 4;  // MAV_STATE_ACTIVE
-  hb.mavlinkVersion = 3;
-  send(hb);
-}
+const { socket, send, heartbeat, reader } = gcsLink.open(host, port);
 
 const state = { phase: 'upload', at: 0, count: null, items: [] };
 function sendCount() {
@@ -81,7 +64,6 @@ readline.createInterface({ input: process.stdin }).on('line', (line) => {
   }
 });
 
-const reader = socket.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser());
 reader.on('data', (packet) => {
   const h = packet.header;
   const clazz = REGISTRY[h.msgid];
