@@ -9,7 +9,8 @@ endforeach()
 # The options of the commands that fly missions (the setup, --policy, simulate's and run's),
 # their checks and what they fly: shared by the staygo command and the Python module
 # (src/python), so both take the same options with the same defaults and messages.
-set(cli_option_sources setup_options.cpp policy_options.cpp missions.cpp)
+set(cli_option_sources setup_options.cpp policy_options.cpp missions.cpp settings_options.cpp
+                       settings_registry.cpp link_settings.cpp)
 list(TRANSFORM cli_option_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 add_library(staygo_cli_options STATIC ${cli_option_sources})
 target_include_directories(staygo_cli_options PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -10,6 +10,8 @@
 #include "advisor/advisor.hpp"
 #include "cli/command.hpp"
 #include "cli/policy_options.hpp"
+#include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
 
@@ -20,9 +22,9 @@ struct AdviseOptions {
   SetupOptions setup;
   PolicyOptions learned;  // the store's settings: --regressor, --memory, ..., --cell-switch, ...
   std::string db;
-  std::string start;
   std::string policy;  // empty: the store's (a store not created yet: learned)
   bool json = false;
+  std::shared_ptr<CommandSettings> settings;
 };
 
 // Every declared store setting under its name, as a JSON number or string.
@@ -41,7 +43,7 @@ nlohmann::json settings_json(const storage::Settings& s) {
 }
 
 int run_advise(const AdviseOptions& o) {
-  auto start = parse_clock(o.start);
+  auto start = parse_clock(o.setup.start_clock);
   if (!start) return input_error("--start: " + start.error().message);
   if (auto ok = policies::check(o.learned.settings.adaptive); !ok)
     return input_error(ok.error().prefixed("--low-prior-mean, --high-prior-mean").message);
@@ -113,9 +115,11 @@ const Registration registration{
       auto o = std::make_shared<AdviseOptions>();
       app.add_option("--db", o->db, "Experience store (SQLite); a missing file means no experience")
           ->required();
-      o->setup.add_to(app, /*with_world=*/false, /*with_scenario=*/false);
-      o->learned.add_store_settings_to(app);
-      app.add_option("--start", o->start, "Mission start clock HH:MM[:SS]")->required();
+      o->settings = std::make_shared<CommandSettings>("advise", settings_registry());
+      o->setup.bind(*o->settings);
+      o->learned.bind(*o->settings);
+      o->settings->add_to(app);
+      o->settings->option("campaign.start")->required();
       app.add_option("--policy", o->policy,
                      "learned or adaptive; default: the store's (a new store: learned)");
       app.add_flag("--json", o->json, "Write JSON instead of a table");

@@ -9,7 +9,9 @@
 
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
-#include "cli/option_checks.hpp"
+#include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
+#include "cli/setup_options.hpp"
 #include "cli/vehicle_connection.hpp"
 #include "core/output_file.hpp"
 #include "core/text.hpp"
@@ -19,18 +21,14 @@
 namespace staygo::cli {
 namespace {
 
-struct CalibrateOptions {
+struct CalibrateOptions : ParamFileOption {
   std::string connect;
   std::string out = "-";
   std::string legs = "25,50,100";
   std::string procs;  // default by mode: kGuidedProcs / kAutoProcs
   std::string mode = "guided";
-  std::string params_file;
-  std::string params_from = "check";
-  int sysid = 255;
-  double telemetry_hz = 50;
-  double link_timeout_s = 5;
-  double connect_timeout_s = 15;
+  LinkSettings link;
+  std::shared_ptr<CommandSettings> settings;
 };
 
 Expected<std::vector<double>> parse_list(const std::string& text, const std::string& option) {
@@ -69,10 +67,9 @@ int run_calibrate(const CalibrateOptions& o) {
   plan.procs_s = *procs;
   auto file = load_file_params(o.params_file, flight::FlightParams{});
   if (!file) return input_error(file.error().message);
-  if (auto from = check_params_from(o.params_from, file->path); !from)
+  if (auto from = check_params_from(o.link.params_from, file->path); !from)
     return input_error(from.error().message);
   const flight::FlightParams& params = file->params;
-  if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
   if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
   // Before the flights: a folder that cannot take the table fails now, not after them.
   if (o.out != "-") {
@@ -83,11 +80,8 @@ int run_calibrate(const CalibrateOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo calibrate: {}\n", line);
   };
-  executor::LinkOptions link_options;
-  link_options.heartbeat_timeout_s = o.link_timeout_s;
-  link_options.connect_timeout_s = o.connect_timeout_s;
-  auto session =
-      connect_vehicle(o.connect, static_cast<uint8_t>(o.sysid), link_options, params, log);
+  auto session = connect_vehicle(o.connect, static_cast<uint8_t>(o.link.sysid),
+                                 o.link.link_options(), params, log);
   if (!session) {
     log(session.error().message);
     return 1;
@@ -97,10 +91,10 @@ int run_calibrate(const CalibrateOptions& o) {
   // them (the log names them), and a --params that disagrees is refused before takeoff.
   executor::VehicleFlightParams read;
   const auto profile = auto_mode ? flight::Profile::auto_mission : flight::Profile::guided;
-  if (int rc = read_vehicle_flight_params(vehicle, profile, *file, o.params_from, log, read))
+  if (int rc = read_vehicle_flight_params(vehicle, profile, *file, o.link.params_from, log, read))
     return rc;
   auto options = executor::ExecutorOptions::from(params);
-  options.telemetry_hz = o.telemetry_hz;
+  options.telemetry_hz = o.link.telemetry_rate_hz;
   auto rows = executor::calibrate(vehicle, options, plan, log);
   if (!rows) return 1;
   std::ostringstream csv;
@@ -129,24 +123,10 @@ const Registration registration{
                      "procT counted from the AUTO command as in a mission, at the vehicle's "
                      "WPNAV_SPEED (src/executor/README.md)")
           ->capture_default_str();
-      app.add_option("--params", o->params_file,
-                     "ArduPilot parameter file: mission altitude and arrival rule (STAYGO_*); "
-                     "its ArduPilot parameters are checked against the vehicle's");
-      add_params_from_option(app, o->params_from);
-      app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str()
-          ->check(whole_number(1, 255));
-      app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
-          ->capture_default_str()
-          ->check(finite_positive(1000, "Hz"));
-      app.add_option("--link-timeout", o->link_timeout_s,
-                     "Seconds without a vehicle HEARTBEAT before the link counts as lost")
-          ->capture_default_str()
-          ->check(finite_positive());
-      app.add_option("--connect-timeout", o->connect_timeout_s,
-                     "Seconds to wait for the vehicle's first HEARTBEAT before giving up")
-          ->capture_default_str()
-          ->check(finite_positive());
+      o->settings = std::make_shared<CommandSettings>("calibrate", settings_registry());
+      o->settings->bind("flight", params_file_settings(), static_cast<ParamFileOption&>(*o));
+      o->settings->bind("fly", link_settings(), o->link);
+      o->settings->add_to(app);
       return [o] { return run_calibrate(*o); };
     },
     86};

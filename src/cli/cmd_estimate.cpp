@@ -16,6 +16,7 @@
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "core/input_file.hpp"
 #include "core/limits.hpp"
 #include "core/text.hpp"
@@ -33,6 +34,7 @@ struct Options {
   std::string pois;
   std::string hours;
   bool json = false;
+  std::shared_ptr<staygo::cli::CommandSettings> settings;
 };
 
 int run(const Options& o) {
@@ -110,8 +112,10 @@ staygo::cli::Runner setup(CLI::App& app) {
   app.add_option("--experience", o->experience,
                  "Experience CSV 'poi,hour,event' (optionally ',mission'), oldest first")
       ->required();
-  staygo::cli::add_setting(app, staygo::policies::learner_settings(), o->learner, "regressor");
-  staygo::cli::add_setting(app, staygo::policies::learner_settings(), o->learner, "memory");
+  o->settings =
+      std::make_shared<staygo::cli::CommandSettings>("estimate", staygo::cli::settings_registry());
+  o->settings->bind("policy", staygo::policies::learner_settings(), o->learner);
+  o->settings->add_to(app);
   app.add_option("--pois", o->pois,
                  "Predict for POIs A-B (with --hours: the grid; default: the pairs in the file)")
       ->check(staygo::cli::int_range(1, staygo::limits::kMaxPois));

@@ -11,8 +11,9 @@
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
-#include "cli/option_checks.hpp"
 #include "cli/policy_options.hpp"
+#include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "cli/setup_options.hpp"
 #include "cli/vehicle_connection.hpp"
 #include "core/output_file.hpp"
@@ -29,8 +30,9 @@ namespace {
 struct FlyOptions {
   std::string connect;
   std::string mode = "guided";
-  const CLI::Option* plan_option = nullptr;     // given or not: --mode auto downloads without it
-  const CLI::Option* profile_option = nullptr;  // given or not: --mode auto implies auto
+  // fly's settings: which were given (--mode auto downloads the mission without a plan, and
+  // implies --profile auto).
+  std::shared_ptr<CommandSettings> settings;
   SetupOptions setup;
   PolicyOptions policy;
   std::string db;
@@ -38,13 +40,8 @@ struct FlyOptions {
   std::string events;
   std::string timeline_file;
   std::string log_file;
-  std::string params_from = "check";
+  LinkSettings link;
   bool json = false;
-  int sysid = 255;
-  double telemetry_hz = 50;
-  double link_timeout_s = 5;
-  double connect_timeout_s = 15;
-  double process_timeout_s = 600;
 };
 
 struct EventsSpec {
@@ -141,7 +138,7 @@ void print_flight(const FlyOptions& o, const ResolvedSetup& setup, const Process
   if (!o.json) {
     print_mission_text(result, fmt::format("flown: {} policy, plan {}, day {}", deciders.name(),
                                            setup.plan.name, deciders.day));
-    fmt::print("flight parameters (--params-from {}): {}\n", o.params_from,
+    fmt::print("flight parameters (--params-from {}): {}\n", o.link.params_from,
                executor::describe(flight_params.used));
     return;
   }
@@ -154,7 +151,7 @@ void print_flight(const FlyOptions& o, const ResolvedSetup& setup, const Process
   j["day"] = deciders.day;
   j["proc_time_s"] = o.setup.tasks().proc_s;
   j["vehicle_clock_rate"] = vehicle_clock_rate;
-  j["params_from"] = o.params_from;
+  j["params_from"] = o.link.params_from;
   nlohmann::json params = nlohmann::json::array();
   for (const auto& p : flight_params.used)
     params.push_back(
@@ -184,19 +181,18 @@ int run_fly(const FlyOptions& o) {
   SetupOptions setup_options = o.setup;
   const bool auto_mode = *mode == executor::FlightMode::auto_mission;
   if (auto_mode) {
-    if (o.profile_option && o.profile_option->count() > 0 &&
+    if (o.settings->given("flight.profile") &&
         setup_options.config.profile != flight::Profile::auto_mission)
       return input_error(
           "--mode auto flies AUTO S-curves: --profile guided does not model it (give --profile "
           "auto, or leave --profile out)");
     setup_options.config.profile = flight::Profile::auto_mission;
   }
-  const bool download = auto_mode && o.plan_option && o.plan_option->count() == 0;
+  const bool download = auto_mode && !o.settings->given("mission.plan");
   auto setup = resolve(setup_options);
   if (!setup) return input_error(setup.error().message);
   ProcessingSpec spec;
   if (int rc = parse_processing(o, *setup->world, spec)) return rc;
-  if (o.sysid < 1 || o.sysid > 255) return input_error("--sysid must be 1..255");
   if (auto c = check_connect(o.connect); !c) return input_error(c.error().message);
   // Before the flight: an output that cannot be written fails now, not after landing.
   for (const std::string* out : {&o.timeline_file, &o.log_file}) {
@@ -209,7 +205,7 @@ int run_fly(const FlyOptions& o) {
   // with them, and the vehicle's are checked against them.
   auto file = load_file_params(o.setup.params_file, o.setup.config.params);
   if (!file) return input_error(file.error().message);
-  if (auto from = check_params_from(o.params_from, file->path); !from)
+  if (auto from = check_params_from(o.link.params_from, file->path); !from)
     return input_error(from.error().message);
   // With a plan, the store or policy is opened before anything connects (a bad store is
   // refused first); without one (--mode auto), after the vehicle's mission is downloaded.
@@ -220,11 +216,8 @@ int run_fly(const FlyOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo fly: {}\n", line);
   };
-  executor::LinkOptions link_options;
-  link_options.heartbeat_timeout_s = o.link_timeout_s;
-  link_options.connect_timeout_s = o.connect_timeout_s;
-  auto session =
-      connect_vehicle(o.connect, static_cast<uint8_t>(o.sysid), link_options, file->params, log);
+  auto session = connect_vehicle(o.connect, static_cast<uint8_t>(o.link.sysid),
+                                 o.link.link_options(), file->params, log);
   if (!session) {
     log(session.error().message);
     return 1;
@@ -246,7 +239,7 @@ int run_fly(const FlyOptions& o) {
   // Before takeoff: the flight model from the vehicle's own parameters.
   executor::VehicleFlightParams flown_params;
   if (int rc = read_vehicle_flight_params(*session->link, setup_options.config.profile, *file,
-                                          o.params_from, log, flown_params))
+                                          o.link.params_from, log, flown_params))
     return rc;
   // The setup rebuilt on them (the first one stays: the policy may hold its world).
   auto flown_setup = resolve(setup_options, true, true,
@@ -266,8 +259,8 @@ int run_fly(const FlyOptions& o) {
   }
   auto options = executor::ExecutorOptions::from(params);
   options.mode = *mode;
-  options.telemetry_hz = o.telemetry_hz;
-  options.process_timeout_s = o.process_timeout_s;
+  options.telemetry_hz = o.link.telemetry_rate_hz;
+  options.process_timeout_s = o.link.process_timeout_s;
   executor::MissionExecutor ex(*session->link, *flown_setup->mission, options, log);
   auto flown = executor::fly_and_record(ex, *processing,
                                         {flown_setup->start_clock_s, deciders.day, deciders.stream},
@@ -291,10 +284,13 @@ const Registration registration{
                      "Vehicle link: tcp:HOST:PORT, udp:HOST:PORT, serial:/dev/ttyX:BAUD, or "
                      "'emulator' (the built-in emulated ArduCopter, in simulated time)")
           ->required();
-      o->policy.add_to(app, policies::PolicyKind::learned);
-      o->setup.add_to(app);
-      o->plan_option = app.get_option("--plan");
-      o->profile_option = app.get_option("--profile");
+      o->settings = std::make_shared<CommandSettings>("fly", settings_registry());
+      o->policy.settings.policy = policies::PolicyKind::learned;
+      o->policy.bind(*o->settings);
+      o->setup.bind(*o->settings);
+      o->settings->bind("fly", link_settings(), o->link);
+      o->settings->add_to(app);
+      add_world_parameter_option(app, o->setup.world_parameters);
       app.add_option("--mode", o->mode,
                      "How the legs are flown: guided (a position target per leg) or auto (the "
                      "plan uploaded as an AUTO mission, each POI a NAV_WAYPOINT held until "
@@ -312,30 +308,10 @@ const Registration registration{
       app.add_option("--events", o->events,
                      "Replay the events of trace K's day DAY (trace:K:DAY; --world, --scenario); "
                      "processing takes --proc-time of vehicle time");
-      add_params_from_option(app, o->params_from);
       app.add_option("--timeline", o->timeline_file, "Write the event timeline to this CSV");
       app.add_option("--log", o->log_file,
                      "Write the mission log (for 'staygo record') to this CSV");
       app.add_flag("--json", o->json, "Print JSON (as 'staygo simulate --json') instead of text");
-      app.add_option("--sysid", o->sysid, "Our MAVLink system id (a GCS: 255)")
-          ->capture_default_str()
-          ->check(whole_number(1, 255));
-      app.add_option("--telemetry-rate", o->telemetry_hz, "Position telemetry rate to request, Hz")
-          ->capture_default_str()
-          ->check(finite_positive(1000, "Hz"));
-      app.add_option("--link-timeout", o->link_timeout_s,
-                     "Seconds without a vehicle HEARTBEAT before the link counts as lost")
-          ->capture_default_str()
-          ->check(finite_positive());
-      app.add_option("--connect-timeout", o->connect_timeout_s,
-                     "Seconds to wait for the vehicle's first HEARTBEAT before giving up")
-          ->capture_default_str()
-          ->check(finite_positive());
-      app.add_option("--process-timeout", o->process_timeout_s,
-                     "Vehicle seconds one --process command may take; then it is killed (with "
-                     "its process group) and the mission aborted")
-          ->capture_default_str()
-          ->check(finite_positive());
       return [o] { return run_fly(*o); };
     },
     85};

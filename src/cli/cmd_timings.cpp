@@ -9,6 +9,7 @@
 
 #include "cli/command.hpp"
 #include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "cli/setup_options.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
@@ -52,17 +53,17 @@ nlohmann::json params_json(const flight::FlightParams& p) {
           {"STAYGO_AUTO_START_DELAY", p.auto_start_delay_s}};
 }
 
-struct Options {
-  std::string params_file;
-  // --profile and --calibration (declared in the setup's [flight] section).
+struct Options : cli::ParamFileOption {
+  // The setup's [flight] section: --profile, --calibration and the flight parameters.
   experiments::SetupConfig flight = experiments::paper_setup();
   bool json = false;
+  std::shared_ptr<cli::CommandSettings> settings;
 };
 
 int run(const Options& opt) {
-  flight::FlightParams params;
+  flight::FlightParams params = opt.flight.params;
   if (!opt.params_file.empty()) {
-    auto parsed = flight::load_param_file(opt.params_file);
+    auto parsed = flight::load_param_file(opt.params_file, params);
     if (!parsed) return cli::input_error(parsed.error().message);
     params = parsed->params;
     for (const auto& name : parsed->unknown_names) {
@@ -142,9 +143,9 @@ int run(const Options& opt) {
 
 cli::Runner setup(CLI::App& app) {
   auto opt = std::make_shared<Options>();
-  app.add_option("--params", opt->params_file,
-                 "ArduPilot parameter file (NAME,VALUE or NAME VALUE) over the paper defaults");
-  cli::add_flight_model_options(app, opt->flight);
+  opt->settings = std::make_shared<cli::CommandSettings>("timings", cli::settings_registry());
+  cli::bind_flight_model(*opt->settings, opt->flight, *opt);
+  opt->settings->add_to(app);
   app.add_flag("--json", opt->json, "print one JSON object instead of the table");
   return [opt] { return run(*opt); };
 }

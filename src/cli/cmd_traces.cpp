@@ -8,6 +8,8 @@
 
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
+#include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "cli/setup_options.hpp"
 #include "mission/plan_io.hpp"
 #include "world/trace.hpp"
@@ -16,18 +18,17 @@
 namespace {
 
 struct Options {
-  std::string world;
-  std::vector<std::string> world_parameters;
-  std::string plan = "paper";
+  staygo::cli::SetupOptions setup;  // mission.plan, world.name and --world-param
+  std::shared_ptr<staygo::cli::CommandSettings> settings;
   std::uint64_t seed = 0;
   std::string out;
   bool quiet = false;
 };
 
 int run(const Options& o) {
-  const auto plan = staygo::mission::load_plan(o.plan);
+  const auto plan = staygo::mission::load_plan(o.setup.config.plan);
   if (!plan) return staygo::cli::input_error(plan.error().message);
-  const auto world = staygo::cli::load_world_option(o.world, *plan, o.world_parameters);
+  const auto world = staygo::cli::load_world_option(o.setup.world, *plan, o.setup.world_parameters);
   if (!world) return staygo::cli::input_error(world.error().message);
   const auto trace = staygo::world::generate_trace(*world, o.seed);
 
@@ -48,14 +49,12 @@ int run(const Options& o) {
 
 staygo::cli::Runner setup(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  app.add_option("--world", o->world,
-                 fmt::format("World: a built-in one ({}) or a TOML file (src/world/README.md)",
-                             fmt::join(staygo::world::builtin_world_names(), ", ")))
-      ->required();
-  staygo::cli::add_world_parameter_option(app, o->world_parameters);
-  app.add_option("--plan", o->plan,
-                 "Mission plan: paper, or a CSV / QGroundControl .plan / QGC WPL 110 file")
-      ->default_val("paper");
+  o->settings =
+      std::make_shared<staygo::cli::CommandSettings>("traces", staygo::cli::settings_registry());
+  o->setup.bind(*o->settings);
+  o->settings->add_to(app);
+  o->settings->option("world.name")->required();
+  staygo::cli::add_world_parameter_option(app, o->setup.world_parameters);
   app.add_option("--seed", o->seed, "Trace seed k (SplitMix64 seeded with k, paper-setup §4)")
       ->required()
       ->check(staygo::cli::unsigned_64());  // CLI11 alone would wrap -1 and clamp 2^64

@@ -8,6 +8,7 @@
 #include "cli/command.hpp"
 #include "cli/mission_output.hpp"
 #include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "cli/setup_options.hpp"
 #include "core/text.hpp"
 #include "mission/task_settings.hpp"
@@ -16,10 +17,11 @@
 namespace staygo::cli {
 namespace {
 
-struct ValidateOptions {
+struct ValidateOptions : ParamFileOption {
   std::string scenario;
-  std::string params_file;
-  experiments::SetupConfig flight = experiments::paper_setup();  // --profile, --calibration
+  // The setup's [flight] section: --profile, --calibration and the flight parameters.
+  experiments::SetupConfig flight = experiments::paper_setup();
+  std::shared_ptr<CommandSettings> settings;
   std::vector<double> proc_s;
   std::string timeline_file;
   bool json = false;
@@ -82,8 +84,9 @@ const Registration registration{
       app.add_option("scenario", o->scenario, "v1 or v2")
           ->required()
           ->check(CLI::IsMember({"v1", "v2"}));
-      app.add_option("--params", o->params_file, "ArduPilot parameter file");
-      add_flight_model_options(app, o->flight);
+      o->settings = std::make_shared<CommandSettings>("validate", settings_registry());
+      bind_flight_model(*o->settings, o->flight, *o);
+      o->settings->add_to(app);
       // Each value is a procT: checked by [mission] proc_time_s's declaration.
       const auto& proc = mission::task_time_settings().find("proc_time_s")->info;
       app.add_option("--proc-time", o->proc_s,

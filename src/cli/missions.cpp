@@ -7,6 +7,8 @@
 
 #include "advisor/advisor.hpp"
 #include "cli/checks.hpp"
+#include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "core/input_file.hpp"
 #include "core/limits.hpp"
 #include "core/text.hpp"
@@ -15,13 +17,12 @@
 namespace staygo::cli {
 
 void RunOptions::add_to(CLI::App& app) {
-  policy.add_to(app);
-  setup.add_to(app);
-  app.add_option("--traces", traces, "Trace indices A-B (trace k from seed k)")
-      ->capture_default_str()
-      ->check(int_range(0, kIntMax));
-  app.add_option("--days", days, "Days A-B to print (default: all days of the world)")
-      ->check(int_range(0, limits::kMaxDays - 1));
+  settings = std::make_shared<CommandSettings>("run", settings_registry());
+  policy.bind(*settings);
+  setup.bind(*settings);
+  settings->bind("campaign", run_settings(), static_cast<RunRanges&>(*this));
+  settings->add_to(app);
+  add_world_parameter_option(app, setup.world_parameters);
   app.add_option("--db", db_file,
                  "Experience store: the learned policy reads and writes it (continues its days)");
 }
@@ -104,15 +105,12 @@ Expected<CampaignRows> run_campaigns(const RunOptions& o, const std::function<St
 }
 
 void SimulateOptions::add_to(CLI::App& app) {
-  policy.add_to(app);
-  setup.add_to(app);
-  app.add_option("--trace", trace, "Trace index K: the trace generated from seed K")
-      ->capture_default_str()
-      ->check(whole_number(0, kIntMax));
-  app.add_option("--trace-file", trace_file, "Replay this trace CSV instead (day,poi,hour,event)");
-  app.add_option("--day", day, "Day of the campaign to fly (a learner flies days 0..D-1 first)")
-      ->capture_default_str()
-      ->check(whole_number(0, limits::kMaxDays - 1));
+  settings = std::make_shared<CommandSettings>("simulate", settings_registry());
+  policy.bind(*settings);
+  setup.bind(*settings);
+  settings->bind("campaign", simulate_settings(), static_cast<SimulateMission&>(*this));
+  settings->add_to(app);
+  add_world_parameter_option(app, setup.world_parameters);
 }
 
 Expected<world::Trace> load_or_generate_trace(const std::string& file, const world::World& world,

@@ -23,14 +23,19 @@ namespace staygo::cli {
 // once per trace, as --policy's is.
 using PolicyFactory = std::function<Expected<std::unique_ptr<policies::Policy>>(int trace)>;
 
-struct RunOptions {
-  SetupOptions setup;
-  PolicyOptions policy;
+// run's campaign.traces (--traces) and campaign.days (--days): ranges A-B.
+struct RunRanges {
   std::string traces = "0-19";
   std::string days;
+};
+
+struct RunOptions : RunRanges {
+  SetupOptions setup;
+  PolicyOptions policy;
   std::string db_file;
-  // --policy, the setup, --traces, --days, --db.
+  // run's settings (the registry's: the policy, the setup, --traces, --days, --set) and --db.
   void add_to(CLI::App& app);
+  std::shared_ptr<CommandSettings> settings;
 };
 
 struct CampaignRows {
@@ -47,14 +52,20 @@ Expected<CampaignRows> run_campaigns(const RunOptions& options,
                                      const std::function<Status()>& ready = {},
                                      const PolicyFactory& custom = {});
 
-struct SimulateOptions {
-  SetupOptions setup;
-  PolicyOptions policy;
+// simulate's campaign.trace (--trace), campaign.trace_file (--trace-file), campaign.day (--day).
+struct SimulateMission {
   int trace = 0;
   std::string trace_file;
   int day = 0;
-  // --policy, the setup, --trace, --trace-file, --day.
+};
+
+struct SimulateOptions : SimulateMission {
+  SetupOptions setup;
+  PolicyOptions policy;
+  // simulate's settings (the registry's: the policy, the setup, --trace, --trace-file, --day,
+  // --set).
   void add_to(CLI::App& app);
+  std::shared_ptr<CommandSettings> settings;
 };
 
 struct SimulatedMission {

@@ -23,7 +23,13 @@ void PolicyOptions::add_store_settings_to(CLI::App& app) {
     added[field.info.name] = add_setting(app, schema, settings, field.info.name);
 }
 
+void PolicyOptions::bind(CommandSettings& command_settings) {
+  command_settings.bind("policy", policies::policy_settings(), settings);
+  command = &command_settings;
+}
+
 bool PolicyOptions::given(const std::string& name) const {
+  if (command != nullptr) return command->given("policy." + name);
   const auto at = added.find(name);
   return at != added.end() && at->second != nullptr && at->second->count() > 0;
 }

@@ -19,13 +19,19 @@ class World;
 
 namespace staygo::cli {
 
+class CommandSettings;  // settings_options.hpp
+
 struct PolicyOptions {
   policies::PolicySettings settings;
-  // The options added, by setting name: which were given on the command line.
+  // The options added by add_to, by setting name: which were given on the command line.
   std::map<std::string, CLI::Option*> added;
+  // The command's settings this struct is bound to (bind): which were given, by option or --set.
+  const CommandSettings* command = nullptr;
 
   policies::PolicyKind policy() const { return settings.policy; }
   const policies::LearnerSettings& learner() const { return settings.learner; }
+  // Binds the registry's policy section to `settings` (a command's --policy, --memory, ...).
+  void bind(CommandSettings& command_settings);
   // --policy and every policy setting that has an option (learned, perceptron, adaptive).
   void add_to(CLI::App& app, policies::PolicyKind default_policy = policies::PolicyKind::wait);
   // The settings a store keeps, the learned and the adaptive policy's (advise: the policy is

@@ -9,7 +9,10 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
+#include "core/registry.hpp"
 #include "core/settings.hpp"
 
 namespace staygo::cli {
@@ -76,5 +79,49 @@ CLI::Option* add_setting_override(CLI::App& app, const settings::Schema<S>& sche
       },
       field->info.help());
 }
+
+// A command's settings on its command line, from the registry (core/registry.hpp): for every
+// setting the registry says the command uses, its named option when it declares one
+// (`--proc-time`) and `--set NAME=VALUE` (repeatable, any of them by qualified name), both
+// checked by the declaration and written into the struct bound to its section. An error names
+// the option ("--proc-time: -1 is outside [0, 86400] s", "--set: mission.proc_time_s: ...").
+// Assignments are kept in the order given (named options first), so a command whose structs
+// are only known after parsing (reproduce and bench over their --setup file) replays them.
+class CommandSettings {
+ public:
+  CommandSettings(std::string command, const settings::Registry& registry)
+      : command_(std::move(command)), registry_(&registry) {}
+
+  // The section's struct (it must outlive the parse).
+  template <typename S>
+  CommandSettings& bind(std::string section, const settings::Schema<S>& schema, S& target) {
+    bindings_.add(settings::Binding(std::move(section), schema, target));
+    return *this;
+  }
+  // Adds the named options (but of the qualified names in `without`, which the command spells
+  // its own way) and --set. Every setting the registry gives the command must be bound
+  // (std::logic_error), unless `only_bound` (the Python module's partial option sets).
+  void add_to(CLI::App& app, const std::vector<std::string>& without = {}, bool only_bound = false);
+
+  // Whether the setting was given, by its option or --set.
+  bool given(std::string_view qualified) const;
+  // The named option added for `qualified`, or nullptr.
+  CLI::Option* option(std::string_view qualified) const;
+  // The assignments given, in order: (qualified name, value text).
+  const std::vector<std::pair<std::string, std::string>>& assignments() const {
+    return assignments_;
+  }
+  // Sets every assignment again on `other` (their values were checked when parsed).
+  Status replay(const settings::Bindings& other) const;
+  const settings::Bindings& bindings() const { return bindings_; }
+  const std::string& command() const { return command_; }
+
+ private:
+  std::string command_;
+  const settings::Registry* registry_;
+  settings::Bindings bindings_;
+  std::vector<std::pair<std::string, std::string>> assignments_;
+  std::vector<std::pair<std::string, CLI::Option*>> options_;
+};
 
 }  // namespace staygo::cli

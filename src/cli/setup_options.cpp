@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cli/settings_options.hpp"
+#include "cli/settings_registry.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "mission/plan_io.hpp"
@@ -15,31 +16,28 @@ namespace staygo::cli {
 
 SetupOptions::SetupOptions() : config(experiments::paper_setup()) {}
 
-void add_flight_model_options(CLI::App& app, experiments::SetupConfig& config) {
-  const auto& flight = *experiments::setup_section("flight");
-  add_setting(app, flight, config, "profile");
-  add_setting(app, flight, config, "calibration");
+void bind_flight_model(CommandSettings& settings, experiments::SetupConfig& config,
+                       ParamFileOption& params) {
+  settings.bind("flight", *experiments::setup_section("flight"), config);
+  settings.bind("flight", *experiments::setup_section("flight.params"), config);
+  settings.bind("flight", params_file_settings(), params);
+}
+
+void SetupOptions::bind(CommandSettings& settings) {
+  settings.bind("mission", *experiments::setup_section("mission"), config);
+  bind_flight_model(settings, config, *this);
+  settings.bind("world", world_option_settings(), static_cast<WorldOption&>(*this));
+  settings.bind("campaign", start_option_settings(), static_cast<StartOptions&>(*this));
 }
 
 void SetupOptions::add_to(CLI::App& app, bool with_world, bool with_scenario) {
-  add_setting(app, *experiments::setup_section("mission"), config, "plan");
-  if (with_world) {
-    app.add_option("--world", world,
-                   fmt::format("World: a built-in one ({}) or a TOML world file",
-                               fmt::join(world::builtin_world_names(), ", ")))
-        ->capture_default_str();
-    add_world_parameter_option(app, world_parameters);
-  }
-  app.add_option("--params", params_file, "ArduPilot parameter file (NAME,VALUE or NAME VALUE)");
-  add_flight_model_options(app, config);
-  if (with_scenario) {
-    app.add_option("--scenario", scenario, "Scenario: out, out-in or in-out")
-        ->capture_default_str();
-    app.add_option("--start", start_clock, "Start clock HH:MM[:SS], overriding the scenario's");
-  }
-  const auto& mission = *experiments::setup_section("mission");
-  for (const char* name : {"proc_time_s", "sense_time_s", "action_time_s"})
-    add_setting(app, mission, config, name);
+  python_settings_ = std::make_shared<CommandSettings>("simulate", settings_registry());
+  bind(*python_settings_);
+  std::vector<std::string> without;
+  if (!with_world) without.emplace_back("world.name");
+  if (!with_scenario) without.insert(without.end(), {"campaign.scenario", "campaign.start"});
+  python_settings_->add_to(app, without, /*only_bound=*/true);
+  if (with_world) add_world_parameter_option(app, world_parameters);
 }
 
 void add_world_parameter_option(CLI::App& app, std::vector<std::string>& assignments) {
@@ -77,9 +75,7 @@ Expected<world::World> load_world_option(const std::string& name, const mission:
 
 Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
     const std::string& params_file, const experiments::SetupConfig& config) {
-  auto setup = experiments::paper_setup();
-  setup.profile = config.profile;
-  return experiments::make_flight_model(setup, params_file, config.calibration_file);
+  return experiments::make_flight_model(config, params_file, config.calibration_file);
 }
 
 Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bool with_scenario,

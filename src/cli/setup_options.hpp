@@ -21,19 +21,39 @@
 
 namespace staygo::cli {
 
-struct SetupOptions {
-  // plan, tasks, profile, calibration_file: the paper setup's (config/paper.toml) unless given.
-  experiments::SetupConfig config;
-  std::string world = "stable";
-  std::vector<std::string> world_parameters;  // --world-param NAME=VALUE, over the file's
+class CommandSettings;  // settings_options.hpp
+
+// flight.params_file (--params): an ArduPilot parameter file over the flight parameters.
+struct ParamFileOption {
   std::string params_file;
+};
+
+// world.name (--world).
+struct WorldOption {
+  std::string world = "stable";
+};
+
+// campaign.scenario (--scenario) and campaign.start (--start).
+struct StartOptions {
   std::string scenario = "out";
   std::string start_clock;  // overrides the scenario's start
+};
+
+struct SetupOptions : ParamFileOption, WorldOption, StartOptions {
+  // plan, tasks, profile, calibration_file: the paper setup's (config/paper.toml) unless given.
+  experiments::SetupConfig config;
+  std::vector<std::string> world_parameters;  // --world-param NAME=VALUE, over the file's
   SetupOptions();
 
   const mission::TaskTimes& tasks() const { return config.tasks; }
-  // with_world/with_scenario: whether the command takes --world / --scenario / --start.
+  // Binds the setup's sections (mission, flight, world, campaign) to this struct.
+  void bind(CommandSettings& settings);
+  // For the Python module, which sets these options by keyword: the options of the settings
+  // simulate uses (advise: without world and campaign), from the registry, and --world-param.
   void add_to(CLI::App& app, bool with_world = true, bool with_scenario = true);
+
+ private:
+  std::shared_ptr<CommandSettings> python_settings_;
 };
 
 // --world-param NAME=VALUE (repeatable): a parameter the world file declares
@@ -47,8 +67,10 @@ Expected<world::WorldParameterValues> world_parameter_values(
 Expected<world::World> load_world_option(const std::string& name, const mission::Plan& plan,
                                          const std::vector<std::string>& assignments);
 
-// --profile and --calibration into `config` (commands that build only a flight model).
-void add_flight_model_options(CLI::App& app, experiments::SetupConfig& config);
+// The flight sections (flight.profile, flight.calibration, flight.params_file and the flight
+// parameters) bound to `config` and `params` (commands that build only a flight model).
+void bind_flight_model(CommandSettings& settings, experiments::SetupConfig& config,
+                       ParamFileOption& params);
 
 struct ResolvedSetup {
   mission::Plan plan;
@@ -67,8 +89,8 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world = t
                                 bool with_scenario = true, const mission::Plan* plan = nullptr,
                                 const flight::FlightParams* params = nullptr);
 
-// The paper setup's flight model with `config`'s profile and calibration, `params_file` over
-// the paper setup's parameters.
+// `config`'s flight model: its calibration table, or the kinematic model of its profile and
+// flight parameters with `params_file` over them.
 Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
     const std::string& params_file, const experiments::SetupConfig& config);
 

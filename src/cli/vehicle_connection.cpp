@@ -61,16 +61,6 @@ Status check_params_from(const std::string& params_from, const std::string& para
   return Ok{};
 }
 
-void add_params_from_option(CLI::App& app, std::string& value) {
-  app.add_option("--params-from", value,
-                 "Flight parameters (WPNAV_SPEED, ...): read from the vehicle at the start; "
-                 "'check': a --params file that disagrees with the vehicle is refused (exit "
-                 "2); 'vehicle': the vehicle's values win; 'file': the file's win where it "
-                 "sets them, and stand in for any the vehicle does not answer")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"check", "vehicle", "file"}));
-}
-
 int read_vehicle_flight_params(executor::VehicleLink& link, flight::Profile profile,
                                const executor::FileParams& file, const std::string& params_from,
                                const executor::Logger& log, executor::VehicleFlightParams& out) {

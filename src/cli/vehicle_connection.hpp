@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/link_settings.hpp"
 #include "core/expected.hpp"
 #include "executor/vehicle_link.hpp"
 #include "executor/vehicle_params.hpp"
@@ -40,8 +41,6 @@ Expected<executor::FileParams> load_file_params(const std::string& path,
 
 // The --params-from value, checked with the --params file (`file` needs one).
 Status check_params_from(const std::string& params_from, const std::string& params_file);
-// The --params-from option of fly and calibrate, with its help.
-void add_params_from_option(CLI::App& app, std::string& value);
 
 // Reads the vehicle's flight parameters for `profile` and resolves them against `file` (see
 // executor/vehicle_params.hpp), logging what was read and every warning. Returns the exit

@@ -29,13 +29,9 @@ Expected<std::unique_ptr<Policy>> make_oracle(const PolicySettings& /*settings*/
 }  // namespace
 
 const PolicyDescriptor& wait_descriptor() {
-  static const PolicyDescriptor d{PolicyKind::wait,
-                                  "wait",
-                                  "always stay (paper's Wait)",
+  static const PolicyDescriptor d{PolicyKind::wait,     "wait",      "always stay (paper's Wait)",
                                   /*learns=*/false,
-                                  /*benchmarked=*/true,
-                                  no_settings,
-                                  make_plain<WaitPolicy>};
+                                  /*benchmarked=*/true, no_settings, make_plain<WaitPolicy>};
   return d;
 }
 

@@ -117,12 +117,24 @@ const st::Schema<SweepSettings>& sweep_settings() {
   return schema;
 }
 
-// Every setting an axis may name, as a field of CellConfig.
+// Every setting an axis may name, as a field of CellConfig: by its grid name ("proc_time_s",
+// "mission.proc_time_s", "flight.params.WPNAV_SPEED") or by its qualified name in the settings
+// registry (`staygo settings`: "flight.WPNAV_SPEED", "policy.memory", "world.name").
 struct AxisSetting {
   std::string qualified;
   std::string bare;
   st::Field<CellConfig> field;
+  std::string registered;
 };
+
+// The registry's name of a grid's qualified name.
+std::string registered_name(const std::string& qualified, const std::string& bare) {
+  if (qualified.starts_with("flight.params.") || qualified.starts_with("learning."))
+    return (qualified.starts_with("flight.") ? "flight." : "policy.") + bare;
+  if (qualified == "run.world") return "world.name";
+  if (qualified == "run.scenario") return "campaign.scenario";
+  return qualified;
+}
 
 const std::vector<AxisSetting>& axis_settings() {
   static const std::vector<AxisSetting> table = [] {
@@ -131,16 +143,17 @@ const std::vector<AxisSetting>& axis_settings() {
     for (const char* section : {"mission", "flight", "flight.params", "learning"}) {
       const auto* schema = experiments::setup_section(section);
       for (auto& f : st::nest(*schema, &CellConfig::setup))
-        out.push_back({std::string(section) + "." + f.info.name, f.info.name, f});
+        out.push_back({std::string(section) + "." + f.info.name, f.info.name, f, {}});
     }
     // The policy and its settings; the learner's are [learning]'s (the same declarations).
     const auto learner = policies::learner_settings().names();
     for (auto& f : st::nest(policies::policy_settings(), &CellConfig::policy)) {
       if (std::find(learner.begin(), learner.end(), f.info.name) != learner.end()) continue;
-      out.push_back({"policy." + f.info.name, f.info.name, f});
+      out.push_back({"policy." + f.info.name, f.info.name, f, {}});
     }
     for (auto& f : st::nest(run_settings(), &CellConfig::run))
-      out.push_back({"run." + f.info.name, f.info.name, f});
+      out.push_back({"run." + f.info.name, f.info.name, f, {}});
+    for (auto& s : out) s.registered = registered_name(s.qualified, s.bare);
     return out;
   }();
   return table;
@@ -170,7 +183,7 @@ AxisSetting world_parameter_setting(const std::string& name) {
         const auto it = c.run.world_parameters.find(name);
         return st::Value(it == c.run.world_parameters.end() ? 0.0 : it->second);
       }};
-  return {qualified, std::string(kWorldParameterSection) + name, std::move(field)};
+  return {qualified, std::string(kWorldParameterSection) + name, std::move(field), qualified};
 }
 
 bool is_world_parameter(std::string_view qualified) {
@@ -185,7 +198,7 @@ std::vector<std::string> axis_names() {
 
 const AxisSetting* find_axis_setting(std::string_view name) {
   for (const auto& s : axis_settings())
-    if (s.qualified == name || s.bare == name) return &s;
+    if (s.qualified == name || s.bare == name || s.registered == name) return &s;
   return nullptr;
 }
 

@@ -81,6 +81,34 @@ TEST(SweepGrid, AxesGoThroughTheSettingsDeclarations) {
   EXPECT_EQ(cell->policy.policy, policies::PolicyKind::go);
 }
 
+// An axis may name its setting by the settings registry's qualified name (`staygo settings`):
+// the same setting, the same cells, as its grid name.
+TEST(SweepGrid, AxesTakeTheRegistrysNames) {
+  auto grid_names = parse_grid(R"([axes]
+WPNAV_SPEED = [300, 500]
+memory = [4, "inf"]
+world = ["stable", "changing"]
+scenario = ["out"]
+)",
+                               "a.toml");
+  auto registry_names = parse_grid(R"([axes]
+"flight.WPNAV_SPEED" = [300, 500]
+"policy.memory" = [4, "inf"]
+"world.name" = ["stable", "changing"]
+"campaign.scenario" = ["out"]
+)",
+                                   "b.toml");
+  ASSERT_TRUE(grid_names) << grid_names.error().message;
+  ASSERT_TRUE(registry_names) << registry_names.error().message;
+  ASSERT_EQ(grid_names->axes.size(), registry_names->axes.size());
+  for (std::size_t a = 0; a < grid_names->axes.size(); ++a) {
+    EXPECT_EQ(grid_names->axes[a].qualified, registry_names->axes[a].qualified);
+    EXPECT_EQ(grid_names->axes[a].labels, registry_names->axes[a].labels);
+  }
+  EXPECT_EQ(registry_names->axes[0].qualified, "flight.params.WPNAV_SPEED");
+  EXPECT_EQ(registry_names->axes[1].qualified, "learning.memory");
+}
+
 TEST(SweepGrid, ProductAndZipEnumerateEveryCombinationOnce) {
   auto grid = parse_grid(R"([sweep]
 zip = [["sense_time_s", "proc_time_s"]]
