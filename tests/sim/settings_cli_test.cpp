@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+namespace settings_cli {
 namespace {
 
 struct Output {
@@ -63,7 +65,9 @@ TEST(SettingsCli, ListsEverySettingWithItsCommands) {
       const auto help = run(command.get<std::string>() + " --help");
       EXPECT_NE(help.out.find("--set"), std::string::npos) << command;
       const std::string option = s["option"];
-      if (!option.empty()) EXPECT_NE(help.out.find(option), std::string::npos) << name;
+      if (!option.empty()) {
+        EXPECT_NE(help.out.find(option), std::string::npos) << name;
+      }
     }
   }
   for (const char* name : {"mission.proc_time_s", "flight.WPNAV_SPEED", "policy.memory",
@@ -154,3 +158,4 @@ TEST(SettingsCli, UnknownNamesGetADidYouMean) {
 }
 
 }  // namespace
+}  // namespace settings_cli
