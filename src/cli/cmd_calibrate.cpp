@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/checks.hpp"
@@ -80,7 +81,7 @@ int run_calibrate(const CalibrateOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo calibrate: {}\n", line);
   };
-  auto session = connect_vehicle(o.connect, static_cast<uint8_t>(o.link.sysid),
+  auto session = connect_vehicle(o.connect, o.link.own_sysid(), o.link.own_component_id(),
                                  o.link.link_options(), params, log);
   if (!session) {
     log(session.error().message);

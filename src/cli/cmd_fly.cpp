@@ -216,7 +216,7 @@ int run_fly(const FlyOptions& o) {
   const executor::Logger log = [](const std::string& line) {
     fmt::print(stderr, "staygo fly: {}\n", line);
   };
-  auto session = connect_vehicle(o.connect, static_cast<uint8_t>(o.link.sysid),
+  auto session = connect_vehicle(o.connect, o.link.own_sysid(), o.link.own_component_id(),
                                  o.link.link_options(), file->params, log);
   if (!session) {
     log(session.error().message);

@@ -13,6 +13,11 @@ executor::LinkOptions LinkSettings::link_options() const {
   return o;
 }
 
+std::optional<std::uint8_t> LinkSettings::own_sysid() const {
+  if (sysid == 0) return std::nullopt;
+  return static_cast<std::uint8_t>(sysid);
+}
+
 const settings::Schema<LinkSettings>& link_settings() {
   namespace st = staygo::settings;
   // A wait: a finite time in (0, 1 day] (executor::validate(LinkOptions) refuses the rest).
@@ -30,10 +35,19 @@ const settings::Schema<LinkSettings>& link_settings() {
       {
           st::count(st::Info{.name = "sysid",
                              .option = "--sysid",
-                             .description = "Our MAVLink system id (a GCS: 255)",
-                             .min = 1,
+                             .description = "Our MAVLink system id (0: the vehicle's, as a "
+                                            "component on board)",
+                             .min = 0,
                              .max = 255},
                     &LinkSettings::sysid),
+          st::count(st::Info{.name = "component_id",
+                             .option = "--component-id",
+                             .description = "staygo's MAVLink component id on the vehicle (its "
+                                            "HEARTBEAT, STATUSTEXT and commands; 191 is "
+                                            "MAV_COMP_ID_ONBOARD_COMPUTER)",
+                             .min = 1,
+                             .max = 255},
+                    &LinkSettings::component_id),
           st::number(st::Info{.name = "telemetry_rate_hz",
                               .option = "--telemetry-rate",
                               .unit = "Hz",

@@ -1,16 +1,20 @@
 #pragma once
 // The MAVLink link and executor settings of fly and calibrate: [fly] in the settings registry.
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include "core/settings.hpp"
 #include "executor/vehicle_link.hpp"
+#include "mavlink/messages.hpp"
 
 namespace staygo::cli {
 
 // The link and executor settings of fly and calibrate ([fly] in the settings registry),
 // declared once for both (link_settings()).
 struct LinkSettings {
-  int sysid = 255;                 // our MAVLink system id (a GCS: 255)
+  int sysid = 0;                   // our MAVLink system id; 0: the vehicle's (a component on board)
+  int component_id = mavlink::component::onboard_computer;
   double telemetry_rate_hz = 50;   // position telemetry rate requested
   double link_timeout_s = 5;       // without a HEARTBEAT: the link is lost
   double connect_timeout_s = 15;   // for the first HEARTBEAT
@@ -22,6 +26,9 @@ struct LinkSettings {
   std::string params_from = "check";
 
   executor::LinkOptions link_options() const;
+  // The ids the link takes: no system id means the vehicle's (from its HEARTBEAT).
+  std::optional<std::uint8_t> own_sysid() const;
+  std::uint8_t own_component_id() const { return static_cast<std::uint8_t>(component_id); }
 };
 const settings::Schema<LinkSettings>& link_settings();
 

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/link_settings.hpp"
@@ -28,9 +29,10 @@ struct VehicleSession {
 };
 
 // Opens the link and waits for the vehicle's first HEARTBEAT (`params`: the emulator's flight
-// parameters). A failure is an error to log (exit status 1).
-Expected<VehicleSession> connect_vehicle(const std::string& url, uint8_t sysid,
-                                         const executor::LinkOptions& options,
+// parameters). staygo is component `compid` of the vehicle's system (or of system `sysid` when
+// given). A failure is an error to log (exit status 1).
+Expected<VehicleSession> connect_vehicle(const std::string& url, std::optional<uint8_t> sysid,
+                                         uint8_t compid, executor::LinkOptions options,
                                          const flight::FlightParams& params,
                                          const executor::Logger& log);
 

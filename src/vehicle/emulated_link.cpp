@@ -4,13 +4,16 @@
 
 #include "flight/motion.hpp"
 
-namespace staygo::mavlink {
+namespace staygo::vehicle {
+
+using namespace staygo::mavlink;  // NOLINT(google-build-using-namespace)
 
 EmulatedLink::EmulatedLink(const VehicleConfig& config)
     : config_(config), vehicle_(config_, clock_) {}
 
-void EmulatedLink::from_gcs(const Message& message, uint8_t sysid, std::vector<Message>& replies) {
-  vehicle_.handle(message, sysid, replies);
+void EmulatedLink::from_gcs(const Message& message, uint8_t sysid, uint8_t compid,
+                            std::vector<Message>& replies) {
+  vehicle_.handle(message, sysid, compid, replies);
 }
 
 void EmulatedLink::send_to_gcs(const std::vector<Message>& messages) {
@@ -25,7 +28,7 @@ Status EmulatedLink::write(std::span<const uint8_t> bytes) {
   parser_.feed(bytes);
   std::vector<Message> replies;
   while (auto frame = parser_.next())
-    if (auto m = decode(*frame)) from_gcs(*m, frame->sysid, replies);
+    if (auto m = decode(*frame)) from_gcs(*m, frame->sysid, frame->compid, replies);
   send_to_gcs(replies);
   return Ok{};
 }
@@ -47,4 +50,4 @@ Expected<size_t> EmulatedLink::read(std::span<uint8_t> buffer, int timeout_ms) {
   return n;
 }
 
-}  // namespace staygo::mavlink
+}  // namespace staygo::vehicle
