@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   if (!setup) return fail(setup.error());
 
   // The advisor over the store: every stored mission replayed through the learned policy.
-  auto advisor = staygo::storage::Advisor::open(store_path);
+  auto advisor = staygo::advisor::Advisor::open(store_path);
   if (!advisor) return fail(advisor.error());
   auto estimates = advisor->begin_mission(**setup, start_s);
   if (!estimates) return fail(estimates.error());

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "flight/vehicle_params.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "mavlink/geo.hpp"
 #include "vehicle/frames.hpp"
 
