@@ -9,7 +9,7 @@
 #include "core/limits.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
-#include "flight/vehicle_params.hpp"
+#include "flight/ardupilot_params.hpp"
 #include "policies/policy_settings.hpp"
 #include "world/world.hpp"
 
