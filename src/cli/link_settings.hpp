@@ -13,7 +13,7 @@ namespace staygo::cli {
 // The link and executor settings of fly and calibrate ([fly] in the settings registry),
 // declared once for both (link_settings()).
 struct LinkSettings {
-  int sysid = 0;                   // our MAVLink system id; 0: the vehicle's (a component on board)
+  int sysid = 0;  // our MAVLink system id; 0: the vehicle's (a component on board)
   int component_id = mavlink::component::onboard_computer;
   double telemetry_rate_hz = 50;   // position telemetry rate requested
   double link_timeout_s = 5;       // without a HEARTBEAT: the link is lost
