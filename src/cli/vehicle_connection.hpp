@@ -9,8 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "cli/link_settings.hpp"
 #include "core/expected.hpp"
-#include "executor/component_settings.hpp"
 #include "executor/vehicle_link.hpp"
 #include "executor/vehicle_params.hpp"
 #include "flight/params.hpp"
@@ -28,15 +28,6 @@ struct VehicleSession {
   std::unique_ptr<executor::VehicleLink> link;
 };
 
-// --sysid and --component-id as the link takes them.
-inline std::optional<uint8_t> own_sysid(const std::optional<int>& sysid) {
-  if (!sysid) return std::nullopt;
-  return static_cast<uint8_t>(*sysid);
-}
-inline uint8_t component_id(const executor::ComponentSettings& c) {
-  return static_cast<uint8_t>(c.component_id);
-}
-
 // Opens the link and waits for the vehicle's first HEARTBEAT (`params`: the emulator's flight
 // parameters). staygo is component `compid` of the vehicle's system (or of system `sysid` when
 // given). A failure is an error to log (exit status 1).
@@ -52,8 +43,6 @@ Expected<executor::FileParams> load_file_params(const std::string& path,
 
 // The --params-from value, checked with the --params file (`file` needs one).
 Status check_params_from(const std::string& params_from, const std::string& params_file);
-// The --params-from option of fly and calibrate, with its help.
-void add_params_from_option(CLI::App& app, std::string& value);
 
 // Reads the vehicle's flight parameters for `profile` and resolves them against `file` (see
 // executor/vehicle_params.hpp), logging what was read and every warning. Returns the exit
