@@ -43,7 +43,6 @@ struct FlyOptions {
   std::string log_file;
   LinkSettings link;
   bool json = false;
-  executor::OperatorMissionSettings vehicle_mission;  // fly.pois
 };
 
 struct EventsSpec {
@@ -172,7 +171,7 @@ int vehicle_mission(executor::VehicleLink& link, const FlyOptions& o, double mis
     log(items ? "the vehicle holds no mission (no item after home)" : items.error().message);
     return 1;
   }
-  auto read = executor::read_operator_mission(std::move(*items), o.vehicle_mission, mission_alt_m);
+  auto read = executor::read_operator_mission(std::move(*items), o.link.pois, mission_alt_m);
   if (!read) return input_error(read.error().message);
   out = std::move(*read);
   log(out->describe());
@@ -193,7 +192,7 @@ int run_fly(const FlyOptions& o) {
     setup_options.config.profile = flight::Profile::auto_mission;
   }
   const bool download = auto_mode && !o.settings->given("mission.plan");
-  if (!download && !o.vehicle_mission.pois.empty())
+  if (!download && !o.link.pois.empty())
     return input_error(
         "--pois names items of the vehicle's mission: give it with --mode auto "
         "and no --plan");
@@ -308,7 +307,6 @@ const Registration registration{
       o->policy.bind(*o->settings);
       o->setup.bind(*o->settings);
       o->settings->bind("fly", link_settings(), o->link);
-      o->settings->bind("fly", executor::operator_mission_settings(), o->vehicle_mission);
       o->settings->add_to(app);
       add_world_parameter_option(app, o->setup.world_parameters);
       app.add_option("--mode", o->mode,

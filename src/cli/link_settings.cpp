@@ -78,6 +78,14 @@ const settings::Schema<LinkSettings>& link_settings() {
                           "Vehicle seconds one --process command may take; then it is killed "
                           "(with its process group) and the mission aborted"),
                      &LinkSettings::process_timeout_s),
+          st::counts(st::Info{.name = "pois",
+                              .option = "--pois",
+                              .description = "The vehicle's mission items that are POIs, for "
+                                             "--mode auto without --plan (item numbers; "
+                                             "default: every NAV_WAYPOINT with a hold)",
+                              .min = 1,
+                              .max = 65535},
+                     &LinkSettings::pois),
           st::choice(st::Info{.name = "params_from",
                               .option = "--params-from",
                               .description =

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/settings.hpp"
 #include "executor/vehicle_link.hpp"
@@ -24,6 +25,9 @@ struct LinkSettings {
   int param_retries = 3;           // PARAM_REQUEST_READ resends
   double process_timeout_s = 600;  // fly: vehicle seconds one --process command may take
   std::string params_from = "check";
+  // fly --mode auto without --plan: the operator's mission items that are POIs (empty: its
+  // waypoints with a hold; executor/operator_mission.hpp).
+  std::vector<int> pois;
 
   executor::LinkOptions link_options() const;
   // The ids the link takes: no system id means the vehicle's (from its HEARTBEAT).

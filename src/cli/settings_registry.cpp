@@ -8,7 +8,6 @@
 #include "cli/setup_options.hpp"
 #include "core/limits.hpp"
 #include "core/text.hpp"
-#include "executor/operator_mission.hpp"
 #include "experiments/config.hpp"
 #include "flight/ardupilot_params.hpp"
 #include "policies/policy_settings.hpp"
@@ -52,8 +51,8 @@ st::Registry make_registry() {
   for (const auto& name : policies::adaptive_settings().names()) r.use("policy." + name, "advise");
   for (const char* name : {"regressor", "memory"}) r.use(std::string("policy.") + name, "estimate");
   r.add("fly", link_settings(), {"fly", "calibrate"});
-  r.add("fly", executor::operator_mission_settings(), {"fly"});
   r.unuse("fly.process_timeout_s", "calibrate");
+  r.unuse("fly.pois", "calibrate");
   r.use("flight.params_file", "calibrate");
   return r;
 }

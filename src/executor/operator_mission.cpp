@@ -12,24 +12,6 @@ namespace staygo::executor {
 
 namespace ml = staygo::mavlink;
 namespace geo = staygo::mavlink::geo;
-namespace st = staygo::settings;
-
-const st::Schema<OperatorMissionSettings>& operator_mission_settings() {
-  static const st::Schema<OperatorMissionSettings> schema{
-      "fly",
-      {
-          st::counts(st::Info{.name = "pois",
-                              .option = "--pois",
-                              .description = "fly --mode auto with the vehicle's mission: the "
-                                             "mission items that are POIs (comma-separated item "
-                                             "numbers; default: every NAV_WAYPOINT with a hold)",
-                              .min = 1,
-                              .max = 65535},
-                     &OperatorMissionSettings::pois),
-      }};
-  return schema;
-}
-
 namespace {
 
 Error refused(std::size_t seq, uint16_t command, std::string_view why) {
@@ -75,11 +57,11 @@ std::string OperatorMission::describe() const {
 }
 
 Expected<OperatorMission> read_operator_mission(std::vector<ml::MissionItemInt> items,
-                                                const OperatorMissionSettings& settings,
+                                                const std::vector<int>& pois,
                                                 double mission_alt_m) {
   if (items.size() < 2)
     return Error{ErrorCode::invalid_input, "the vehicle holds no mission (no item after home)"};
-  for (const int s : settings.pois)
+  for (const int s : pois)
     if (s < 1 || static_cast<std::size_t>(s) >= items.size() ||
         items[static_cast<std::size_t>(s)].command != ml::cmd::nav_waypoint)
       return Error{ErrorCode::invalid_input,
@@ -123,14 +105,13 @@ Expected<OperatorMission> read_operator_mission(std::vector<ml::MissionItemInt> 
                             it.frame == ml::frame::global_relative_alt;
       const double alt_m = relative ? it.z : it.z - home.z;
       const mission::Point p{geo::east_m(it.y, home.y, scale), geo::north_m(it.x, home.x)};
-      const bool poi = settings.pois.empty()
+      const bool poi = pois.empty()
                            ? it.param1 > 0
-                           : std::find(settings.pois.begin(), settings.pois.end(),
-                                       static_cast<int>(i)) != settings.pois.end();
+                           : std::find(pois.begin(), pois.end(), static_cast<int>(i)) != pois.end();
       const bool is_home = !poi && i == last_nav && std::hypot(p.x_m, p.y_m) < 1.0;
       if (!poi && !is_home)
         return refused(i, c,
-                       settings.pois.empty()
+                       pois.empty()
                            ? "a waypoint without a hold (param1 = 0) that is not the return home: "
                              "ArduCopter flies on through it, which the flight model does not "
                              "model (give it a hold to make it a POI)"
@@ -199,7 +180,7 @@ Expected<OperatorMission> read_operator_mission(std::vector<ml::MissionItemInt> 
   }
   if (m.poi_seq.empty())
     return Error{ErrorCode::invalid_input,
-                 settings.pois.empty()
+                 pois.empty()
                      ? "the vehicle's mission has no POI (no NAV_WAYPOINT with a hold; or list "
                        "its POIs with --pois)"
                      : "the vehicle's mission has no POI"};

@@ -8,19 +8,12 @@
 #include <vector>
 
 #include "core/expected.hpp"
-#include "core/settings.hpp"
 #include "flight/flight_model.hpp"
 #include "flight/params.hpp"
 #include "mavlink/messages.hpp"
 #include "mission/plan.hpp"
 
 namespace staygo::executor {
-
-struct OperatorMissionSettings {
-  // The mission items that are POIs; empty: every NAV_WAYPOINT with a hold (param1 > 0).
-  std::vector<int> pois;
-};
-const settings::Schema<OperatorMissionSettings>& operator_mission_settings();
 
 // POI renewals: staygo makes a POI's item current again every hold/2 while it stays there, so
 // the hold needs this much (it starts when ArduCopter reaches the waypoint, which is a little
@@ -49,7 +42,8 @@ struct OperatorMission {
   std::string describe() const;
 };
 
-// Reads a downloaded mission. POIs: `settings.pois`, or else the NAV_WAYPOINTs with a hold. Kept
+// Reads a downloaded mission. POIs: the items `pois` lists (the setting fly.pois, --pois), or if
+// it is empty the NAV_WAYPOINTs with a hold. Kept
 // and flown as planned: a NAV_TAKEOFF first (staygo takes off in GUIDED and starts the mission
 // after it), DO_CHANGE_SPEED (horizontal, param2 > 0 m/s, or -1: no change), CONDITION_DELAY,
 // camera, gimbal and ROI items, and a last NAV_WAYPOINT within 1 m of home (the return home).
@@ -57,8 +51,7 @@ struct OperatorMission {
 // that is no POI, ...), a POI held less than kMinPoiHoldS, a waypoint off the mission altitude
 // (mission_alt_m, STAYGO_MISSION_ALT), a speed change a CONDITION_DELAY holds back into a leg.
 Expected<OperatorMission> read_operator_mission(std::vector<mavlink::MissionItemInt> items,
-                                                const OperatorMissionSettings& settings,
-                                                double mission_alt_m);
+                                                const std::vector<int>& pois, double mission_alt_m);
 
 // The flight model of each leg: the vehicle's (`params`) at the leg's DO_CHANGE_SPEED speed,
 // for sim::MissionSetup::make's leg models (null: the setup's model). A calibration table

@@ -84,9 +84,9 @@ TEST(OperatorMission, ItsPoisSpeedsAndKeptItemsAreRead) {
   EXPECT_NEAR(m->plan.pois[2].x_m, 100, 0.01);
   EXPECT_NEAR(m->plan.pois[2].y_m, 50, 0.01);
   // --pois instead of the holds: items 3 and 12 only; 6 and 10 are then refused.
-  auto listed = read_operator_mission(operator_items(), {{3, 6, 10, 12}}, 10.0);
+  auto listed = read_operator_mission(operator_items(), std::vector<int>{3, 6, 10, 12}, 10.0);
   ASSERT_TRUE(listed.has_value()) << listed.error().message;
-  auto partial = read_operator_mission(operator_items(), {{3, 12}}, 10.0);
+  auto partial = read_operator_mission(operator_items(), std::vector<int>{3, 12}, 10.0);
   ASSERT_FALSE(partial.has_value());
   EXPECT_NE(partial.error().message.find("item 6 (MAV_CMD_NAV_WAYPOINT)"), std::string::npos)
       << partial.error().message;
