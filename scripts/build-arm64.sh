@@ -208,10 +208,11 @@ aarch64-linux-gnu-objdump -f "$root/usr/lib/libstaygo.a" | grep -q 'elf64-little
 # Depends: the command's run-time libraries (dpkg-shlibdeps on the arm64 binary) and the -dev
 # packages of the library's CMake package; each one a package of Debian's arm64 archive.
 depends=$(dpkg-deb -f "$deb" Depends)
+names=" $(sed 's/([^)]*)//g; s/|/,/g; s/,/ /g' <<<"$depends" | tr -s ' ') "
 for d in libc6 libstdc++6 libfmt9 libsqlite3-0 libgeographiclib23 libfmt-dev libgeographiclib-dev; do
-  grep -qE "(^|, )$d( |,|$)" <<<"$depends" || { echo "build-arm64: $deb does not depend on $d: $depends" >&2; exit 1; }
+  [[ $names == *" $d "* ]] || { echo "build-arm64: $deb does not depend on $d: $depends" >&2; exit 1; }
 done
-for d in $(sed 's/([^)]*)//g; s/|/,/g; s/,/ /g' <<<"$depends"); do
+for d in $names; do
   apt-cache show "$d:arm64" >/dev/null 2>&1 || { echo "build-arm64: $deb depends on $d, which Debian's arm64 archive lacks" >&2; exit 1; }
 done
 # The packaged command itself (stripped), under qemu: the same bytes as amd64's.
