@@ -77,7 +77,7 @@ endif()
 
 # Modules, in dependency order: each folder declares its library with staygo_module(), whose
 # DEPS are the modules its files include (the true dependency graph).
-set(STAYGO_MODULES core flight mission world learning policies sim experiments report benchmark
+set(STAYGO_MODULES core flight mission world learning policies sim app experiments report benchmark
                    sweep storage advisor mavlink vehicle executor)
 foreach(module ${STAYGO_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)

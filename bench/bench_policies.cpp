@@ -2,8 +2,8 @@
 // the oracle flown every day, as in the benchmark); the whole decision benchmark's simulation.
 #include <benchmark/benchmark.h>
 
+#include "app/setup.hpp"
 #include "benchmark/benchmark.hpp"
-#include "experiments/config.hpp"
 #include "flight/flight_model.hpp"
 #include "mission/plan.hpp"
 #include "policies/perceptron_policy.hpp"
@@ -65,7 +65,7 @@ BENCHMARK(BM_PerceptronCampaign61Days)->Unit(benchmark::kMicrosecond);
 // benchmarked policy x 20 traces x 61 days, on one thread.
 void BM_DecisionBenchmark(benchmark::State& state) {
   staygo::benchmark::BenchRequest request;
-  request.setup = staygo::experiments::paper_setup();
+  request.setup = staygo::app::paper_setup();
   request.jobs = 1;
   for (auto _ : state) {
     auto result = staygo::benchmark::run_benchmark(request);

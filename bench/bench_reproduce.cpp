@@ -4,14 +4,14 @@
 
 #include <thread>
 
-#include "experiments/config.hpp"
+#include "app/setup.hpp"
 #include "experiments/reproduce.hpp"
 
 namespace {
 
 void BM_Reproduce(benchmark::State& state) {
   staygo::experiments::ReproduceRequest request;
-  request.setup = staygo::experiments::paper_setup();
+  request.setup = staygo::app::paper_setup();
   request.traces = 20;
   request.jobs = static_cast<int>(state.range(0));
   std::size_t missions = 0;

@@ -38,7 +38,7 @@ void BM_LearnedCampaignDirect(benchmark::State& state) {
   staygo::sim::MissionSetup setup{staygo::mission::paper_plan(), *model, {}};
   const auto world = staygo::world::builtin_world("stable")->extended(31);
   const auto trace = staygo::world::generate_trace(world, 0);
-  const auto& paper = staygo::experiments::paper_setup();
+  const auto& paper = staygo::app::paper_setup();
   const double start = *staygo::sim::scenario_start_clock_s(paper.scenarios.front(), setup, world);
   for (auto _ : state) {
     auto policy = std::move(*staygo::policies::LearnedPolicy::make(paper.learning));

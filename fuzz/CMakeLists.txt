@@ -14,7 +14,7 @@ staygo_fuzzer(plan_csv_fuzz plan_readers_fuzz.cpp LIBS staygo_mission DEFINES FU
 staygo_fuzzer(plan_qgc_fuzz plan_readers_fuzz.cpp LIBS staygo_mission DEFINES FUZZ_PLAN_FORMAT=1)
 staygo_fuzzer(plan_wpl_fuzz plan_readers_fuzz.cpp LIBS staygo_mission DEFINES FUZZ_PLAN_FORMAT=2)
 staygo_fuzzer(world_toml_fuzz world_toml_fuzz.cpp LIBS staygo_world)
-staygo_fuzzer(setup_toml_fuzz setup_toml_fuzz.cpp LIBS staygo_experiments)
+staygo_fuzzer(setup_toml_fuzz setup_toml_fuzz.cpp LIBS staygo_app)
 staygo_fuzzer(param_file_fuzz param_file_fuzz.cpp LIBS staygo_flight)
 staygo_fuzzer(calibration_fuzz calibration_fuzz.cpp LIBS staygo_flight)
 staygo_fuzzer(experience_csv_fuzz experience_csv_fuzz.cpp LIBS staygo_learning)

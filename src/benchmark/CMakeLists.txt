@@ -1,5 +1,5 @@
 # The decision benchmark (staygo bench): worlds x scenarios x registered policies.
 staygo_module(benchmark SOURCES benchmark.cpp external.cpp output.cpp
-              DEPS staygo_report staygo_experiments staygo_sim staygo_policies staygo_world
+              DEPS staygo_report staygo_app staygo_sim staygo_policies staygo_world
                    staygo_mission staygo_core
               LIBS fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)

@@ -91,8 +91,8 @@ Expected<BenchResult> run_benchmark(const BenchRequest& request) {
   out.jobs = std::max(1, request.jobs);
 
   auto plan = mission::load_plan(setup.plan);
-  if (!plan) return experiments::at_setting(setup, "mission.plan", plan.error());
-  auto model = experiments::make_flight_model(setup, request.params_file, setup.calibration_file);
+  if (!plan) return app::at_setting(setup, "mission.plan", plan.error());
+  auto model = app::make_flight_model(setup, request.params_file, setup.calibration_file);
   if (!model) return model.error();
 
   std::vector<std::string> world_names = request.worlds;

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/setup.hpp"
 #include "core/expected.hpp"
-#include "experiments/config.hpp"
 #include "sim/campaign.hpp"
 
 namespace staygo::benchmark {
@@ -19,7 +19,7 @@ struct ExternalPolicy {
 };
 
 struct BenchRequest {
-  experiments::SetupConfig setup;     // plan, flight model, task times, scenarios, seeds
+  app::SetupConfig setup;             // plan, flight model, task times, scenarios, seeds
   std::string params_file;            // an ArduPilot parameter file over setup.params
   std::vector<std::string> worlds;    // names or TOML files; empty: every built-in world
   std::vector<std::string> policies;  // registered names; empty: every benchmarked policy

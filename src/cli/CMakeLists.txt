@@ -13,7 +13,7 @@ set(cli_option_sources setup_options.cpp policy_options.cpp missions.cpp)
 list(TRANSFORM cli_option_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 add_library(staygo_cli_options STATIC ${cli_option_sources})
 target_include_directories(staygo_cli_options PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(staygo_cli_options PUBLIC staygo_experiments staygo_advisor staygo_storage staygo_sim
+target_link_libraries(staygo_cli_options PUBLIC staygo_app staygo_advisor staygo_storage staygo_sim
                       staygo_policies staygo_learning staygo_world staygo_mission staygo_core
                       CLI11::CLI11 fmt::fmt)
 staygo_warnings(staygo_cli_options)

@@ -5,12 +5,12 @@
 #include <fstream>
 #include <thread>
 
+#include "app/setup.hpp"
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "core/limits.hpp"
-#include "experiments/config.hpp"
 
 namespace staygo::cli {
 namespace {
@@ -36,11 +36,11 @@ struct BenchOptions {
 int run_bench(const BenchOptions& o) {
   benchmark::BenchRequest request;
   if (o.setup_file.empty()) {
-    request.setup = experiments::paper_setup();
+    request.setup = app::paper_setup();
   } else {
     std::ifstream in(o.setup_file);
     if (!in) return input_error(fmt::format("{}: cannot open the setup file", o.setup_file));
-    auto parsed = experiments::parse_setup_toml(in, o.setup_file);
+    auto parsed = app::parse_setup_toml(in, o.setup_file);
     if (!parsed) return input_error(parsed.error().message);
     request.setup = *parsed;
   }

@@ -7,10 +7,10 @@
 #include <iostream>
 #include <thread>
 
+#include "app/setup.hpp"
 #include "cli/checks.hpp"
 #include "cli/command.hpp"
 #include "cli/settings_options.hpp"
-#include "experiments/config.hpp"
 #include "experiments/reproduce.hpp"
 #include "report/report.hpp"
 #include "report/summary.hpp"
@@ -66,16 +66,16 @@ class ProgressBar {
 int run_reproduce(const ReproduceOptions& o) {
   experiments::ReproduceRequest request;
   if (o.setup_file.empty()) {
-    request.setup = experiments::paper_setup();
+    request.setup = app::paper_setup();
   } else {
     std::ifstream in(o.setup_file);
     if (!in) return input_error(fmt::format("{}: cannot open the setup file", o.setup_file));
-    auto parsed = experiments::parse_setup_toml(in, o.setup_file);
+    auto parsed = app::parse_setup_toml(in, o.setup_file);
     if (!parsed) return input_error(parsed.error().message);
     request.setup = *parsed;
   }
   if (o.traces) {
-    const auto& experiments_section = *experiments::setup_section("experiments");
+    const auto& experiments_section = *app::setup_section("experiments");
     if (auto ok = experiments_section.set(request.setup, "traces", settings::Value(*o.traces)); !ok)
       return input_error("--traces: " + ok.error().message);
   }
@@ -138,7 +138,7 @@ const Registration registration{
     [](CLI::App& app) -> Runner {
       auto o = std::make_shared<ReproduceOptions>();
       app.add_option("--out", o->out_dir, "Output folder")->capture_default_str();
-      add_setting_override(app, *experiments::setup_section("experiments"), "traces", o->traces);
+      add_setting_override(app, *app::setup_section("experiments"), "traces", o->traces);
       app.add_option("--jobs", o->jobs, "Worker threads (default: every core)")
           ->check(whole_number(1, 1024));
       app.add_option("--only", o->only, "Only these experiments, e.g. E1,E3")->delimiter(',');

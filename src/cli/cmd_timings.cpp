@@ -55,7 +55,7 @@ nlohmann::json params_json(const flight::FlightParams& p) {
 struct Options {
   std::string params_file;
   // --profile and --calibration (declared in the setup's [flight] section).
-  experiments::SetupConfig flight = experiments::paper_setup();
+  app::SetupConfig flight = app::paper_setup();
   bool json = false;
 };
 

@@ -19,7 +19,7 @@ namespace {
 struct ValidateOptions {
   std::string scenario;
   std::string params_file;
-  experiments::SetupConfig flight = experiments::paper_setup();  // --profile, --calibration
+  app::SetupConfig flight = app::paper_setup();  // --profile, --calibration
   std::vector<double> proc_s;
   std::string timeline_file;
   bool json = false;

@@ -5,24 +5,24 @@
 
 #include <fstream>
 
+#include "app/setup.hpp"
 #include "cli/settings_options.hpp"
 #include "core/text.hpp"
-#include "experiments/config.hpp"
 #include "mission/plan_io.hpp"
 #include "world/world.hpp"
 
 namespace staygo::cli {
 
-SetupOptions::SetupOptions() : config(experiments::paper_setup()) {}
+SetupOptions::SetupOptions() : config(app::paper_setup()) {}
 
-void add_flight_model_options(CLI::App& app, experiments::SetupConfig& config) {
-  const auto& flight = *experiments::setup_section("flight");
+void add_flight_model_options(CLI::App& app, app::SetupConfig& config) {
+  const auto& flight = *app::setup_section("flight");
   add_setting(app, flight, config, "profile");
   add_setting(app, flight, config, "calibration");
 }
 
 void SetupOptions::add_to(CLI::App& app, bool with_world, bool with_scenario) {
-  add_setting(app, *experiments::setup_section("mission"), config, "plan");
+  add_setting(app, *app::setup_section("mission"), config, "plan");
   if (with_world) {
     app.add_option("--world", world,
                    fmt::format("World: a built-in one ({}) or a TOML world file",
@@ -37,7 +37,7 @@ void SetupOptions::add_to(CLI::App& app, bool with_world, bool with_scenario) {
         ->capture_default_str();
     app.add_option("--start", start_clock, "Start clock HH:MM[:SS], overriding the scenario's");
   }
-  const auto& mission = *experiments::setup_section("mission");
+  const auto& mission = *app::setup_section("mission");
   for (const char* name : {"proc_time_s", "sense_time_s", "action_time_s"})
     add_setting(app, mission, config, name);
 }
@@ -75,11 +75,11 @@ Expected<world::World> load_world_option(const std::string& name, const mission:
   return world;
 }
 
-Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const experiments::SetupConfig& config) {
-  auto setup = experiments::paper_setup();
+Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(const std::string& params_file,
+                                                                 const app::SetupConfig& config) {
+  auto setup = app::paper_setup();
   setup.profile = config.profile;
-  return experiments::make_flight_model(setup, params_file, config.calibration_file);
+  return app::make_flight_model(setup, params_file, config.calibration_file);
 }
 
 Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bool with_scenario,
@@ -109,7 +109,7 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bo
     setup.world = std::move(*world);
   }
   if (with_scenario) {
-    auto scenario = sim::find_scenario(experiments::paper_setup().scenarios, options.scenario);
+    auto scenario = sim::find_scenario(app::paper_setup().scenarios, options.scenario);
     if (!scenario) return Error{"--scenario: " + scenario.error().message};
     setup.scenario = *scenario;
     if (!options.start_clock.empty()) {

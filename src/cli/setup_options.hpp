@@ -2,7 +2,7 @@
 // Options that describe the mission being flown, shared by every command that flies one
 // (simulate, run, reproduce, advise, fly), so they are spelled alike everywhere. The plan,
 // profile, calibration and task-time options are the setup's declared settings
-// (experiments/config.hpp, mission/task_settings.hpp): read and refused as the setup TOML
+// (app/setup.hpp, mission/task_settings.hpp): read and refused as the setup TOML
 // reads and refuses them.
 #include <CLI/CLI.hpp>
 
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "app/setup.hpp"
 #include "core/expected.hpp"
-#include "experiments/config.hpp"
 #include "flight/flight_model.hpp"
 #include "mission/plan.hpp"
 #include "sim/mission_setup.hpp"
@@ -23,7 +23,7 @@ namespace staygo::cli {
 
 struct SetupOptions {
   // plan, tasks, profile, calibration_file: the paper setup's (config/paper.toml) unless given.
-  experiments::SetupConfig config;
+  app::SetupConfig config;
   std::string world = "stable";
   std::vector<std::string> world_parameters;  // --world-param NAME=VALUE, over the file's
   std::string params_file;
@@ -48,7 +48,7 @@ Expected<world::World> load_world_option(const std::string& name, const mission:
                                          const std::vector<std::string>& assignments);
 
 // --profile and --calibration into `config` (commands that build only a flight model).
-void add_flight_model_options(CLI::App& app, experiments::SetupConfig& config);
+void add_flight_model_options(CLI::App& app, app::SetupConfig& config);
 
 struct ResolvedSetup {
   mission::Plan plan;
@@ -69,7 +69,7 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world = t
 
 // The paper setup's flight model with `config`'s profile and calibration, `params_file` over
 // the paper setup's parameters.
-Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const experiments::SetupConfig& config);
+Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(const std::string& params_file,
+                                                                 const app::SetupConfig& config);
 
 }  // namespace staygo::cli

@@ -4,7 +4,7 @@
 // one-line description, as ns-3 declares an object's attributes (TypeId::AddAttribute: name,
 // help text, initial value, accessor, checker). Every front end goes through the declaration:
 //
-//   TOML (experiments/config.cpp)   a typed node  -> Schema::set(s, "memory", value)
+//   TOML (app/setup.cpp)           a typed node  -> Schema::set(s, "memory", value)
 //   command line (cli/settings_options.cpp)  text -> Schema::set(s, "memory", Value{"inf"})
 //   experience store (storage/store.cpp)  a column -> Schema::set(...)
 //   --help, Python bindings, sweeps  Schema::fields() (each Info) and set by name from a string

@@ -1,10 +1,5 @@
-# The built-in paper setup: config/paper.toml compiled in.
-file(READ ${PROJECT_SOURCE_DIR}/config/paper.toml PAPER_SETUP_TOML)
-configure_file(paper_setup_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/experiments/paper_setup_text.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/paper.toml)
 file(GLOB experiment_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 staygo_module(experiments
   SOURCES ${experiment_sources}
-  DEPS staygo_sim staygo_policies staygo_flight staygo_world staygo_mission staygo_core
-  LIBS fmt::fmt tomlplusplus::tomlplusplus Threads::Threads)
-target_include_directories(staygo_experiments PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  DEPS staygo_app staygo_sim staygo_policies staygo_flight staygo_world staygo_mission staygo_core
+  LIBS fmt::fmt Threads::Threads)

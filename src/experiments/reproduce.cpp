@@ -34,7 +34,7 @@ std::string canonical_key(const PolicySpec& p) {
                      p.learned.op_time_s, p.learned.seed);
 }
 
-PolicySpec learned_spec(const SetupConfig& setup, learning::RegressorKind regressor,
+PolicySpec learned_spec(const app::SetupConfig& setup, learning::RegressorKind regressor,
                         std::optional<int> memory, policies::ResetMethod reset,
                         const std::string& label = {}) {
   PolicySpec p;
@@ -72,7 +72,7 @@ Expected<std::unique_ptr<policies::Policy>> make_run_policy(const PolicySpec& sp
 
 }  // namespace
 
-Expected<std::vector<ExperimentDef>> paper_experiments(const SetupConfig& setup) {
+Expected<std::vector<ExperimentDef>> paper_experiments(const app::SetupConfig& setup) {
   using policies::PolicyKind;
   const auto& chosen_settings = setup.learning;
   const std::optional<int> chosen_memory = chosen_settings.memory;
@@ -169,7 +169,7 @@ Expected<Worlds> load_worlds(const ReproduceRequest& request, const mission::Pla
   auto stable = world::load_world(
       request.world_override.empty() ? setup.stable_world : request.world_override, plan);
   if (!stable)
-    return request.world_override.empty() ? at_setting(setup, "worlds.stable", stable.error())
+    return request.world_override.empty() ? app::at_setting(setup, "worlds.stable", stable.error())
                                           : stable.error();
   std::optional<world::World> changing;
   if (need_changing) {
@@ -180,7 +180,7 @@ Expected<Worlds> load_worlds(const ReproduceRequest& request, const mission::Pla
                         fmt::format("the changing world for E2/E4: {} (give one, or leave E2 "
                                     "and E4 out with --only)",
                                     w.error().message)};
-      return request.changing_override.empty() ? at_setting(setup, "worlds.changing", error)
+      return request.changing_override.empty() ? app::at_setting(setup, "worlds.changing", error)
                                                : error;
     }
     changing = std::move(*w);
@@ -198,7 +198,8 @@ struct MissionSetups {
   std::map<std::pair<std::string, double>, double> start_clock_s;
 };
 
-Expected<MissionSetups> make_mission_setups(const SetupConfig& setup, const mission::Plan& plan,
+Expected<MissionSetups> make_mission_setups(const app::SetupConfig& setup,
+                                            const mission::Plan& plan,
                                             const flight::FlightModel& model,
                                             const world::World& stable, const Reproduction& out) {
   std::vector<double> procs;  // in order of first use
@@ -767,8 +768,9 @@ Expected<mission::Plan> load_request_plan(const ReproduceRequest& request) {
   auto plan = mission::load_plan(request.plan_override.empty() ? request.setup.plan
                                                                : request.plan_override);
   if (!plan)
-    return request.plan_override.empty() ? at_setting(request.setup, "mission.plan", plan.error())
-                                         : plan.error();
+    return request.plan_override.empty()
+               ? app::at_setting(request.setup, "mission.plan", plan.error())
+               : plan.error();
   return plan;
 }
 
@@ -788,7 +790,7 @@ Expected<Reproduction> reproduce(const ReproduceRequest& request) {
   // The environment: plan, flight model (and its validations), worlds, traces.
   auto plan = load_request_plan(request);
   if (!plan) return plan.error();
-  auto made_model = make_flight_model(setup, request.params_file, request.calibration_file);
+  auto made_model = app::make_flight_model(setup, request.params_file, request.calibration_file);
   if (!made_model) return made_model.error();
   std::unique_ptr<flight::FlightModel> model = std::move(*made_model);
   out.flight_description = model->describe();

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config.hpp"
+#include "app/setup.hpp"
 #include "flight/flight_model.hpp"
 #include "policies/learned_policy.hpp"
 #include "sim/campaign.hpp"
@@ -33,7 +33,7 @@ struct ExperimentDef {
 };
 
 // E1-E5 for a setup (its memories, procT list and chosen learned configuration).
-Expected<std::vector<ExperimentDef>> paper_experiments(const SetupConfig& setup);
+Expected<std::vector<ExperimentDef>> paper_experiments(const app::SetupConfig& setup);
 
 // One campaign configuration flown on every trace.
 struct Run {
@@ -54,7 +54,7 @@ struct Progress {
 struct Reproduction;
 
 struct ReproduceRequest {
-  SetupConfig setup;
+  app::SetupConfig setup;
   std::string plan_override;      // --plan
   std::string world_override;     // --world: replaces the stable world
   std::string changing_override;  // the changing world for a user's plan, if any
@@ -72,7 +72,7 @@ struct ReproduceRequest {
 };
 
 struct Reproduction {
-  SetupConfig setup;
+  app::SetupConfig setup;
   std::vector<ExperimentDef> experiments;
   std::vector<Run> runs;
   // For each experiment, for each of its (policy, scenario, procT): the index into runs.

@@ -5,7 +5,7 @@
 pybind11_add_module(_staygo NO_EXTRAS module.cpp options.cpp python_policy.cpp env_core.cpp
                     env_bindings.cpp)
 target_link_libraries(_staygo PRIVATE staygo_cli_options staygo_benchmark staygo_report
-                      staygo_experiments staygo_advisor staygo_storage staygo_sim
+                      staygo_experiments staygo_app staygo_advisor staygo_storage staygo_sim
                       staygo_policies staygo_world staygo_mission staygo_core fmt::fmt
                       nlohmann_json::nlohmann_json)
 target_include_directories(_staygo PRIVATE ${PROJECT_SOURCE_DIR}/src)

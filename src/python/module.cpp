@@ -22,13 +22,13 @@
 #include <variant>
 
 #include "advisor/advisor.hpp"
+#include "app/setup.hpp"
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
 #include "cli/missions.hpp"
 #include "core/input_file.hpp"
 #include "core/settings.hpp"
 #include "core/text.hpp"
-#include "experiments/config.hpp"
 #include "experiments/reproduce.hpp"
 #include "mission/plan_io.hpp"
 #include "policies/policy_settings.hpp"
@@ -110,13 +110,13 @@ cli::PolicyFactory policy_factory(const py::object& policy) {
 // ---- setups, plans, worlds, traces ----------------------------------------------------------
 
 struct Setup {
-  experiments::SetupConfig config;
+  app::SetupConfig config;
   // simulate / run / Advisor options this setup stands for: its [mission] and [flight]
   // settings that have an option (--plan, --proc-time, --profile, ...), keyword-spelled.
   py::dict options() const {
     py::dict d;
     for (const char* section : {"mission", "flight"}) {
-      for (const auto& field : experiments::setup_section(section)->fields()) {
+      for (const auto& field : app::setup_section(section)->fields()) {
         if (field.info.option.empty()) continue;
         const auto value = field.get(config);
         if (settings::to_text(value).empty()) continue;  // '': not given (no calibration)
@@ -132,7 +132,7 @@ struct Setup {
 Setup setup_from_toml(const std::string& path) {
   auto text = value_or_raise(read_input_file(path, "setup"));
   std::istringstream in(text);
-  return {value_or_raise(experiments::parse_setup_toml(in, path))};
+  return {value_or_raise(app::parse_setup_toml(in, path))};
 }
 
 py::dict plan_dict(const mission::Plan& plan) {
@@ -521,9 +521,9 @@ py::dict reproduce(const std::optional<Setup>& setup, int traces, int jobs,
                    const std::string& params, const std::string& calibration,
                    const std::string& out, bool figures, bool png) {
   experiments::ReproduceRequest request;
-  request.setup = setup ? setup->config : experiments::paper_setup();
+  request.setup = setup ? setup->config : app::paper_setup();
   if (traces != 0) {  // 0: the setup's; else checked as the CLI's --traces and the TOML's
-    const auto& experiments_section = *experiments::setup_section("experiments");
+    const auto& experiments_section = *app::setup_section("experiments");
     if (auto ok = experiments_section.set(request.setup, "traces",
                                           settings::Value(static_cast<std::int64_t>(traces)));
         !ok)
@@ -566,7 +566,7 @@ py::dict bench(const std::optional<Setup>& setup, const std::vector<std::string>
                const std::map<std::string, std::string>& external) {
   benchmark::BenchRequest request;
   for (const auto& [name, file] : external) request.external.push_back({name, file});
-  request.setup = setup ? setup->config : experiments::paper_setup();
+  request.setup = setup ? setup->config : app::paper_setup();
   if (!plan.empty()) request.setup.plan = plan;
   if (!params.empty()) request.params_file = params;
   if (!calibration.empty()) request.setup.calibration_file = calibration;
@@ -703,7 +703,7 @@ PYBIND11_MODULE(_staygo, m) {
 
   py::class_<Setup>(m, "Setup", "An experiment setup (config/paper.toml's shape).")
       .def_static(
-          "paper", [] { return Setup{experiments::paper_setup()}; },
+          "paper", [] { return Setup{app::paper_setup()}; },
           "The built-in paper setup (config/paper.toml).")
       .def_static("from_toml", &setup_from_toml, py::arg("path"),
                   "A setup TOML file of config/paper.toml's shape.")
@@ -798,7 +798,7 @@ PYBIND11_MODULE(_staygo, m) {
       "settings",
       [] {
         py::list out;
-        for (const auto& section : experiments::setup_settings())
+        for (const auto& section : app::setup_settings())
           for (const auto& field : section.fields())
             out.append(info_dict(section.section(), field.info));
         // The policies' own (--policy, the perceptron's, the adaptive policy's): not a setup's.

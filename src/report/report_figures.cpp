@@ -26,20 +26,22 @@ bool split_memory_label(const std::string& label, std::string* memory, std::stri
   return !memory->empty();
 }
 
-std::string regressor_of(const SetupConfig& s) {
+std::string regressor_of(const app::SetupConfig& s) {
   return std::string(learning::to_string(s.learning.regressor));
 }
-std::string memory_of(const SetupConfig& s) { return policies::memory_text(s.learning.memory); }
-std::string reset_of(const SetupConfig& s) {
+std::string memory_of(const app::SetupConfig& s) {
+  return policies::memory_text(s.learning.memory);
+}
+std::string reset_of(const app::SetupConfig& s) {
   return std::string(learning::to_string(s.learning.reset));
 }
 
-std::string chosen_label(const SetupConfig& s) {
+std::string chosen_label(const app::SetupConfig& s) {
   return fmt::format("{}-H{}{}", regressor_of(s), memory_of(s),
                      reset_of(s) == "none" ? "" : "-" + reset_of(s));
 }
 
-std::string series_title(const std::string& label, const SetupConfig& s) {
+std::string series_title(const std::string& label, const app::SetupConfig& s) {
   if (label == "learned") {
     return fmt::format("learned (H = {}{}, {})", memory_of(s) == "inf" ? "∞" : memory_of(s),
                        reset_of(s) == "none" ? "" : " " + reset_of(s), regressor_of(s));
@@ -62,7 +64,7 @@ std::string series_title(const std::string& label, const SetupConfig& s) {
 
 // One colour per configuration, the same in every figure; the chosen learned configuration is
 // red wherever it appears (E1/E2 as H = 12 reset1, E3 as the tree, E4/E5 as "learned").
-std::string series_colour(const std::string& label, const SetupConfig& s, std::size_t index) {
+std::string series_colour(const std::string& label, const app::SetupConfig& s, std::size_t index) {
   if (label == "learned" || label == chosen_label(s) || label == regressor_of(s)) return "#d62728";
   static const std::vector<std::pair<std::string, std::string>> fixed = {
       {"wait", "#00008b"},     {"go", "#228b22"},   {"random", "#b8860b"}, {"oracle", "#000000"},

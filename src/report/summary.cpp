@@ -163,7 +163,7 @@ struct SummaryContext {
   }
 
   const Reproduction& r;
-  const SetupConfig& setup;
+  const app::SetupConfig& setup;
   int last_stable;
   const std::vector<std::string>& scenarios;
   std::string chosen_h;
@@ -174,7 +174,7 @@ struct SummaryContext {
 // E1: RI by memory size, convergence, the resets' false positive rate.
 void summarize_memories(const SummaryContext& c, nlohmann::json& s) {
   const Reproduction& r = c.r;
-  const SetupConfig& setup = c.setup;
+  const app::SetupConfig& setup = c.setup;
   const int last_stable = c.last_stable;
   const auto& scenarios = c.scenarios;
   auto& by_memory = s["ri_tree_by_memory"];
@@ -242,7 +242,7 @@ void summarize_regressors(const SummaryContext& c, nlohmann::json& s) {
 // E5: RI by policy and the learned policy's time gain against each static one.
 void summarize_policies(const SummaryContext& c, nlohmann::json& s) {
   const Reproduction& r = c.r;
-  const SetupConfig& setup = c.setup;
+  const app::SetupConfig& setup = c.setup;
   const int last_stable = c.last_stable;
   const auto& scenarios = c.scenarios;
   for (const auto& sc : scenarios) {
@@ -318,7 +318,7 @@ void summarize_changing_world(const SummaryContext& c, nlohmann::json& s) {
 // The setup the numbers come from, the seeds, and the run's size and wall time.
 void summarize_configuration(const SummaryContext& c, nlohmann::json& s) {
   const Reproduction& r = c.r;
-  const SetupConfig& setup = c.setup;
+  const app::SetupConfig& setup = c.setup;
   s["paper"] = paper_values();
   auto& config = s["configuration"];
   config["source"] = setup.source;

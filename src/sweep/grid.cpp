@@ -9,10 +9,10 @@
 #include <map>
 #include <set>
 
+#include "app/toml_value.hpp"
 #include "core/input_file.hpp"
 #include "core/limits.hpp"
 #include "core/text.hpp"
-#include "experiments/toml_value.hpp"
 #include "flight/flight_model.hpp"
 #include "mission/plan_io.hpp"
 #include "sim/scenario.hpp"
@@ -129,7 +129,7 @@ const std::vector<AxisSetting>& axis_settings() {
     std::vector<AxisSetting> out;
     // [worlds] and [experiments] say what `reproduce` compares; a cell flies one world.
     for (const char* section : {"mission", "flight", "flight.params", "learning"}) {
-      const auto* schema = experiments::setup_section(section);
+      const auto* schema = app::setup_section(section);
       for (auto& f : st::nest(*schema, &CellConfig::setup))
         out.push_back({std::string(section) + "." + f.info.name, f.info.name, f});
     }
@@ -234,7 +234,7 @@ class GridReader {
       if (!field)
         return at(&node, fmt::format("sweep.{}: unknown key in [sweep]{}", name,
                                      st::did_you_mean(name, keys)));
-      const auto value = experiments::setting_value(node);
+      const auto value = app::setting_value(node);
       if (!value) return at(&node, fmt::format("sweep.{}: a table is not a value", name));
       if (auto ok = st::check_type(field->info, *value); !ok)
         return at(&node, fmt::format("sweep.{}: {}", name, ok.error().message));
@@ -260,12 +260,12 @@ class GridReader {
       if (array->empty())
         return at(&node, fmt::format("{}: an axis needs at least one value", name));
       for (const auto& item : *array) {
-        auto v = experiments::setting_value(item);
+        auto v = app::setting_value(item);
         if (!v) return at(&item, fmt::format("{}: a table is not a value", name));
         values.emplace_back(std::move(*v), &item);
       }
     } else {
-      auto v = experiments::setting_value(node);
+      auto v = app::setting_value(node);
       if (!v) return at(&node, fmt::format("{}: a date or time is not a value", name));
       values.emplace_back(std::move(*v), &node);
     }
@@ -530,7 +530,7 @@ Expected<Grid> parse_grid(std::string_view text, const std::string& source) {
                                             fmt::join(metric_names(), ", ")));
     const auto& info = sweep_settings().find("figure_metric")->info;
     for (const auto& item : *list) {
-      auto value = experiments::setting_value(item);
+      auto value = app::setting_value(item);
       auto i = value ? st::check_choice(info, *value) : Expected<std::size_t>(Error{"not text"});
       if (!i) return reader.at(&item, fmt::format("sweep.metrics: {}", i.error().message));
       const auto m = metric_choices()[*i].second;

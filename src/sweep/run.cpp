@@ -277,7 +277,7 @@ Status prepare(const Grid& grid, const CellConfig& config, const std::vector<std
   }
   if (cache.flight_key != flight_key) {
     cache.mission_key.reset();
-    auto model = experiments::make_flight_model(config.setup);
+    auto model = app::make_flight_model(config.setup);
     if (!model) return model.error();
     cache.flight = std::make_unique<MemoizedFlightModel>(std::move(*model));
     cache.flight_key = flight_key;

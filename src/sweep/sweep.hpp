@@ -15,9 +15,9 @@
 #include <string_view>
 #include <vector>
 
+#include "app/setup.hpp"
 #include "core/expected.hpp"
 #include "core/settings.hpp"
-#include "experiments/config.hpp"
 #include "policies/policy_settings.hpp"
 #include "world/world.hpp"
 
@@ -36,7 +36,7 @@ const settings::Schema<RunSettings>& run_settings();
 
 // Everything one cell flies: the paper setup with the grid's values set by name.
 struct CellConfig {
-  experiments::SetupConfig setup = experiments::paper_setup();
+  app::SetupConfig setup = app::paper_setup();
   policies::PolicySettings policy;  // its learner is setup.learning when flown
   RunSettings run;
   CellConfig() { policy.policy = policies::PolicyKind::learned; }  // a sweep's default

@@ -21,7 +21,7 @@ namespace {
 
 BenchRequest small_request(int jobs) {
   BenchRequest request;
-  request.setup = experiments::paper_setup();
+  request.setup = app::paper_setup();
   request.worlds = {"stable", "flip7"};
   request.traces = 3;
   request.days = 16;
@@ -63,8 +63,8 @@ TEST(Bench, EveryBenchmarkedPolicyOfTheRegistryIsFlown) {
 TEST(Bench, CellsEqualCampaignsFlownDirectly) {
   auto r = run_benchmark(small_request(2));
   ASSERT_TRUE(r);
-  const auto& setup = experiments::paper_setup();
-  auto model = experiments::make_flight_model(setup);
+  const auto& setup = app::paper_setup();
+  auto model = app::make_flight_model(setup);
   ASSERT_TRUE(model);
   const sim::MissionSetup mission(mission::paper_plan(), **model, setup.tasks);
   const auto world = world::builtin_world("flip7")->extended(16);
@@ -141,7 +141,7 @@ TEST(Bench, MetricsEqualASecondComputationFromTheCsv) {
 
 TEST(Bench, TheIssuesChecksOnTheFullStableAndFlip7Worlds) {
   BenchRequest request;
-  request.setup = experiments::paper_setup();
+  request.setup = app::paper_setup();
   request.worlds = {"stable", "flip7"};
   request.policies = {"learned", "perceptron"};
   request.jobs = 2;

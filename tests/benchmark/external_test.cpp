@@ -12,9 +12,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/setup.hpp"
 #include "benchmark/benchmark.hpp"
 #include "benchmark/output.hpp"
-#include "experiments/config.hpp"
 
 namespace staygo::benchmark {
 namespace {
@@ -28,7 +28,7 @@ fs::path external_scratch(const std::string& name) {
 
 BenchRequest external_request() {
   BenchRequest request;
-  request.setup = experiments::paper_setup();
+  request.setup = app::paper_setup();
   request.worlds = {"stable", "flip7"};
   request.policies = {"wait", "go"};
   request.traces = 2;

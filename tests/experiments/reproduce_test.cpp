@@ -22,7 +22,7 @@ namespace {
 
 ReproduceRequest small_request(int jobs) {
   ReproduceRequest request;
-  request.setup = paper_setup();
+  request.setup = app::paper_setup();
   request.traces = 3;
   request.jobs = jobs;
   return request;
@@ -76,11 +76,11 @@ TEST(Reproduce, RunsEqualAnIndependentCampaign) {
   const experiments::Run* run = find_run(*r, "E2", "tree-H8", "out-in");
   ASSERT_NE(run, nullptr);
   // The same campaign flown directly from the modules.
-  auto model = make_flight_model(paper_setup());
-  const sim::MissionSetup setup(mission::paper_plan(), **model, paper_setup().tasks);
+  auto model = app::make_flight_model(app::paper_setup());
+  const sim::MissionSetup setup(mission::paper_plan(), **model, app::paper_setup().tasks);
   const auto world = *world::builtin_world("changing");
   const auto stable = *world::builtin_world("stable");
-  const auto start = *sim::scenario_start_clock_s(paper_setup().scenarios[1], setup, stable);
+  const auto start = *sim::scenario_start_clock_s(app::paper_setup().scenarios[1], setup, stable);
   EXPECT_EQ(run->start_clock_s, start);
   const auto trace = world::generate_trace(world, 2);
   policies::LearnerSettings config;
@@ -106,7 +106,7 @@ template <class MakePolicy>
 std::vector<const Run*> expect_runs_equal_alone(const Reproduction& r, int k,
                                                 MakePolicy make_policy) {
   std::vector<const Run*> compared;
-  auto model = make_flight_model(paper_setup());
+  auto model = app::make_flight_model(app::paper_setup());
   const auto stable = *world::builtin_world("stable");
   const auto changing = *world::builtin_world("changing");
   const auto stable_trace = world::generate_trace(stable, static_cast<std::uint64_t>(k));
@@ -115,7 +115,7 @@ std::vector<const Run*> expect_runs_equal_alone(const Reproduction& r, int k,
     const auto& world = run.changing_world ? changing : stable;
     std::unique_ptr<policies::Policy> policy = make_policy(run, world);
     if (!policy) continue;
-    auto tasks = paper_setup().tasks;
+    auto tasks = app::paper_setup().tasks;
     tasks.proc_s = run.proc_s;
     const sim::MissionSetup setup(mission::paper_plan(), **model, tasks);
     sim::CampaignRequest request;
@@ -182,8 +182,8 @@ TEST(Reproduce, TheAdaptiveRunOfE4EqualsAnIndependentCampaign) {
   ASSERT_TRUE(r);
   const experiments::Run* run = find_run(*r, "E4", "adaptive", "out");
   ASSERT_NE(run, nullptr);
-  auto model = make_flight_model(paper_setup());
-  const sim::MissionSetup setup(mission::paper_plan(), **model, paper_setup().tasks);
+  auto model = app::make_flight_model(app::paper_setup());
+  const sim::MissionSetup setup(mission::paper_plan(), **model, app::paper_setup().tasks);
   const auto world = *world::builtin_world("changing");
   const auto trace = world::generate_trace(world, 1);
   policies::AdaptivePolicy policy;

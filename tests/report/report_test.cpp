@@ -48,7 +48,7 @@ sim::DayRow synthetic_row(std::size_t run, int trace, int day, int days) {
 
 Reproduction synthetic(const std::set<std::string>& only = {}) {
   Reproduction r;
-  r.setup = paper_setup();
+  r.setup = app::paper_setup();
   r.setup.traces = kTraces;
   auto defs = paper_experiments(r.setup);
   for (const auto& e : *defs) {

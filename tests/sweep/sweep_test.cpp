@@ -73,9 +73,9 @@ TEST(SweepGrid, AxesGoThroughTheSettingsDeclarations) {
   // and the command line set them.
   auto cell = grid->cell_config(2 * 3 * 1 + 2 * 2 + 1);  // proc 10, speed 500, go
   ASSERT_TRUE(cell);
-  auto expected = experiments::paper_setup();
-  ASSERT_TRUE(experiments::set_setting(expected, "mission.proc_time_s", "10"));
-  ASSERT_TRUE(experiments::set_setting(expected, "flight.params.WPNAV_SPEED", "500"));
+  auto expected = app::paper_setup();
+  ASSERT_TRUE(app::set_setting(expected, "mission.proc_time_s", "10"));
+  ASSERT_TRUE(app::set_setting(expected, "flight.params.WPNAV_SPEED", "500"));
   EXPECT_EQ(cell->setup.tasks.proc_s, expected.tasks.proc_s);
   EXPECT_EQ(cell->setup.params.wpnav_speed_mps, expected.params.wpnav_speed_mps);
   EXPECT_EQ(cell->policy.policy, policies::PolicyKind::go);
@@ -256,10 +256,10 @@ TEST(SweepCell, MetricsEqualCampaignsFlownDirectly) {
   ASSERT_TRUE(result) << result.error().message;
 
   // The same campaigns flown here, by the simulator's own API.
-  auto setup = experiments::paper_setup();
-  ASSERT_TRUE(experiments::set_setting(setup, "mission.proc_time_s", "6"));
-  ASSERT_TRUE(experiments::set_setting(setup, "flight.params.WPNAV_SPEED", "300"));
-  auto model = experiments::make_flight_model(setup);
+  auto setup = app::paper_setup();
+  ASSERT_TRUE(app::set_setting(setup, "mission.proc_time_s", "6"));
+  ASSERT_TRUE(app::set_setting(setup, "flight.params.WPNAV_SPEED", "300"));
+  auto model = app::make_flight_model(setup);
   ASSERT_TRUE(model);
   auto plan = mission::paper_plan();
   auto mission = sim::MissionSetup::make(plan, **model, setup.tasks);

@@ -1,4 +1,4 @@
-#include "experiments/config.hpp"
+#include "app/setup.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -8,12 +8,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/paper_setup_text.hpp"
+#include "app/toml_value.hpp"
 #include "core/text.hpp"
-#include "experiments/paper_setup_text.hpp"
-#include "experiments/toml_value.hpp"
 #include "mission/task_settings.hpp"
 
-namespace staygo::experiments {
+namespace staygo::app {
 
 const std::string& paper_setup_toml() {
   static const std::string text(kPaperSetupToml);
@@ -310,4 +310,4 @@ const SetupConfig& paper_setup() {
   return config;
 }
 
-}  // namespace staygo::experiments
+}  // namespace staygo::app

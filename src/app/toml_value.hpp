@@ -7,10 +7,10 @@
 
 #include "core/settings.hpp"
 
-namespace staygo::experiments {
+namespace staygo::app {
 
 // An integer, float, string, boolean or an array of them; nullopt for a table, a date or a
 // time (not a value).
 std::optional<settings::Value> setting_value(const toml::node& node);
 
-}  // namespace staygo::experiments
+}  // namespace staygo::app

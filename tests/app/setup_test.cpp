@@ -1,6 +1,6 @@
 // The setup TOML read through the settings model: every key declared, typos refused with "did
 // you mean", values checked before conversion, every refusal naming file:line and the key.
-#include "experiments/config.hpp"
+#include "app/setup.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-namespace staygo::experiments {
+namespace staygo::app {
 namespace {
 
 // The paper setup with `from` replaced by `to` (the first occurrence).
@@ -222,4 +222,4 @@ TEST(SettingsModel, SetsAnySettingByNameFromText) {
 }
 
 }  // namespace
-}  // namespace staygo::experiments
+}  // namespace staygo::app

@@ -18,7 +18,7 @@
 #include "policies/policy_settings.hpp"
 #include "sim/scenario.hpp"
 
-namespace staygo::experiments {
+namespace staygo::app {
 
 // The setup: one struct, every member a declared setting (setup_settings()) but the
 // scenarios (an array of tables) and where it was read from.
@@ -79,4 +79,4 @@ Expected<SetupConfig> parse_setup_toml(std::istream& in, const std::string& sour
 // The built-in paper setup (parsed from paper_setup_toml()).
 const SetupConfig& paper_setup();
 
-}  // namespace staygo::experiments
+}  // namespace staygo::app
