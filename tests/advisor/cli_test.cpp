@@ -24,13 +24,13 @@
 #include "world/trace.hpp"
 #include "world/world.hpp"
 
-namespace staygo::storage {
+namespace staygo::advisor {
 namespace {
 
-using testing::fixtures::file_bytes;
-using testing::fixtures::Run;
-using testing::fixtures::staygo;
-using testing::fixtures::TempDir;
+using storage::testing::fixtures::file_bytes;
+using storage::testing::fixtures::Run;
+using storage::testing::fixtures::staygo;
+using storage::testing::fixtures::TempDir;
 
 // Mission logs of the paper plan, flown by Random (so there are goes and waits) on trace 1.
 class CliTest : public ::testing::Test {
@@ -56,7 +56,7 @@ class CliTest : public ::testing::Test {
   std::string log_path(int day) const { return dir.file(fmt::format("day{}.csv", day)); }
   std::string db() const { return dir.file("store.db"); }
   std::string dump() const {
-    auto store = Store::open(db());
+    auto store = storage::Store::open(db());
     return store ? *store->dump() : store.error().message;
   }
   // Writes `lines` of the day-0 log, each passed through `edit`, and returns the path.
@@ -291,4 +291,4 @@ TEST_F(CliTest, AdaptiveOptionsReachThePolicyAndTheStore) {
 }
 
 }  // namespace
-}  // namespace staygo::storage
+}  // namespace staygo::advisor
