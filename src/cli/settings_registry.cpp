@@ -52,6 +52,7 @@ st::Registry make_registry() {
   for (const char* name : {"regressor", "memory"}) r.use(std::string("policy.") + name, "estimate");
   r.add("fly", link_settings(), {"fly", "calibrate"});
   r.unuse("fly.process_timeout_s", "calibrate");
+  r.unuse("fly.pois", "calibrate");
   r.use("flight.params_file", "calibrate");
   return r;
 }
