@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "app/setup.hpp"
 #include "cli/link_settings.hpp"
 #include "cli/settings_options.hpp"
 #include "cli/setup_options.hpp"
 #include "core/limits.hpp"
 #include "core/text.hpp"
-#include "app/setup.hpp"
 #include "flight/ardupilot_params.hpp"
 #include "policies/policy_settings.hpp"
 #include "world/world.hpp"

@@ -73,8 +73,8 @@ Expected<world::World> load_world_option(const std::string& name, const mission:
   return world;
 }
 
-Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const app::SetupConfig& config) {
+Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(const std::string& params_file,
+                                                                 const app::SetupConfig& config) {
   return app::make_flight_model(config, params_file, config.calibration_file);
 }
 

@@ -91,7 +91,7 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world = t
 
 // `config`'s flight model: its calibration table, or the kinematic model of its profile and
 // flight parameters with `params_file` over them.
-Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const app::SetupConfig& config);
+Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(const std::string& params_file,
+                                                                 const app::SetupConfig& config);
 
 }  // namespace staygo::cli

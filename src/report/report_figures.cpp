@@ -64,8 +64,7 @@ std::string series_title(const std::string& label, const app::SetupConfig& s) {
 
 // One colour per configuration, the same in every figure; the chosen learned configuration is
 // red wherever it appears (E1/E2 as H = 12 reset1, E3 as the tree, E4/E5 as "learned").
-std::string series_colour(const std::string& label, const app::SetupConfig& s,
-                          std::size_t index) {
+std::string series_colour(const std::string& label, const app::SetupConfig& s, std::size_t index) {
   if (label == "learned" || label == chosen_label(s) || label == regressor_of(s)) return "#d62728";
   static const std::vector<std::pair<std::string, std::string>> fixed = {
       {"wait", "#00008b"},     {"go", "#228b22"},   {"random", "#b8860b"}, {"oracle", "#000000"},
