@@ -63,7 +63,7 @@ Expected<std::vector<SpeedChoiceRow>> speed_choice(const SpeedChoiceRequest& req
   if (!(request.speed_step_mps > 0))
     return Error{ErrorCode::invalid_input, "speed step must be > 0"};
   auto plan = mission::load_plan(request.setup.plan);
-  if (!plan) return experiments::at_setting(request.setup, "mission.plan", plan.error());
+  if (!plan) return app::at_setting(request.setup, "mission.plan", plan.error());
   std::vector<std::string> names = request.worlds;
   if (names.empty()) names = world::builtin_world_names();
   std::vector<world::World> worlds;
@@ -79,11 +79,11 @@ Expected<std::vector<SpeedChoiceRow>> speed_choice(const SpeedChoiceRequest& req
 
   std::vector<SpeedChoiceRow> rows;
   for (const auto profile : {flight::Profile::guided, flight::Profile::auto_mission}) {
-    experiments::SetupConfig setup = request.setup;
+    app::SetupConfig setup = request.setup;
     setup.profile = profile;
     setup.calibration_file.clear();  // the kinematic model: it answers the slower legs too
     const flight::FlightParams& params = setup.params;
-    auto model = experiments::make_flight_model(setup, "", "");
+    auto model = app::make_flight_model(setup, "", "");
     if (!model) return model.error();
     for (const double proc_s : request.proc_times_s) {
       mission::TaskTimes tasks = setup.tasks;

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "app/setup.hpp"
 #include "core/expected.hpp"
-#include "experiments/config.hpp"
 
 namespace staygo::benchmark {
 
 struct SpeedChoiceRequest {
-  experiments::SetupConfig setup;
+  app::SetupConfig setup;
   std::vector<std::string> worlds;  // names or TOML files; empty: every built-in world
   std::vector<double> proc_times_s = {2, 4, 6, 8, 10, 12, 14};
   double speed_step_mps = 0.25;  // the speeds tried: step, 2 step, ... below WPNAV_SPEED

@@ -55,7 +55,7 @@ nlohmann::json params_json(const flight::FlightParams& p) {
 
 struct Options : cli::ParamFileOption {
   // The setup's [flight] section: --profile, --calibration and the flight parameters.
-  experiments::SetupConfig flight = experiments::paper_setup();
+  app::SetupConfig flight = app::paper_setup();
   bool json = false;
   std::shared_ptr<cli::CommandSettings> settings;
 };

@@ -20,7 +20,7 @@ namespace {
 struct ValidateOptions : ParamFileOption {
   std::string scenario;
   // The setup's [flight] section: --profile, --calibration and the flight parameters.
-  experiments::SetupConfig flight = experiments::paper_setup();
+  app::SetupConfig flight = app::paper_setup();
   std::shared_ptr<CommandSettings> settings;
   std::vector<double> proc_s;
   std::string timeline_file;

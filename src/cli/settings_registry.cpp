@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "app/setup.hpp"
 #include "cli/link_settings.hpp"
 #include "cli/settings_options.hpp"
 #include "cli/setup_options.hpp"
 #include "core/limits.hpp"
 #include "core/text.hpp"
-#include "experiments/config.hpp"
 #include "flight/ardupilot_params.hpp"
 #include "policies/policy_settings.hpp"
 #include "world/world.hpp"
@@ -28,13 +28,13 @@ const std::vector<std::string> kPolicyCommands{"simulate", "run", "fly"};
 
 st::Registry make_registry() {
   st::Registry r;
-  r.add("mission", *experiments::setup_section("mission"), kMissionCommands);
+  r.add("mission", *app::setup_section("mission"), kMissionCommands);
   r.use("mission.plan", "traces");
-  r.add("flight", *experiments::setup_section("flight"), kFlightCommands);
+  r.add("flight", *app::setup_section("flight"), kFlightCommands);
   r.add("flight", params_file_settings(), kFlightCommands);
   // The flight parameters, each under its ArduPilot name with ArduCopter's own default (the
   // firmware's: WPNAV_SPEED 1000 cm/s); the paper setup sets its own (paper_value()).
-  for (const auto& field : experiments::setup_section("flight.params")->fields()) {
+  for (const auto& field : app::setup_section("flight.params")->fields()) {
     st::Entry entry{"flight", field.info, kFlightCommands};
     if (const auto* param = flight::find_vehicle_param(field.info.name))
       entry.info.default_text = st::to_text(st::Value(param->arducopter_default));
@@ -141,10 +141,10 @@ const st::Schema<RunRanges>& run_settings() {
 }
 
 std::optional<std::string> paper_value(const st::Entry& entry) {
-  const auto& paper = experiments::paper_setup();
-  const auto* schema = experiments::setup_section(entry.section);
+  const auto& paper = app::paper_setup();
+  const auto* schema = app::setup_section(entry.section);
   if (entry.section == "flight" && schema && !schema->find(entry.info.name))
-    schema = experiments::setup_section("flight.params");
+    schema = app::setup_section("flight.params");
   if (!schema || !schema->find(entry.info.name)) return std::nullopt;
   auto text = schema->text(paper, entry.info.name);
   if (!text || *text == entry.info.default_text) return std::nullopt;

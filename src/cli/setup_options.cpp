@@ -5,26 +5,26 @@
 
 #include <fstream>
 
+#include "app/setup.hpp"
 #include "cli/settings_options.hpp"
 #include "cli/settings_registry.hpp"
 #include "core/text.hpp"
-#include "experiments/config.hpp"
 #include "mission/plan_io.hpp"
 #include "world/world.hpp"
 
 namespace staygo::cli {
 
-SetupOptions::SetupOptions() : config(experiments::paper_setup()) {}
+SetupOptions::SetupOptions() : config(app::paper_setup()) {}
 
-void bind_flight_model(CommandSettings& settings, experiments::SetupConfig& config,
+void bind_flight_model(CommandSettings& settings, app::SetupConfig& config,
                        ParamFileOption& params) {
-  settings.bind("flight", *experiments::setup_section("flight"), config);
-  settings.bind("flight", *experiments::setup_section("flight.params"), config);
+  settings.bind("flight", *app::setup_section("flight"), config);
+  settings.bind("flight", *app::setup_section("flight.params"), config);
   settings.bind("flight", params_file_settings(), params);
 }
 
 void SetupOptions::bind(CommandSettings& settings) {
-  settings.bind("mission", *experiments::setup_section("mission"), config);
+  settings.bind("mission", *app::setup_section("mission"), config);
   bind_flight_model(settings, config, *this);
   settings.bind("world", world_option_settings(), static_cast<WorldOption&>(*this));
   settings.bind("campaign", start_option_settings(), static_cast<StartOptions&>(*this));
@@ -73,9 +73,9 @@ Expected<world::World> load_world_option(const std::string& name, const mission:
   return world;
 }
 
-Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const experiments::SetupConfig& config) {
-  return experiments::make_flight_model(config, params_file, config.calibration_file);
+Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(const std::string& params_file,
+                                                                 const app::SetupConfig& config) {
+  return app::make_flight_model(config, params_file, config.calibration_file);
 }
 
 Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bool with_scenario,
@@ -105,7 +105,7 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world, bo
     setup.world = std::move(*world);
   }
   if (with_scenario) {
-    auto scenario = sim::find_scenario(experiments::paper_setup().scenarios, options.scenario);
+    auto scenario = sim::find_scenario(app::paper_setup().scenarios, options.scenario);
     if (!scenario)
       return Error{ErrorCode::invalid_input, "--scenario: " + scenario.error().message};
     setup.scenario = *scenario;

@@ -2,7 +2,7 @@
 // Options that describe the mission being flown, shared by every command that flies one
 // (simulate, run, reproduce, advise, fly), so they are spelled alike everywhere. The plan,
 // profile, calibration and task-time options are the setup's declared settings
-// (experiments/config.hpp, mission/task_settings.hpp): read and refused as the setup TOML
+// (app/setup.hpp, mission/task_settings.hpp): read and refused as the setup TOML
 // reads and refuses them.
 #include <CLI/CLI.hpp>
 
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "app/setup.hpp"
 #include "core/expected.hpp"
-#include "experiments/config.hpp"
 #include "flight/flight_model.hpp"
 #include "mission/plan.hpp"
 #include "sim/mission_setup.hpp"
@@ -41,7 +41,7 @@ struct StartOptions {
 
 struct SetupOptions : ParamFileOption, WorldOption, StartOptions {
   // plan, tasks, profile, calibration_file: the paper setup's (config/paper.toml) unless given.
-  experiments::SetupConfig config;
+  app::SetupConfig config;
   std::vector<std::string> world_parameters;  // --world-param NAME=VALUE, over the file's
   SetupOptions();
 
@@ -69,7 +69,7 @@ Expected<world::World> load_world_option(const std::string& name, const mission:
 
 // The flight sections (flight.profile, flight.calibration, flight.params_file and the flight
 // parameters) bound to `config` and `params` (commands that build only a flight model).
-void bind_flight_model(CommandSettings& settings, experiments::SetupConfig& config,
+void bind_flight_model(CommandSettings& settings, app::SetupConfig& config,
                        ParamFileOption& params);
 
 struct ResolvedSetup {
@@ -91,7 +91,7 @@ Expected<ResolvedSetup> resolve(const SetupOptions& options, bool with_world = t
 
 // `config`'s flight model: its calibration table, or the kinematic model of its profile and
 // flight parameters with `params_file` over them.
-Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(
-    const std::string& params_file, const experiments::SetupConfig& config);
+Expected<std::unique_ptr<flight::FlightModel>> load_flight_model(const std::string& params_file,
+                                                                 const app::SetupConfig& config);
 
 }  // namespace staygo::cli
